@@ -1,0 +1,189 @@
+//! Command line: `run` and `check`.
+
+use crate::error::Result;
+use crate::job::{self, JobOptions};
+use crate::params::Params;
+use crate::protocol::Monitor;
+use crate::scene::{Scene, TestKind, validate};
+use crate::specimen::psd;
+use crate::step::law::linear;
+use clap::{Parser, Subcommand};
+use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+
+/// loess-dem: 2D bonded-disc DEM of compacted loess (linear contact bond model with a bond rate).
+#[derive(Debug, Parser)]
+#[command(version, about)]
+pub struct Cli {
+    /// What to do.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// Subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Run a scene: generate, bond, consolidate and shear at every confining pressure.
+    Run {
+        /// Scene file (RON).
+        scene: PathBuf,
+        /// Output folder [default: out/<scene name>/].
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Worker threads [default: one per core]; results do not depend on it.
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Seed of the random stream, replacing the scene's.
+        #[arg(long)]
+        seed: Option<u64>,
+        /// No progress bars.
+        #[arg(long, short)]
+        quiet: bool,
+    },
+    /// Validate a scene and print what it derives, without running it.
+    Check {
+        /// Scene file (RON).
+        scene: PathBuf,
+    },
+}
+
+/// Runs the parsed command line.
+pub fn run(cli: Cli) -> Result<()> {
+    match cli.command {
+        Command::Run {
+            scene,
+            out,
+            threads,
+            seed,
+            quiet,
+        } => {
+            let mut s = Scene::load(&scene)?;
+            if let Some(seed) = seed {
+                s.seed = seed;
+            }
+            let out_dir = out.unwrap_or_else(|| Path::new("out").join(&s.name));
+            let options = JobOptions { out_dir, threads };
+            let bars = Bars::new(quiet);
+            let result = job::run(&s, &scene, &options, &bars);
+            bars.clear();
+            let summary = result?;
+            println!(
+                "{}: {} particles, {:.1} s; outputs in {}",
+                summary.scene,
+                summary.particles,
+                summary.wall_seconds,
+                options.out_dir.display()
+            );
+            for t in &summary.tests {
+                println!(
+                    "  σ3 = {:>6.1} kPa: strength {:>8.1} kPa at ε_a = {:.3} ({:?}), modulus {} kPa, measured σ3 {:.1} kPa",
+                    t.confining_kpa,
+                    t.strength_kpa,
+                    t.strain_at_strength,
+                    t.curve_type,
+                    t.modulus_kpa.map_or("–".into(), |m| format!("{m:.0}")),
+                    t.sigma3_mean_kpa
+                );
+            }
+            if let Some(mc) = summary.mohr_coulomb {
+                println!(
+                    "  Mohr–Coulomb: c = {:.1} kPa, φ = {:.2}°, R² = {:.4}",
+                    mc.cohesion_kpa, mc.friction_angle_deg, mc.r2
+                );
+            }
+            Ok(())
+        }
+        Command::Check { scene } => {
+            let s = Scene::load(&scene)?;
+            let params = validate::validate(&s, &scene)?;
+            print!("{}", describe(&params));
+            Ok(())
+        }
+    }
+}
+
+/// What `check` prints: derived counts, sizes, time step, steps and memory.
+pub fn describe(p: &Params) -> String {
+    let m = &p.material;
+    let (w, h) = (p.specimen.width, p.specimen.height);
+    let count = match &p.specimen.particles {
+        Some(list) => list.len(),
+        None => psd::particle_count(w * h, m.porosity_2d, m.mean_diameter()),
+    };
+    let r_min = 0.5 * m.min_diameter();
+    let density = m.grain_density * p.numerics.density_scaling;
+    let mass = density * std::f64::consts::PI * r_min * r_min * crate::params::THICKNESS;
+    let (kn, _) = linear::stiffness(&p.law.stiffness, r_min, Some(r_min));
+    // Estimate: the smallest disc with four neighbours of its own size.
+    let dt_crit = (mass / (4.0 * kn)).sqrt();
+    let dt = p.numerics.dt_safety * dt_crit;
+    let travel = match p.protocol.test {
+        TestKind::Biaxial => 0.5 * p.protocol.final_strain * h,
+        TestKind::Oedometer => p.protocol.final_strain * h,
+    };
+    let shear_steps = travel / p.protocol.loading_rate / dt;
+    let tests = p.protocol.confining.len();
+    // Per disc: state, force, Verlet reference, Rapier collider; about 3 pairs per disc.
+    let bytes_per_disc = 7 * 8 + 3 * 8 + 3 * 8 + 400 + 3 * std::mem::size_of::<crate::world::contacts::Contact>();
+    let mib = (count * bytes_per_disc * (tests + 1)) as f64 / (1 << 20) as f64;
+    let mut s = String::new();
+    let mut line = |k: &str, v: String| s.push_str(&format!("{k:<28}{v}\n"));
+    line("scene", p.name.clone());
+    line("void ratio e (3D)", format!("{:.3}", m.void_ratio_3d));
+    line("2D porosity n2d", format!("{:.3}", m.porosity_2d));
+    line("mean diameter D (Eq. 7)", format!("{:.4} mm", m.mean_diameter() * 1e3));
+    line("particles (Eq. 7)", format!("{count}"));
+    line(
+        "diameter range",
+        format!("{:.4} – {:.4} mm", m.min_diameter() * 1e3, m.max_diameter() * 1e3),
+    );
+    line("critical time step (est.)", format!("{dt_crit:.3e} s (smallest disc, 4 neighbours)"));
+    line("time step", format!("{dt:.3e} s (dt / dt_crit = {})", p.numerics.dt_safety));
+    line("density scaling", format!("{}", p.numerics.density_scaling));
+    line("confining pressures", format!("{:?} kPa", p.protocol.confining.iter().map(|s| s / 1e3).collect::<Vec<_>>()));
+    line("shear steps per test (est.)", format!("{:.3e}", shear_steps));
+    line("memory (est.)", format!("{mib:.1} MiB"));
+    s
+}
+
+/// Terminal progress bars, one per task; hidden when stderr is not a terminal or `--quiet`.
+struct Bars {
+    multi: Option<MultiProgress>,
+    bars: Mutex<BTreeMap<String, ProgressBar>>,
+}
+
+impl Bars {
+    fn new(quiet: bool) -> Self {
+        Bars {
+            multi: (!quiet).then(MultiProgress::new),
+            bars: Mutex::new(BTreeMap::new()),
+        }
+    }
+
+    fn clear(&self) {
+        if let Some(m) = &self.multi {
+            let _ = m.clear();
+        }
+    }
+}
+
+impl Monitor for Bars {
+    fn progress(&self, task: &str, stage: &str, fraction: f64) {
+        let Some(multi) = &self.multi else { return };
+        let mut bars = self.bars.lock().expect("progress lock is never poisoned");
+        let bar = bars.entry(task.to_string()).or_insert_with(|| {
+            let b = multi.add(ProgressBar::new(1000));
+            b.set_style(
+                ProgressStyle::with_template("{prefix:>16} {msg:<13} [{bar:30}] {percent:>3}% {elapsed_precise}")
+                    .expect("the template is valid")
+                    .progress_chars("=> "),
+            );
+            b.set_prefix(task.to_string());
+            b
+        });
+        bar.set_message(stage.to_string());
+        bar.set_position((fraction.clamp(0.0, 1.0) * 1000.0) as u64);
+    }
+}

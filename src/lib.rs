@@ -1,0 +1,32 @@
+//! # loess-dem
+//!
+//! 2D discrete element method for bonded granular soils: the linear contact bond model with a
+//! *bond rate* (the fraction of contacts that are bonded) of Qi, Liu, Wang & Hu, *Materials*
+//! 2025, 18, 1726 (doi 10.3390/ma18081726), run as PFC-style biaxial tests.
+//!
+//! Data flow, one module each:
+//!
+//! ```text
+//! scene (RON) ─validate─▶ params ─specimen─▶ world ─protocol─▶ step loop ─▶ records ─▶ analysis ─▶ output
+//!                                                    │  neighbours (Rapier BVH as a Verlet list)
+//!                                                    │  contact law (geometry → law → forces)
+//!                                                    │  membrane pressure, servos
+//!                                                    └  integrate (central differences, local damping)
+//! ```
+#![warn(missing_docs)]
+
+pub mod analysis;
+pub mod cli;
+pub mod error;
+pub mod job;
+pub mod math;
+pub mod output;
+pub mod params;
+pub mod protocol;
+pub mod records;
+pub mod scene;
+pub mod specimen;
+pub mod step;
+pub mod world;
+
+pub use error::{Error, Result};

@@ -1,0 +1,73 @@
+//! Files: curve CSVs written as the run goes, the summary, the resolved scene. Computes nothing.
+
+use crate::error::{Error, Result};
+use crate::records::Record;
+use std::fs::File;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// Streams records to a CSV file, flushing each row so a failed run keeps what it wrote.
+pub struct CurveWriter {
+    path: PathBuf,
+    writer: csv::Writer<File>,
+}
+
+impl CurveWriter {
+    /// Creates (truncates) `path`; the header is written with the first record.
+    pub fn create(path: &Path) -> Result<Self> {
+        let file = File::create(path).map_err(|e| Error::io(path, e))?;
+        Ok(CurveWriter {
+            path: path.to_path_buf(),
+            writer: csv::Writer::from_writer(file),
+        })
+    }
+
+    /// Appends one record and flushes it.
+    pub fn write(&mut self, record: &Record) -> Result<()> {
+        let io = |e: std::io::Error| Error::io(&self.path, e);
+        self.writer.serialize(record).map_err(|e| io(e.into()))?;
+        self.writer.flush().map_err(io)
+    }
+}
+
+/// Joins per-test curve files, in the order given, into one CSV with a single header.
+pub fn join_curves(parts: &[PathBuf], dest: &Path) -> Result<()> {
+    let mut out = String::new();
+    for part in parts {
+        let Ok(text) = std::fs::read_to_string(part) else {
+            continue; // a test that failed before its first record
+        };
+        let mut lines = text.lines();
+        let header = lines.next().unwrap_or_default();
+        if out.is_empty() && !header.is_empty() {
+            out.push_str(header);
+            out.push('\n');
+        }
+        for line in lines {
+            out.push_str(line);
+            out.push('\n');
+        }
+    }
+    write_text(dest, &out)
+}
+
+/// Writes `text` to `path`.
+pub fn write_text(path: &Path, text: &str) -> Result<()> {
+    let mut f = File::create(path).map_err(|e| Error::io(path, e))?;
+    f.write_all(text.as_bytes()).map_err(|e| Error::io(path, e))
+}
+
+/// Writes `value` as pretty JSON.
+pub fn write_json(path: &Path, value: &impl serde::Serialize) -> Result<()> {
+    let text = serde_json::to_string_pretty(value).expect("reports always serialise");
+    write_text(path, &(text + "\n"))
+}
+
+/// Writes the grains as `x_m,y_m,radius_m`, loadable with `Particles: FromCsv`.
+pub fn write_particles(path: &Path, discs: &[crate::world::discs::Disc]) -> Result<()> {
+    let mut out = String::from("x_m,y_m,radius_m\n");
+    for d in discs {
+        out.push_str(&format!("{:e},{:e},{:e}\n", d.pos.x, d.pos.y, d.radius));
+    }
+    write_text(path, &out)
+}

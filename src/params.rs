@@ -1,0 +1,212 @@
+//! Checked parameters in SI units: what the engine reads. Built once from a scene by
+//! [`crate::scene::validate`]; plain data with public fields.
+
+use crate::math::Vec2;
+use crate::scene::{Output, TestKind};
+
+/// Everything a run needs, checked and in SI units.
+#[derive(Debug, Clone)]
+pub struct Params {
+    /// Scene name.
+    pub name: String,
+    /// Seed of the random stream.
+    pub seed: u64,
+    /// Grains and size distribution.
+    pub material: MaterialParams,
+    /// Specimen box and particle source.
+    pub specimen: SpecimenParams,
+    /// Contact law between grains.
+    pub law: ContactLaw,
+    /// Bond installation.
+    pub bonding: BondingParams,
+    /// Boundaries.
+    pub boundary: BoundaryParams,
+    /// Test protocol.
+    pub protocol: ProtocolParams,
+    /// Integration and neighbour settings.
+    pub numerics: NumericsParams,
+    /// Outputs asked for.
+    pub output: Output,
+}
+
+/// Grain material (SPEC §1).
+#[derive(Debug, Clone)]
+pub struct MaterialParams {
+    /// Grain density ρs = Gs ρw [kg/m³].
+    pub grain_density: f64,
+    /// 3D void ratio from the dry density, Eq. 9.
+    pub void_ratio_3d: f64,
+    /// Target 2D porosity of the specimen.
+    pub porosity_2d: f64,
+    /// Size bands after the size factor, fractions normalised to 1.
+    pub bands: Vec<Band>,
+}
+
+/// One size band [m].
+#[derive(Debug, Clone, Copy)]
+pub struct Band {
+    /// Smallest diameter [m].
+    pub d_min: f64,
+    /// Largest diameter [m].
+    pub d_max: f64,
+    /// Number fraction of the band.
+    pub fraction: f64,
+}
+
+impl MaterialParams {
+    /// Mean diameter D of Eq. 7: band mid-points weighted by the fractions [m].
+    pub fn mean_diameter(&self) -> f64 {
+        self.bands
+            .iter()
+            .map(|b| 0.5 * (b.d_min + b.d_max) * b.fraction)
+            .sum()
+    }
+
+    /// Smallest diameter of the distribution [m].
+    pub fn min_diameter(&self) -> f64 {
+        self.bands.iter().map(|b| b.d_min).fold(f64::INFINITY, f64::min)
+    }
+
+    /// Largest diameter of the distribution [m].
+    pub fn max_diameter(&self) -> f64 {
+        self.bands.iter().map(|b| b.d_max).fold(0.0, f64::max)
+    }
+}
+
+/// Specimen box and where its particles come from.
+#[derive(Debug, Clone)]
+pub struct SpecimenParams {
+    /// Width [m].
+    pub width: f64,
+    /// Height [m].
+    pub height: f64,
+    /// Explicit particles `(centre, radius)` [m], or `None` to generate.
+    pub particles: Option<Vec<(Vec2, f64)>>,
+}
+
+/// Out-of-plane thickness of every disc [m] (PFC 2D convention, SPEC §1).
+pub const THICKNESS: f64 = 1.0;
+
+/// How contact spring stiffnesses are set.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum StiffnessModel {
+    /// `kn = Emod A_c / L`, `ks = kn / kratio` (SPEC §2).
+    Deformability {
+        /// Effective modulus [Pa].
+        emod: f64,
+        /// kn / ks.
+        kratio: f64,
+    },
+    /// The same kn, ks [N/m] for every contact.
+    Direct {
+        /// Normal stiffness [N/m].
+        kn: f64,
+        /// Shear stiffness [N/m].
+        ks: f64,
+    },
+}
+
+/// The contact law's slots (SPEC §2): stiffness, friction, bond strengths, dashpots.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContactLaw {
+    /// Spring stiffness model.
+    pub stiffness: StiffnessModel,
+    /// Coulomb friction coefficient between grains.
+    pub fric: f64,
+    /// Tensile bond strength as a stress [Pa].
+    pub cb_tens: f64,
+    /// Shear bond strength as a stress [Pa].
+    pub cb_shears: f64,
+    /// Normal dashpot, fraction of critical damping (0 = off).
+    pub viscous_normal: f64,
+    /// Shear dashpot, fraction of critical damping (0 = off).
+    pub viscous_shear: f64,
+    /// Local damping coefficient α.
+    pub local_damping: f64,
+}
+
+/// Bond installation (SPEC §2, Eq. 6).
+#[derive(Debug, Clone, Copy)]
+pub struct BondingParams {
+    /// Target bond rate in [0, 1].
+    pub rate: f64,
+    /// Bonding gap as a fraction of the mean radius.
+    pub gap_ratio: f64,
+}
+
+/// Lateral boundary during consolidation and shear.
+#[derive(Debug, Clone, Copy)]
+pub enum LateralParams {
+    /// Membrane of disc chains.
+    Membrane {
+        /// Membrane disc radius [m].
+        radius: f64,
+        /// Lateral link stiffness [N/m].
+        link_stiffness: f64,
+        /// Grain–membrane friction.
+        friction: f64,
+    },
+    /// Rigid lateral walls.
+    RigidWalls {
+        /// Grain–wall friction.
+        friction: f64,
+    },
+}
+
+/// Boundaries.
+#[derive(Debug, Clone, Copy)]
+pub struct BoundaryParams {
+    /// Lateral boundary.
+    pub lateral: LateralParams,
+    /// Grain–platen friction.
+    pub platen_friction: f64,
+}
+
+/// Test protocol in SI.
+#[derive(Debug, Clone)]
+pub struct ProtocolParams {
+    /// Test kind.
+    pub test: TestKind,
+    /// Confining pressures [Pa].
+    pub confining: Vec<f64>,
+    /// Platen speed [m/s].
+    pub loading_rate: f64,
+    /// Final axial strain.
+    pub final_strain: f64,
+    /// Strain between records.
+    pub record_interval: f64,
+    /// Generation equilibrium ratio.
+    pub generation_ratio: f64,
+    /// Consolidation relative stress tolerance.
+    pub consolidation_stress_tol: f64,
+    /// Consolidation equilibrium ratio.
+    pub consolidation_ratio: f64,
+    /// Step limit of a generation or consolidation stage.
+    pub max_stage_steps: u64,
+    /// Servo settings.
+    pub servo: ServoParams,
+    /// Modulus fit window as fractions of the strength.
+    pub modulus_window: [f64; 2],
+}
+
+/// Stress servo of walls (PFC style, SPEC §3).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ServoParams {
+    /// Fraction α of the stable gain `A / (Σk Δt)`.
+    pub gain: f64,
+    /// Largest wall speed [m/s].
+    pub max_velocity: f64,
+}
+
+/// Numerics.
+#[derive(Debug, Clone, Copy)]
+pub struct NumericsParams {
+    /// dt / dt_critical.
+    pub dt_safety: f64,
+    /// Verlet skin as a fraction of the mean radius.
+    pub skin_ratio: f64,
+    /// Inertial mass multiplier.
+    pub density_scaling: f64,
+    /// Overlap / smaller radius that counts as an instability.
+    pub max_overlap_ratio: f64,
+}

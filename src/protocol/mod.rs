@@ -1,0 +1,338 @@
+//! The test stages (SPEC §4): generate → bond → membrane → consolidate → shear. Each stage runs
+//! the step pipeline under [`run_stage`] and ends with a [`StopReason`].
+
+pub mod stop;
+
+use crate::error::Result;
+use crate::math::Vec2;
+use crate::params::{LateralParams, Params, THICKNESS};
+use crate::records::{Record, StressMeter};
+use crate::scene::TestKind;
+use crate::specimen::{self, GROWTH_START, bonds};
+use crate::step::neighbours::PairFriction;
+use crate::step::{StepParams, StepPipeline};
+use crate::world::contacts::BondCounts;
+use crate::world::discs::Disc;
+use crate::world::membrane::{Chain, Membrane};
+use crate::world::walls::WallRole;
+use crate::world::{LateralDrive, PlatenDrive, World};
+use serde::Serialize;
+pub use stop::StopReason;
+
+/// Steps over which the radii grow to their final size during generation.
+pub const GROWTH_STEPS: u64 = 4000;
+/// Steps between two equilibrium checks.
+const CHECK_EVERY: u64 = 100;
+/// Stress scale [Pa] that floors the mean contact force in the unbalanced-force ratio, so that
+/// a loose, force-free packing reads as balanced (SPEC §1 note).
+const REFERENCE_STRESS: f64 = 1.0e3;
+
+/// Progress reports from a running job; `()` reports nothing.
+pub trait Monitor: Sync {
+    /// `task` (e.g. `"σ3 = 100 kPa"`) is at `fraction` of its `stage`.
+    fn progress(&self, task: &str, stage: &str, fraction: f64);
+}
+
+impl Monitor for () {
+    fn progress(&self, _: &str, _: &str, _: f64) {}
+}
+
+/// What generation and bonding produced (SPEC §1: porosity, coordination, stress).
+#[derive(Debug, Clone, Serialize)]
+pub struct SpecimenReport {
+    /// Grains.
+    pub particles: usize,
+    /// Smallest and largest grain radius [m].
+    pub radius_range_m: [f64; 2],
+    /// Porosity in the box after generation.
+    pub porosity: f64,
+    /// Coordination number (force-carrying contacts) after generation.
+    pub coordination: f64,
+    /// Mean boundary stress after generation [kPa].
+    pub stress_kpa: f64,
+    /// Steps of the generation stage.
+    pub steps: u64,
+    /// Why generation stopped.
+    pub stop: StopReason,
+    /// Bonds installed.
+    pub bonds: BondCounts,
+    /// Coordination counting pairs within the bonding gap.
+    pub coordination_at_bonding: f64,
+}
+
+/// One biaxial (or oedometer) test's outcome, before analysis.
+#[derive(Debug, Clone)]
+pub struct TestRun {
+    /// Confining pressure [Pa].
+    pub confining: f64,
+    /// Records of the shearing stage.
+    pub records: Vec<Record>,
+    /// Why consolidation stopped.
+    pub consolidation: StopReason,
+    /// Steps of consolidation and of shearing.
+    pub steps: [u64; 2],
+    /// Neighbour refreshes over the test.
+    pub refreshes: u64,
+    /// Time step of the shear stage [s].
+    pub dt: f64,
+}
+
+/// Builds the step settings of `params`; `frictionless` for generation.
+pub fn step_params(params: &Params, mean_radius: f64, frictionless: bool) -> StepParams {
+    let membrane = match params.boundary.lateral {
+        LateralParams::Membrane { friction, .. } => friction,
+        LateralParams::RigidWalls { .. } => 0.0,
+    };
+    StepParams {
+        law: params.law,
+        friction: PairFriction {
+            grain: if frictionless { 0.0 } else { params.law.fric },
+            membrane,
+        },
+        servo: params.protocol.servo,
+        dt_safety: params.numerics.dt_safety,
+        skin: params.numerics.skin_ratio * mean_radius,
+        max_overlap_ratio: params.numerics.max_overlap_ratio,
+    }
+}
+
+/// Runs `step` until `stop` answers (checked every [`CHECK_EVERY`] steps) or `max_steps`.
+fn run_stage(
+    pipeline: &mut StepPipeline,
+    world: &mut World,
+    sp: &StepParams,
+    max_steps: u64,
+    mut each: impl FnMut(&mut World, u64) -> Result<()>,
+    mut stop: impl FnMut(&World, u64) -> Option<StopReason>,
+) -> Result<(StopReason, u64)> {
+    for k in 1..=max_steps {
+        each(world, k)?;
+        pipeline.step(world, sp)?;
+        if k % CHECK_EVERY == 0 {
+            if let Some(reason) = stop(world, k) {
+                return Ok((reason, k));
+            }
+        }
+    }
+    Ok((StopReason::MaxSteps(max_steps), max_steps))
+}
+
+/// Generates the specimen in its rigid box and installs the bonds (SPEC §1–2).
+pub fn prepare(params: &Params, monitor: &dyn Monitor) -> Result<(World, SpecimenReport)> {
+    let specimen::Specimen {
+        mut world,
+        target_radii,
+    } = specimen::build(params)?;
+    let mean_radius = target_radii.iter().sum::<f64>() / target_radii.len() as f64;
+    let sp = step_params(params, mean_radius, true);
+    let mut pipeline = StepPipeline::new();
+    let grow = params.specimen.particles.is_none();
+    let floor = REFERENCE_STRESS * 2.0 * mean_radius * THICKNESS;
+    let tol = params.protocol.generation_ratio;
+    let max = params.protocol.max_stage_steps + if grow { GROWTH_STEPS } else { 0 };
+    let (stop, steps) = run_stage(
+        &mut pipeline,
+        &mut world,
+        &sp,
+        max,
+        |world, k| {
+            if grow && k <= GROWTH_STEPS {
+                grow_radii(world, &target_radii, k);
+            }
+            Ok(())
+        },
+        |world, k| {
+            monitor.progress("specimen", "generation", (k as f64 / max as f64).min(1.0));
+            let ratio = world.unbalanced_ratio(floor);
+            let grown = !grow || k > GROWTH_STEPS;
+            (grown && ratio < tol).then_some(StopReason::Equilibrium { ratio })
+        },
+    )?;
+    let (porosity, coordination) = (world.porosity(), world.coordination());
+    let stress_kpa = 0.5 * (world.axial_stress() + world.lateral_stress()) / 1e3;
+    let gap = params.bonding.gap_ratio * mean_radius;
+    pipeline.refresh(&mut world, &sp, gap);
+    let counts = bonds::install(&mut world, &params.law, params.bonding.rate, gap);
+    let (r_min, r_max) = world.discs.grains().iter().fold((f64::INFINITY, 0.0f64), |(a, b), d| {
+        (a.min(d.radius), b.max(d.radius))
+    });
+    let report = SpecimenReport {
+        particles: world.discs.grains,
+        radius_range_m: [r_min, r_max],
+        porosity,
+        coordination,
+        stress_kpa,
+        steps,
+        stop,
+        bonds: counts,
+        coordination_at_bonding: 2.0 * counts.contacts_at_bonding as f64 / world.discs.grains as f64,
+    };
+    Ok((world, report))
+}
+
+/// Radius expansion: linear growth from [`GROWTH_START`] to the target over [`GROWTH_STEPS`].
+fn grow_radii(world: &mut World, target: &[f64], k: u64) {
+    let s = GROWTH_START + (1.0 - GROWTH_START) * (k as f64 / GROWTH_STEPS as f64);
+    let mut grown: f64 = 0.0;
+    for (d, &r) in world.discs.discs.iter_mut().zip(target) {
+        let new = r * s;
+        grown = grown.max(new - d.radius);
+        d.radius = new;
+    }
+    // Growth closes gaps like motion does: count it against the Verlet skin.
+    world.verlet.max_disc_move += grown;
+}
+
+/// Puts the membrane on: retires the lateral walls and lays a chain of discs of `radius`
+/// just outside each, from platen to platen, spaced at most one diameter apart.
+fn attach_membrane(world: &mut World, params: &Params, radius: f64, link_stiffness: f64) {
+    let (bottom, top) = (
+        world.walls.get(WallRole::Bottom).face(),
+        world.walls.get(WallRole::Top).face(),
+    );
+    let count = ((top - bottom) / (2.0 * radius)).ceil() as usize + 1;
+    let density = params.material.grain_density * params.numerics.density_scaling;
+    let mut chains = Vec::with_capacity(2);
+    for (role, side) in [(WallRole::Left, -1.0), (WallRole::Right, 1.0)] {
+        let wall = world.walls.get_mut(role);
+        wall.active = false;
+        let x = wall.face() + side * radius;
+        let first = world.discs.len();
+        let fractions: Vec<f64> = (0..count).map(|k| k as f64 / (count - 1) as f64).collect();
+        for &s in &fractions {
+            let pos = Vec2::new(x, bottom + s * (top - bottom));
+            world.discs.discs.push(Disc::new(pos, radius, density));
+        }
+        chains.push(Chain {
+            side,
+            first,
+            fractions,
+            grain_force: 0.0,
+        });
+    }
+    let [left, right]: [Chain; 2] = chains.try_into().expect("two chains were built");
+    world.membrane = Some(Membrane {
+        chains: [left, right],
+        radius,
+        link_stiffness,
+        pressure: 0.0,
+    });
+}
+
+/// Runs one test on a copy of the bonded specimen: consolidation to `confining` [Pa], then
+/// shearing to the final strain; `on_record` gets each record as it is made.
+pub fn run_test(
+    mut world: World,
+    confining: f64,
+    params: &Params,
+    monitor: &dyn Monitor,
+    on_record: &mut dyn FnMut(&Record) -> Result<()>,
+) -> Result<TestRun> {
+    let task = format!("σ3 = {} kPa", confining / 1e3);
+    let mean_radius = world.discs.mean_grain_radius();
+    let sp = step_params(params, mean_radius, false);
+    let mut pipeline = StepPipeline::new();
+    let p = &params.protocol;
+    let oedometer = p.test == TestKind::Oedometer;
+    let refreshes0 = world.verlet.refreshes;
+
+    let lateral = if oedometer {
+        LateralDrive::Fixed
+    } else {
+        match params.boundary.lateral {
+            LateralParams::Membrane {
+                radius,
+                link_stiffness,
+                ..
+            } => {
+                attach_membrane(&mut world, params, radius, link_stiffness);
+                LateralDrive::Membrane
+            }
+            LateralParams::RigidWalls { friction } => {
+                for role in [WallRole::Left, WallRole::Right] {
+                    world.walls.get_mut(role).friction = friction;
+                }
+                LateralDrive::Servo { target: confining }
+            }
+        }
+    };
+    for role in [WallRole::Bottom, WallRole::Top] {
+        world.walls.get_mut(role).friction = params.boundary.platen_friction;
+    }
+    if let Some(m) = &mut world.membrane {
+        m.pressure = confining;
+    }
+    // The new friction and bodies apply from a fresh neighbour list.
+    world.contacts.iter_mut().for_each(|c| c.mu = sp.friction.grain);
+    let walls = &world.walls.walls;
+    world
+        .wall_contacts
+        .iter_mut()
+        .for_each(|c| c.mu = walls[c.i as usize].friction);
+    world.verlet.disc_ref.clear();
+
+    // Consolidation (skipped for the oedometer, which starts from the generated state).
+    let (consolidation, consolidation_steps) = if oedometer {
+        (StopReason::Skipped, 0)
+    } else {
+        world.control.platens = PlatenDrive::Servo { target: confining };
+        world.control.lateral = lateral;
+        let floor_stress = confining.max(REFERENCE_STRESS);
+        let floor = REFERENCE_STRESS * 2.0 * mean_radius * THICKNESS;
+        let max = p.max_stage_steps;
+        run_stage(
+            &mut pipeline,
+            &mut world,
+            &sp,
+            max,
+            |_, _| Ok(()),
+            |world, k| {
+                monitor.progress(&task, "consolidation", (k as f64 / max as f64).min(1.0));
+                let err_a = (world.axial_stress() - confining).abs() / floor_stress;
+                let err_l = (world.lateral_stress() - confining).abs() / floor_stress;
+                let ratio = world.unbalanced_ratio(floor);
+                (err_a < p.consolidation_stress_tol
+                    && err_l < p.consolidation_stress_tol
+                    && ratio < p.consolidation_ratio)
+                    .then_some(StopReason::Equilibrium { ratio })
+            },
+        )?
+    };
+
+    // Shearing at the loading rate, lateral boundary as in consolidation.
+    world.control.platens = PlatenDrive::Velocity {
+        speed: p.loading_rate,
+        top_only: oedometer,
+    };
+    world.control.lateral = lateral;
+    let mut meter = StressMeter::new(&world, confining);
+    let mut records = vec![meter.record(&world)];
+    on_record(&records[0])?;
+    let mut next = p.record_interval;
+    let mut shear_steps = 0u64;
+    let final_strain = p.final_strain;
+    loop {
+        pipeline.step(&mut world, &sp)?;
+        shear_steps += 1;
+        meter.accumulate(&world);
+        let strain = meter.axial_strain(&world);
+        if strain + 1e-12 >= next.min(final_strain) {
+            let r = meter.record(&world);
+            on_record(&r)?;
+            records.push(r);
+            monitor.progress(&task, "shearing", strain / final_strain);
+            if strain + 1e-12 >= final_strain {
+                break;
+            }
+            next += p.record_interval;
+        }
+    }
+    Ok(TestRun {
+        confining,
+        records,
+        consolidation,
+        steps: [consolidation_steps, shear_steps],
+        refreshes: world.verlet.refreshes - refreshes0,
+        dt: world.clock.dt,
+    })
+}

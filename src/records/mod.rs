@@ -1,0 +1,97 @@
+//! Observation during a run: boundary stresses and strains, read from the world only.
+
+use crate::world::World;
+use serde::{Deserialize, Serialize};
+
+/// One row of `curves.csv` (SPEC §4); column names are the field names.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Record {
+    /// Confining pressure of the test [kPa] (the target).
+    pub confining_kpa: f64,
+    /// Step count of the world.
+    pub step: u64,
+    /// Time since the start of shearing [s].
+    pub time_s: f64,
+    /// Axial strain `(H0 − H) / H0`.
+    pub axial_strain: f64,
+    /// Volumetric strain `(A0 − A) / A0` of the enclosed area (compression positive).
+    pub volumetric_strain: f64,
+    /// Axial stress σ1 [kPa], mean over the steps since the previous record.
+    pub sigma1_kpa: f64,
+    /// Lateral stress σ3 measured on the boundary [kPa], mean over the same steps.
+    pub sigma3_kpa: f64,
+    /// Deviatoric stress `σ1 − σ3` [kPa].
+    pub deviatoric_kpa: f64,
+    /// Bonds still intact.
+    pub bonds_intact: usize,
+    /// Bonds broken in tension so far.
+    pub bonds_broken_tension: usize,
+    /// Bonds broken in shear so far.
+    pub bonds_broken_shear: usize,
+    /// Force-carrying grain–grain contacts.
+    pub contacts: usize,
+}
+
+/// Measures the shearing stage: reference height and area, and stresses averaged between
+/// records (a transducer's low-pass, so one noisy step does not stand for the interval).
+pub struct StressMeter {
+    confining: f64,
+    height0: f64,
+    area0: f64,
+    time0: f64,
+    sum: [f64; 2],
+    samples: usize,
+}
+
+impl StressMeter {
+    /// Starts measuring from the current state.
+    pub fn new(world: &World, confining: f64) -> Self {
+        StressMeter {
+            confining,
+            height0: world.height(),
+            area0: world.enclosed_area(),
+            time0: world.clock.time,
+            sum: [0.0; 2],
+            samples: 0,
+        }
+    }
+
+    /// Adds the current stresses to the running means.
+    pub fn accumulate(&mut self, world: &World) {
+        self.sum[0] += world.axial_stress();
+        self.sum[1] += world.lateral_stress();
+        self.samples += 1;
+    }
+
+    /// Axial strain of the current state.
+    pub fn axial_strain(&self, world: &World) -> f64 {
+        (self.height0 - world.height()) / self.height0
+    }
+
+    /// A record of the current state with the stresses averaged since the last record
+    /// (the current values when nothing was accumulated), then restarts the means.
+    pub fn record(&mut self, world: &World) -> Record {
+        let [s1, s3] = if self.samples == 0 {
+            [world.axial_stress(), world.lateral_stress()]
+        } else {
+            self.sum.map(|s| s / self.samples as f64)
+        };
+        self.sum = [0.0; 2];
+        self.samples = 0;
+        let b = &world.bonds;
+        Record {
+            confining_kpa: self.confining / 1e3,
+            step: world.clock.step,
+            time_s: world.clock.time - self.time0,
+            axial_strain: self.axial_strain(world),
+            volumetric_strain: (self.area0 - world.enclosed_area()) / self.area0,
+            sigma1_kpa: s1 / 1e3,
+            sigma3_kpa: s3 / 1e3,
+            deviatoric_kpa: (s1 - s3) / 1e3,
+            bonds_intact: b.intact(),
+            bonds_broken_tension: b.broken_tension,
+            bonds_broken_shear: b.broken_shear,
+            contacts: world.stats.grain_contacts,
+        }
+    }
+}

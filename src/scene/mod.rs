@@ -1,0 +1,433 @@
+//! The scene file: what the user asked for, in the paper's units where a field's name says so.
+//!
+//! A scene is a RON file whose top-level value is [`Scene`]. Every struct has defaults for every
+//! field (so a scene names only what it changes) and rejects unknown fields. Field names carry
+//! their unit (`_kpa`, `_mm`, `_g_cm3`, `_m_s`); [`validate`] converts them to SI once and checks
+//! every range. `docs/scene.md` is the user-facing reference of this schema.
+
+pub mod validate;
+
+use crate::error::{Error, Result};
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+
+/// A whole scene: specimen, contact law, boundaries, test protocol, numerics and outputs.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Scene {
+    /// Name of the scene, used for the default output folder `out/<name>/`.
+    pub name: String,
+    /// Seed of the ChaCha8 random stream (placement, bond selection). Same seed, same run.
+    pub seed: u64,
+    /// Grain material and particle size distribution.
+    pub material: Material,
+    /// Specimen size and how its particles are obtained.
+    pub specimen: Specimen,
+    /// The contact law between grains (and, with its own friction, grains and boundaries).
+    pub contact: Contact,
+    /// Lateral boundary and platens.
+    pub boundary: Boundary,
+    /// The laboratory test to run.
+    pub protocol: Protocol,
+    /// Time integration and neighbour search settings.
+    pub numerics: Numerics,
+    /// Which outputs to write.
+    pub output: Output,
+}
+
+impl Default for Scene {
+    fn default() -> Self {
+        Scene {
+            name: "scene".into(),
+            seed: 1,
+            material: Material::default(),
+            specimen: Specimen::default(),
+            contact: Contact::default(),
+            boundary: Boundary::default(),
+            protocol: Protocol::default(),
+            numerics: Numerics::default(),
+            output: Output::default(),
+        }
+    }
+}
+
+/// Grain material: density, porosity and particle size distribution (SPEC §1).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Material {
+    /// Dry density ρd of the soil [g/cm³]; gives the 3D void ratio `e = Gs ρw / ρd − 1`.
+    pub dry_density_g_cm3: f64,
+    /// Specific gravity Gs of the grains; grain density `ρs = Gs · 1000 kg/m³`.
+    pub specific_gravity: f64,
+    /// How the 2D porosity of the disc specimen is obtained.
+    pub porosity_2d: Porosity2d,
+    /// Size bands of the particle size distribution (unscaled diameters).
+    pub psd: Vec<SizeBand>,
+    /// Factor by which every diameter is scaled up (PFC practice; 19.1 reproduces Table 1).
+    pub size_factor: f64,
+}
+
+impl Default for Material {
+    fn default() -> Self {
+        Material {
+            dry_density_g_cm3: 1.7,
+            specific_gravity: 2.716,
+            porosity_2d: Porosity2d::Table1,
+            psd: vec![
+                SizeBand::new(0.048, 0.066, 0.179),
+                SizeBand::new(0.024, 0.048, 0.614),
+                SizeBand::new(0.012, 0.024, 0.207),
+            ],
+            size_factor: 19.1,
+        }
+    }
+}
+
+/// How the 2D porosity `n2d` is chosen.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub enum Porosity2d {
+    /// The paper's Table 1 value for the dry density (1.4, 1.5, 1.6 or 1.7 g/cm³).
+    Table1,
+    /// An explicit 2D porosity in (0, 1).
+    Value(f64),
+    /// SPEC §1's reconstruction of Eq. 11–13 from the limiting void ratios.
+    Reconstructed {
+        /// Loosest void ratio `e_max`.
+        e_max: f64,
+        /// Densest void ratio `e_min`.
+        e_min: f64,
+    },
+}
+
+/// One band of the particle size distribution: diameters uniform in `[d_min, d_max]`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SizeBand {
+    /// Smallest diameter of the band [mm], before the size factor.
+    pub d_min_mm: f64,
+    /// Largest diameter of the band [mm], before the size factor.
+    pub d_max_mm: f64,
+    /// Fraction of the particles in this band (the fractions are normalised to sum to 1).
+    pub fraction: f64,
+}
+
+impl SizeBand {
+    /// A band from its diameters [mm] and fraction.
+    pub fn new(d_min_mm: f64, d_max_mm: f64, fraction: f64) -> Self {
+        SizeBand {
+            d_min_mm,
+            d_max_mm,
+            fraction,
+        }
+    }
+}
+
+/// Specimen size and the source of its particles.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Specimen {
+    /// Specimen width [mm] (39.1 mm in the paper).
+    pub width_mm: f64,
+    /// Specimen height [mm] (80 mm in the paper).
+    pub height_mm: f64,
+    /// Where the particles come from.
+    pub particles: Particles,
+}
+
+impl Default for Specimen {
+    fn default() -> Self {
+        Specimen {
+            width_mm: 39.1,
+            height_mm: 80.0,
+            particles: Particles::Generate,
+        }
+    }
+}
+
+/// Source of the particles.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub enum Particles {
+    /// Radius expansion: count by Eq. 7, random placement, growth to the target porosity.
+    Generate,
+    /// An explicit list `x_m,y_m,radius_m` (header line required), inside the box
+    /// `[0, width] × [0, height]`; a relative path is taken from the scene file's folder.
+    FromCsv(PathBuf),
+}
+
+/// The linear contact bond model (SPEC §2).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Contact {
+    /// How the spring stiffnesses are set.
+    pub stiffness: Stiffness,
+    /// Coulomb friction coefficient between grains once unbonded.
+    pub fric: f64,
+    /// Contact bonds and the bond rate.
+    pub bond: Bond,
+    /// Damping.
+    pub damping: Damping,
+}
+
+impl Default for Contact {
+    fn default() -> Self {
+        Contact {
+            stiffness: Stiffness::Deformability {
+                emod_kpa: 5.0e5,
+                kratio: 3.0,
+            },
+            fric: 0.6,
+            bond: Bond::default(),
+            damping: Damping::default(),
+        }
+    }
+}
+
+/// Spring stiffness model.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub enum Stiffness {
+    /// PFC's deformability method: `kn = Emod A_c / L`, `ks = kn / kratio`.
+    Deformability {
+        /// Effective modulus Emod [kPa].
+        emod_kpa: f64,
+        /// Normal-to-shear stiffness ratio kn/ks.
+        kratio: f64,
+    },
+    /// Fixed stiffnesses for every contact, as LAMMPS and YADE users give them.
+    Direct {
+        /// Normal stiffness kn [N/m].
+        kn_n_per_m: f64,
+        /// Shear stiffness ks [N/m].
+        ks_n_per_m: f64,
+    },
+}
+
+/// Contact bonds: strengths, bond rate and bonding gap.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Bond {
+    /// Tensile bond strength cb_tens [kPa]; force strength `cb_tens · A_c`.
+    pub cb_tens_kpa: f64,
+    /// Shear bond strength cb_shears [kPa]; force strength `cb_shears · A_c`.
+    pub cb_shears_kpa: f64,
+    /// Bond rate BR = bonded / all contacts at installation (Eq. 6), in [0, 1].
+    pub bond_rate: f64,
+    /// Pairs closer than this gap count as contacts when bonds are installed, as a fraction of
+    /// the mean radius.
+    pub bonding_gap_ratio: f64,
+}
+
+impl Default for Bond {
+    fn default() -> Self {
+        Bond {
+            cb_tens_kpa: 2000.0,
+            cb_shears_kpa: 2000.0,
+            bond_rate: 1.0,
+            bonding_gap_ratio: 0.1,
+        }
+    }
+}
+
+/// Damping of the motion.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Damping {
+    /// PFC local damping coefficient α in [0, 1): `F_d = −α |F| sign(v)` per degree of freedom.
+    pub local: f64,
+    /// Normal viscous dashpot as a fraction of critical damping (0 = off).
+    pub viscous_normal: f64,
+    /// Shear viscous dashpot as a fraction of critical damping (0 = off).
+    pub viscous_shear: f64,
+}
+
+impl Default for Damping {
+    fn default() -> Self {
+        Damping {
+            local: 0.7,
+            viscous_normal: 0.0,
+            viscous_shear: 0.0,
+        }
+    }
+}
+
+/// Boundaries of the test.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Boundary {
+    /// The lateral boundary during consolidation and shearing.
+    pub lateral: Lateral,
+    /// Friction coefficient between grains and the platens (0 = frictionless).
+    pub platen_friction: f64,
+}
+
+impl Default for Boundary {
+    fn default() -> Self {
+        Boundary {
+            lateral: Lateral::Membrane(MembraneSpec::default()),
+            platen_friction: 0.0,
+        }
+    }
+}
+
+/// Lateral boundary kind.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub enum Lateral {
+    /// Flexible membrane of bonded disc chains loaded by Eq. 14.
+    Membrane(MembraneSpec),
+    /// Rigid lateral walls with a stress servo (the PFC "rigid boundary" test).
+    RigidWalls {
+        /// Friction coefficient between grains and the lateral walls.
+        friction: f64,
+    },
+}
+
+/// The flexible membrane.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct MembraneSpec {
+    /// Diameter of the membrane discs [mm, after scaling]; `None` = the smallest particle diameter.
+    pub disc_diameter_mm: Option<f64>,
+    /// Stiffness of the lateral link between neighbouring membrane discs [N/m]; small, so that
+    /// the membrane transmits the confining pressure rather than carrying load itself.
+    pub link_stiffness_n_per_m: f64,
+    /// Friction coefficient between grains and membrane discs (0 = frictionless).
+    pub friction: f64,
+}
+
+impl Default for MembraneSpec {
+    fn default() -> Self {
+        MembraneSpec {
+            disc_diameter_mm: None,
+            link_stiffness_n_per_m: 1.0e4,
+            friction: 0.0,
+        }
+    }
+}
+
+/// The laboratory test and its stages (SPEC §4).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Protocol {
+    /// Which test.
+    pub test: TestKind,
+    /// Confining pressures σ3 [kPa]; one biaxial test each, run in parallel.
+    pub confining_kpa: Vec<f64>,
+    /// Speed of each platen toward the specimen centre during shearing [m/s].
+    pub loading_rate_m_s: f64,
+    /// Axial strain at which shearing stops.
+    pub final_strain: f64,
+    /// Axial strain between two records of the stress–strain curve.
+    pub record_strain_interval: f64,
+    /// Generation ends when the unbalanced-force ratio falls below this.
+    pub generation_ratio: f64,
+    /// Consolidation ends when every measured boundary stress is within this relative error of σ3.
+    pub consolidation_stress_tol: f64,
+    /// ... and the unbalanced-force ratio is below this.
+    pub consolidation_ratio: f64,
+    /// Largest number of steps of one generation or consolidation stage.
+    pub max_stage_steps: u64,
+    /// Servo gain as a fraction of the stable gain (PFC's α in `G = α A / (Σk Δt)`), in (0, 1].
+    pub servo_gain: f64,
+    /// Largest servo wall speed [m/s].
+    pub servo_max_velocity_m_s: f64,
+    /// Fraction of the peak stress bounding the modulus fit window, `[low, high]`.
+    pub modulus_window: [f64; 2],
+}
+
+impl Default for Protocol {
+    fn default() -> Self {
+        Protocol {
+            test: TestKind::Biaxial,
+            confining_kpa: vec![100.0, 200.0, 300.0, 400.0],
+            loading_rate_m_s: 0.02,
+            final_strain: 0.15,
+            record_strain_interval: 0.001,
+            generation_ratio: 1.0e-4,
+            consolidation_stress_tol: 0.01,
+            consolidation_ratio: 1.0e-3,
+            max_stage_steps: 2_000_000,
+            servo_gain: 0.5,
+            servo_max_velocity_m_s: 0.1,
+            modulus_window: [0.1, 0.5],
+        }
+    }
+}
+
+/// Kind of laboratory test.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum TestKind {
+    /// Biaxial compression at each confining pressure.
+    Biaxial,
+    /// Oedometer (K0) compression: fixed lateral walls, the top platen moving down.
+    Oedometer,
+}
+
+/// Time integration and neighbour search.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Numerics {
+    /// Time step as a fraction of the critical time step, in (0, 2].
+    pub dt_safety: f64,
+    /// Verlet skin as a fraction of the mean radius.
+    pub verlet_skin_ratio: f64,
+    /// Density scaling: every inertial mass is multiplied by this (1 = physical density).
+    pub density_scaling: f64,
+    /// A disc overlapping another by more than this fraction of the smaller radius is an
+    /// instability.
+    pub max_overlap_ratio: f64,
+}
+
+impl Default for Numerics {
+    fn default() -> Self {
+        Numerics {
+            dt_safety: 0.8,
+            verlet_skin_ratio: 0.2,
+            density_scaling: 1.0,
+            max_overlap_ratio: 0.5,
+        }
+    }
+}
+
+/// Which output files to write.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Output {
+    /// Write `curves.csv` (and its per-σ3 parts as the run goes).
+    pub curves: bool,
+    /// Write `specimen.csv`, the bonded specimen `x_m,y_m,radius_m` before consolidation.
+    pub specimen: bool,
+}
+
+impl Default for Output {
+    fn default() -> Self {
+        Output {
+            curves: true,
+            specimen: false,
+        }
+    }
+}
+
+impl Scene {
+    /// Reads and parses a scene file; syntax errors carry `file:line:column`.
+    pub fn load(path: &Path) -> Result<Scene> {
+        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        Scene::parse(&text, path)
+    }
+
+    /// Parses scene text; `path` is only used in error messages.
+    pub fn parse(text: &str, path: &Path) -> Result<Scene> {
+        ron::Options::default()
+            .from_str::<Scene>(text)
+            .map_err(|e| Error::SceneSyntax {
+                path: path.to_path_buf(),
+                line: e.span.start.line,
+                column: e.span.start.col,
+                message: e.code.to_string(),
+            })
+    }
+
+    /// The scene as pretty RON, every default filled in.
+    pub fn to_ron(&self) -> String {
+        let config = ron::ser::PrettyConfig::new().struct_names(true);
+        ron::ser::to_string_pretty(self, config).expect("a Scene always serialises")
+    }
+}

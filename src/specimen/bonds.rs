@@ -1,0 +1,48 @@
+//! Bond installation at an exact bond rate (SPEC §2, Eq. 6): bond every candidate contact,
+//! then delete at random down to `round(BR · N_c)`.
+
+use crate::params::ContactLaw;
+use crate::step::law::linear::bond_area;
+use crate::world::World;
+use crate::world::contacts::{Bond, BondCounts};
+use rand::seq::SliceRandom;
+
+/// Bonds `round(rate · N_c)` of the grain–grain pairs whose surface gap is below `gap` [m],
+/// chosen uniformly with the world's random stream. The world's contact table must already
+/// hold every pair within `gap`. Returns the bond counts.
+pub fn install(world: &mut World, law: &ContactLaw, rate: f64, gap: f64) -> BondCounts {
+    let discs = &world.discs;
+    let mut candidates: Vec<(usize, f64)> = world
+        .contacts
+        .iter()
+        .enumerate()
+        .filter(|(_, c)| discs.is_grain(c.i as usize) && discs.is_grain(c.j as usize))
+        .map(|(k, c)| {
+            let (a, b) = (&discs.discs[c.i as usize], &discs.discs[c.j as usize]);
+            (k, (b.pos - a.pos).norm() - a.radius - b.radius)
+        })
+        .filter(|&(_, g)| g < gap)
+        .collect();
+    let target = (rate * candidates.len() as f64).round() as usize;
+    candidates.shuffle(&mut world.rng);
+    let mut counts = BondCounts {
+        contacts_at_bonding: candidates.len(),
+        ..BondCounts::default()
+    };
+    for &(k, g) in &candidates[..target] {
+        let c = &mut world.contacts[k];
+        let area = bond_area(discs.discs[c.i as usize].radius, discs.discs[c.j as usize].radius);
+        c.bond = Bond::Intact {
+            // Across a gap the bond is stress-free there; on an overlap it keeps the force.
+            gap0: g.max(0.0),
+            tension: law.cb_tens * area,
+            shear: law.cb_shears * area,
+        };
+        counts.installed += 1;
+        if g > 0.0 {
+            counts.spanning_gap += 1;
+        }
+    }
+    world.bonds = counts;
+    counts
+}

@@ -1,0 +1,87 @@
+//! Initial state: the grains in their rigid box, ready for the generation stage (SPEC §1).
+
+pub mod bonds;
+pub mod placement;
+pub mod porosity;
+pub mod psd;
+
+use crate::error::Result;
+use crate::params::Params;
+use crate::world::discs::{Disc, DiscSet};
+use crate::world::walls::WallSet;
+use crate::world::{Clock, Control, LateralDrive, PlatenDrive, StepStats, VerletState, World};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+
+/// Radii start at this fraction of their final value and grow to it (radius expansion).
+pub const GROWTH_START: f64 = 0.5;
+
+/// A fresh specimen in its box, with the radii it must grow to.
+pub struct Specimen {
+    /// The world: grains at their start radii inside four fixed walls.
+    pub world: World,
+    /// Final radius of every grain [m].
+    pub target_radii: Vec<f64>,
+}
+
+/// Builds the specimen: from the particle list if the scene gives one, otherwise `M` discs by
+/// Eq. 7 with diameters from the size distribution, scaled together so that the box reaches
+/// the target 2D porosity, and placed at random at [`GROWTH_START`] of their radius.
+///
+/// Decision: masses are those of the final radii throughout growth (the growth path is not
+/// physical; only its end state is).
+pub fn build(params: &Params) -> Result<Specimen> {
+    let mut rng = ChaCha8Rng::seed_from_u64(params.seed);
+    let (w, h) = (params.specimen.width, params.specimen.height);
+    let density = params.material.grain_density * params.numerics.density_scaling;
+    let (discs, target_radii) = match &params.specimen.particles {
+        Some(list) => {
+            let discs: Vec<Disc> = list.iter().map(|&(p, r)| Disc::new(p, r, density)).collect();
+            let radii = list.iter().map(|&(_, r)| r).collect();
+            (discs, radii)
+        }
+        None => {
+            let m = &params.material;
+            let count = psd::particle_count(w * h, m.porosity_2d, m.mean_diameter());
+            let diameters = psd::sample_diameters(m, count, &mut rng);
+            let solid: f64 = diameters.iter().map(|d| 0.25 * std::f64::consts::PI * d * d).sum();
+            let scale = ((1.0 - m.porosity_2d) * w * h / solid).sqrt();
+            let radii: Vec<f64> = diameters.iter().map(|d| 0.5 * d * scale).collect();
+            let start: Vec<f64> = radii.iter().map(|r| r * GROWTH_START).collect();
+            let centres = placement::place(&start, w, h, &mut rng)?;
+            let discs = centres
+                .iter()
+                .zip(&radii)
+                .map(|(&p, &r)| Disc {
+                    radius: r * GROWTH_START,
+                    ..Disc::new(p, r, density)
+                })
+                .collect();
+            (discs, radii)
+        }
+    };
+    let thickness = 2.0 * params.material.max_diameter().max(
+        target_radii.iter().copied().fold(0.0, f64::max) * 2.0,
+    );
+    let world = World {
+        discs: DiscSet::from_grains(discs),
+        walls: WallSet::rigid_box(w, h, thickness),
+        membrane: None,
+        contacts: Vec::new(),
+        wall_contacts: Vec::new(),
+        bonds: Default::default(),
+        forces: Vec::new(),
+        clock: Clock::default(),
+        control: Control {
+            platens: PlatenDrive::Fixed,
+            lateral: LateralDrive::Fixed,
+        },
+        verlet: VerletState::default(),
+        stats: StepStats::default(),
+        rng,
+    };
+    Ok(Specimen {
+        world,
+        target_radii,
+    })
+}

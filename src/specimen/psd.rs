@@ -1,0 +1,30 @@
+//! Particle size distribution: particle count (Eq. 7) and seeded diameters.
+
+use crate::params::MaterialParams;
+use rand::Rng;
+
+/// Particle count of Eq. 7: `M = 4 A (1 − n2d) / (π D²)`, rounded to the nearest integer.
+pub fn particle_count(area: f64, porosity_2d: f64, mean_diameter: f64) -> usize {
+    (4.0 * area * (1.0 - porosity_2d) / (std::f64::consts::PI * mean_diameter * mean_diameter))
+        .round() as usize
+}
+
+/// Draws `count` diameters [m]: the band counts follow the fractions (largest remainders),
+/// and diameters are uniform within a band.
+pub fn sample_diameters(material: &MaterialParams, count: usize, rng: &mut impl Rng) -> Vec<f64> {
+    let exact: Vec<f64> = material.bands.iter().map(|b| b.fraction * count as f64).collect();
+    let mut counts: Vec<usize> = exact.iter().map(|x| x.floor() as usize).collect();
+    let mut order: Vec<usize> = (0..counts.len()).collect();
+    order.sort_by(|&a, &b| (exact[b] - exact[b].floor()).total_cmp(&(exact[a] - exact[a].floor())));
+    let missing = count - counts.iter().sum::<usize>();
+    for &k in order.iter().take(missing) {
+        counts[k] += 1;
+    }
+    let mut diameters = Vec::with_capacity(count);
+    for (band, &n) in material.bands.iter().zip(&counts) {
+        for _ in 0..n {
+            diameters.push(band.d_min + (band.d_max - band.d_min) * rng.random::<f64>());
+        }
+    }
+    diameters
+}

@@ -1,0 +1,80 @@
+//! Contact geometry: overlap, normal and relative velocity, computed once per contact.
+
+use crate::math::{Vec2, from_glam, perp, to_glam};
+use crate::world::discs::Disc;
+use crate::world::walls::Wall;
+use parry2d_f64::math::Pose;
+use parry2d_f64::shape::{Ball, Cuboid};
+
+/// Kinematics of one contact between body A and body B (SPEC §2).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContactGeometry {
+    /// Unit normal from A to B.
+    pub normal: Vec2,
+    /// Overlap `U_n` [m], positive in compression, negative for a gap.
+    pub overlap: f64,
+    /// Closing speed along the normal [m/s], positive when approaching.
+    pub closing_speed: f64,
+    /// Sliding speed of B relative to A along the tangent `perp(normal)` [m/s].
+    pub sliding_speed: f64,
+    /// Lever arm of the contact point from A's centre [m] (0 for a wall).
+    pub arm_a: f64,
+    /// Lever arm of the contact point from B's centre [m].
+    pub arm_b: f64,
+}
+
+/// Disc–disc geometry; the contact point sits on each surface along the line of centres.
+#[inline]
+pub fn disc_disc(a: &Disc, b: &Disc) -> ContactGeometry {
+    let d = b.pos - a.pos;
+    let dist = d.norm();
+    let normal = d / dist;
+    let t = perp(normal);
+    // v_B + ω_B × (−R_B n) − (v_A + ω_A × (R_A n)); ω × (R n) = ω R perp(n) in 2D.
+    let rel = b.vel - a.vel - t * (b.omega * b.radius + a.omega * a.radius);
+    ContactGeometry {
+        normal,
+        overlap: a.radius + b.radius - dist,
+        closing_speed: -rel.dot(&normal),
+        sliding_speed: rel.dot(&t),
+        arm_a: a.radius,
+        arm_b: b.radius,
+    }
+}
+
+/// Wall–disc geometry from parry's contact query, or `None` when they do not touch.
+#[inline]
+pub fn wall_disc(wall: &Wall, disc: &Disc) -> Option<ContactGeometry> {
+    let c = wall_query(wall, disc, 0.0)?;
+    let normal = from_glam(c.normal1);
+    let t = perp(normal);
+    let rel = disc.vel - t * (disc.omega * disc.radius) - wall.velocity;
+    Some(ContactGeometry {
+        normal,
+        overlap: -c.dist,
+        closing_speed: -rel.dot(&normal),
+        sliding_speed: rel.dot(&t),
+        arm_a: 0.0,
+        arm_b: disc.radius,
+    })
+}
+
+/// parry's ball–cuboid contact query within `prediction` [m] of touching.
+#[inline]
+pub fn wall_query(
+    wall: &Wall,
+    disc: &Disc,
+    prediction: f64,
+) -> Option<parry2d_f64::query::Contact> {
+    let wall_pose = Pose::from_translation(to_glam(wall.centre));
+    let disc_pose = Pose::from_translation(to_glam(disc.pos));
+    parry2d_f64::query::contact(
+        &wall_pose,
+        &Cuboid::new(to_glam(wall.half_extents)),
+        &disc_pose,
+        &Ball::new(disc.radius),
+        prediction,
+    )
+    .ok()
+    .flatten()
+}

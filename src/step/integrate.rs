@@ -1,0 +1,80 @@
+//! Explicit central-difference integration with PFC local damping (SPEC §5).
+
+use crate::math::Vec2;
+use crate::world::discs::Disc;
+use crate::world::membrane::Membrane;
+use crate::world::walls::{WallRole, WallSet};
+use crate::world::{VerletState, Wrench};
+
+/// Local damping force of one degree of freedom: `−α |F| sign(v)` (SPEC §2).
+#[inline]
+fn damped(force: f64, velocity: f64, alpha: f64) -> f64 {
+    force - alpha * force.abs() * velocity.signum()
+}
+
+/// Advances the grains by `dt`; returns Σ |unbalanced force| and updates the Verlet
+/// displacement record. A non-finite state is reported as the first offending disc.
+pub fn grains(
+    discs: &mut [Disc],
+    forces: &[Wrench],
+    alpha: f64,
+    dt: f64,
+    verlet: &mut VerletState,
+) -> (f64, Option<usize>) {
+    let mut unbalanced = 0.0;
+    let mut max_move2: f64 = 0.0;
+    let mut bad = None;
+    for (k, (d, w)) in discs.iter_mut().zip(forces).enumerate() {
+        unbalanced += w.force.norm();
+        let f = Vec2::new(
+            damped(w.force.x, d.vel.x, alpha),
+            damped(w.force.y, d.vel.y, alpha),
+        );
+        d.vel += f * (dt / d.mass);
+        d.pos += d.vel * dt;
+        d.omega += damped(w.torque, d.omega, alpha) * (dt / d.inertia);
+        d.angle += d.omega * dt;
+        max_move2 = max_move2.max((d.pos - verlet.disc_ref[k]).norm_squared());
+        if bad.is_none() && !(d.pos.x.is_finite() && d.pos.y.is_finite() && d.omega.is_finite())
+        {
+            bad = Some(k);
+        }
+    }
+    verlet.max_disc_move = verlet.max_disc_move.max(max_move2.sqrt());
+    (unbalanced, bad)
+}
+
+/// Advances the walls at their velocities.
+pub fn walls(walls: &mut WallSet, dt: f64) {
+    for w in &mut walls.walls {
+        w.centre += w.velocity * dt;
+    }
+}
+
+/// Advances the membrane discs: free laterally under their forces, at their fixed height
+/// fraction between the platen faces vertically.
+pub fn membrane(
+    discs: &mut [Disc],
+    forces: &[Wrench],
+    membrane: &Membrane,
+    walls: &WallSet,
+    alpha: f64,
+    dt: f64,
+    verlet: &mut VerletState,
+) {
+    let (bottom, top) = (walls.get(WallRole::Bottom), walls.get(WallRole::Top));
+    let (y0, y1) = (bottom.face(), top.face());
+    let (v0, v1) = (bottom.velocity.y, top.velocity.y);
+    let mut max_move2: f64 = 0.0;
+    for chain in &membrane.chains {
+        for (k, &s) in chain.discs().zip(&chain.fractions) {
+            let d = &mut discs[k];
+            d.vel.x += damped(forces[k].force.x, d.vel.x, alpha) * (dt / d.mass);
+            d.vel.y = v0 + s * (v1 - v0);
+            d.pos.x += d.vel.x * dt;
+            d.pos.y = y0 + s * (y1 - y0);
+            max_move2 = max_move2.max((d.pos - verlet.disc_ref[k]).norm_squared());
+        }
+    }
+    verlet.max_disc_move = verlet.max_disc_move.max(max_move2.sqrt());
+}

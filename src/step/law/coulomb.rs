@@ -1,0 +1,8 @@
+//! Coulomb slip limit of unbonded contacts.
+
+/// Caps the shear force at `mu · F_n` (SPEC §2), keeping its sign.
+#[inline]
+pub fn slip(force_s: f64, force_n: f64, mu: f64) -> f64 {
+    let limit = mu * force_n.max(0.0);
+    force_s.clamp(-limit, limit)
+}

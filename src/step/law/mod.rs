@@ -1,0 +1,116 @@
+//! The linear contact bond model (SPEC §2): properties set once per contact, and the law that
+//! turns a contact's geometry and history into forces. The law never computes kinematics.
+
+pub mod contact_bond;
+pub mod coulomb;
+pub mod linear;
+pub mod viscous;
+
+use crate::params::ContactLaw;
+use crate::step::geometry::ContactGeometry;
+use crate::world::contacts::{Bond, BreakMode, Contact};
+use crate::world::discs::Disc;
+
+/// Forces on body B along the normal (positive pushes B away from A) and the tangent [N].
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct ContactForce {
+    /// Normal force, dashpot included [N].
+    pub normal: f64,
+    /// Shear force along `perp(n)`, dashpot included [N].
+    pub shear: f64,
+    /// The bond failure that happened this step, if any.
+    pub broke: Option<BreakMode>,
+}
+
+/// A fresh disc–disc record: stiffness by [`linear::stiffness`], friction `mu`, dashpots from
+/// the reduced mass; unbonded and without history.
+pub fn disc_pair(law: &ContactLaw, i: u32, j: u32, a: &Disc, b: &Disc, mu: f64) -> Contact {
+    let (kn, ks) = linear::stiffness(&law.stiffness, a.radius, Some(b.radius));
+    let reduced_mass = a.mass * b.mass / (a.mass + b.mass);
+    record(law, i, j, kn, ks, mu, reduced_mass)
+}
+
+/// A fresh wall–disc record (`L = R` in the deformability method).
+pub fn wall_pair(law: &ContactLaw, wall: u32, j: u32, disc: &Disc, mu: f64) -> Contact {
+    let (kn, ks) = linear::stiffness(&law.stiffness, disc.radius, None);
+    record(law, wall, j, kn, ks, mu, disc.mass)
+}
+
+fn record(law: &ContactLaw, i: u32, j: u32, kn: f64, ks: f64, mu: f64, mass: f64) -> Contact {
+    Contact {
+        i,
+        j,
+        kn,
+        ks,
+        mu,
+        cn: viscous::coefficient(law.viscous_normal, mass, kn),
+        cs: viscous::coefficient(law.viscous_shear, mass, ks),
+        force_n: 0.0,
+        force_s: 0.0,
+        bond: Bond::None,
+    }
+}
+
+/// Advances one contact by `dt` and returns the forces on B (SPEC §2).
+#[inline]
+pub fn evaluate(c: &mut Contact, g: &ContactGeometry, dt: f64, step: u64) -> ContactForce {
+    let trial_shear = c.force_s - c.ks * g.sliding_speed * dt;
+    let Bond::Intact {
+        gap0,
+        tension,
+        shear,
+    } = c.bond
+    else {
+        return unbonded(c, g, trial_shear);
+    };
+    // A bond installed across a gap g0 is stress-free at that gap.
+    let force_n = c.kn * (g.overlap + gap0);
+    match contact_bond::failure(force_n, trial_shear, tension, shear) {
+        None => {
+            c.force_n = force_n;
+            c.force_s = trial_shear;
+            ContactForce {
+                normal: force_n + c.cn * g.closing_speed,
+                shear: trial_shear - c.cs * g.sliding_speed,
+                broke: None,
+            }
+        }
+        Some(mode) => {
+            c.bond = Bond::Broken { mode, step };
+            let trial = match mode {
+                // Tensile failure zeroes both forces.
+                BreakMode::Tension => 0.0,
+                // Shear failure keeps the forces, now under the Coulomb limit.
+                BreakMode::Shear => trial_shear,
+            };
+            ContactForce {
+                broke: Some(mode),
+                ..unbonded(c, g, trial)
+            }
+        }
+    }
+}
+
+/// The plain linear law: no tension, Coulomb slip.
+#[inline]
+fn unbonded(c: &mut Contact, g: &ContactGeometry, trial_shear: f64) -> ContactForce {
+    if g.overlap <= 0.0 {
+        c.force_n = 0.0;
+        c.force_s = 0.0;
+        return ContactForce::default();
+    }
+    let force_n = c.kn * g.overlap;
+    let force_s = coulomb::slip(trial_shear, force_n, c.mu);
+    let sliding = force_s != trial_shear;
+    c.force_n = force_n;
+    c.force_s = force_s;
+    ContactForce {
+        normal: (force_n + c.cn * g.closing_speed).max(0.0),
+        shear: if sliding {
+            force_s
+        } else {
+            force_s - c.cs * g.sliding_speed
+        },
+        broke: None,
+    }
+}

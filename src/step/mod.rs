@@ -1,0 +1,251 @@
+//! One time step, in order: neighbours → contact law → membrane pressure and servos →
+//! integration. [`StepPipeline::step`] is the only sequencer; it holds only scratch (Rapier's
+//! mirror of the bodies), so a fresh pipeline continues a world exactly.
+
+pub mod geometry;
+pub mod integrate;
+pub mod law;
+pub mod membrane_pressure;
+pub mod neighbours;
+pub mod servo;
+
+use crate::error::{Error, Result};
+use crate::params::{ContactLaw, ServoParams};
+use crate::world::contacts::Contact;
+use crate::world::discs::DiscSet;
+use crate::world::walls::WallSet;
+use crate::world::{StepStats, World, Wrench};
+use neighbours::{BroadPhase, PairFriction};
+
+/// Settings of the step loop, fixed during a stage.
+#[derive(Debug, Clone, Copy)]
+pub struct StepParams {
+    /// The contact law.
+    pub law: ContactLaw,
+    /// Friction by pair kind.
+    pub friction: PairFriction,
+    /// Servo gain and speed cap.
+    pub servo: ServoParams,
+    /// Time step as a fraction of the critical one.
+    pub dt_safety: f64,
+    /// Verlet skin [m].
+    pub skin: f64,
+    /// Overlap / smaller radius that counts as an instability.
+    pub max_overlap_ratio: f64,
+}
+
+/// The step sequencer; holds only scratch.
+#[derive(Default)]
+pub struct StepPipeline {
+    broad_phase: Option<BroadPhase>,
+}
+
+impl StepPipeline {
+    /// A pipeline with empty scratch.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Refreshes the neighbour lists now, searching `range` [m] (at least the skin), and
+    /// sets the time step from the new lists.
+    pub fn refresh(&mut self, world: &mut World, params: &StepParams, range: f64) {
+        let length_unit = 2.0 * world.discs.mean_grain_radius();
+        let bp = match &mut self.broad_phase {
+            Some(bp) if bp.matches(world) => bp,
+            slot => slot.insert(BroadPhase::new(world, length_unit)),
+        };
+        neighbours::refresh(bp, world, &params.law, params.friction, range.max(params.skin));
+        world.clock.dt = params.dt_safety * critical_dt(world, &params.law);
+    }
+
+    /// Advances `world` by one step.
+    pub fn step(&mut self, world: &mut World, params: &StepParams) -> Result<()> {
+        if neighbours::needs_refresh(world, params.skin) {
+            self.refresh(world, params, params.skin);
+        }
+        let (dt, step) = (world.clock.dt, world.clock.step);
+        world.forces.clear();
+        world.forces.resize(world.discs.len(), Wrench::default());
+        let mut stats = StepStats::default();
+        let overlap = disc_pass(world, dt, step, params.max_overlap_ratio, &mut stats);
+        wall_pass(
+            &world.discs,
+            &mut world.walls,
+            &mut world.wall_contacts,
+            &mut world.forces,
+            dt,
+            step,
+            &mut stats,
+        );
+        if let Some(m) = &mut world.membrane {
+            membrane_pressure::apply(&world.discs.discs, m, &mut world.forces);
+        }
+        servo::drive(world, &params.servo, dt);
+        let alpha = params.law.local_damping;
+        let grains = world.discs.grains;
+        let (unbalanced, bad) = integrate::grains(
+            &mut world.discs.discs[..grains],
+            &world.forces[..grains],
+            alpha,
+            dt,
+            &mut world.verlet,
+        );
+        stats.unbalanced_sum = unbalanced;
+        integrate::walls(&mut world.walls, dt);
+        if let Some(m) = &world.membrane {
+            integrate::membrane(
+                &mut world.discs.discs,
+                &world.forces,
+                m,
+                &world.walls,
+                alpha,
+                dt,
+                &mut world.verlet,
+            );
+        }
+        world.stats = stats;
+        world.clock.step += 1;
+        world.clock.time += dt;
+        if let Some(k) = bad {
+            return Err(Error::Instability {
+                step,
+                body: format!("disc {k}"),
+                cause: "non-finite position or rotation".into(),
+            });
+        }
+        if let Some((i, j, ratio)) = overlap {
+            return Err(Error::Instability {
+                step,
+                body: format!("discs {i} and {j}"),
+                cause: format!(
+                    "overlap is {ratio:.3} of the smaller radius (limit {}); lower numerics.dt_safety or the loading rate",
+                    params.max_overlap_ratio
+                ),
+            });
+        }
+        Ok(())
+    }
+}
+
+/// Disc–disc contacts: geometry, law, and the forces summed onto both discs in table order
+/// (deterministic). Returns the first overlap beyond `max_overlap` of the smaller radius.
+fn disc_pass(
+    world: &mut World,
+    dt: f64,
+    step: u64,
+    max_overlap: f64,
+    stats: &mut StepStats,
+) -> Option<(u32, u32, f64)> {
+    let discs = &world.discs;
+    let forces = &mut world.forces;
+    let mut violation = None;
+    for c in world.contacts.iter_mut() {
+        let (i, j) = (c.i as usize, c.j as usize);
+        let (a, b) = (&discs.discs[i], &discs.discs[j]);
+        let g = geometry::disc_disc(a, b);
+        if g.overlap <= 0.0 && !c.is_bonded() {
+            c.force_n = 0.0;
+            c.force_s = 0.0;
+            continue;
+        }
+        let ratio = g.overlap / a.radius.min(b.radius);
+        if ratio > max_overlap && violation.is_none() {
+            violation = Some((c.i, c.j, ratio));
+        }
+        let f = law::evaluate(c, &g, dt, step);
+        if let Some(mode) = f.broke {
+            world.bonds.record(mode);
+        }
+        if f.normal == 0.0 && f.shear == 0.0 {
+            continue;
+        }
+        let t = crate::math::perp(g.normal);
+        let force = g.normal * f.normal + t * f.shear;
+        forces[j].force += force;
+        forces[j].torque -= g.arm_b * f.shear;
+        forces[i].force -= force;
+        forces[i].torque -= g.arm_a * f.shear;
+        stats.contact_force_sum += force.norm();
+        stats.active_contacts += 1;
+        if discs.is_grain(j) {
+            stats.grain_contacts += 1;
+        }
+    }
+    violation
+}
+
+/// Wall–disc contacts through parry's query; reactions accumulate on the walls.
+fn wall_pass(
+    discs: &DiscSet,
+    walls: &mut WallSet,
+    contacts: &mut [Contact],
+    forces: &mut [Wrench],
+    dt: f64,
+    step: u64,
+    stats: &mut StepStats,
+) {
+    for w in &mut walls.walls {
+        w.force = crate::math::Vec2::zeros();
+        w.stiffness = 0.0;
+    }
+    for c in contacts.iter_mut() {
+        let wall = &mut walls.walls[c.i as usize];
+        let disc = &discs.discs[c.j as usize];
+        let Some(g) = geometry::wall_disc(wall, disc) else {
+            c.force_n = 0.0;
+            c.force_s = 0.0;
+            continue;
+        };
+        let f = law::evaluate(c, &g, dt, step);
+        if f.normal == 0.0 && f.shear == 0.0 {
+            continue;
+        }
+        let force = g.normal * f.normal + crate::math::perp(g.normal) * f.shear;
+        let j = c.j as usize;
+        forces[j].force += force;
+        forces[j].torque -= g.arm_b * f.shear;
+        wall.force -= force;
+        wall.stiffness += c.kn;
+        stats.contact_force_sum += force.norm();
+        stats.active_contacts += 1;
+    }
+}
+
+/// Critical time step (SPEC §5): the smallest `sqrt(m / Σkn)` and `sqrt(I / Σ ks R²)` over
+/// discs, summing over every pair in the Verlet lists (a superset of the contacts that can
+/// form before the next refresh). A disc with no neighbour counts one contact with its twin.
+pub fn critical_dt(world: &World, law: &ContactLaw) -> f64 {
+    let discs = &world.discs.discs;
+    let mut k = vec![0.0f64; discs.len()];
+    let mut k_rot = vec![0.0f64; discs.len()];
+    for c in &world.contacts {
+        let (i, j) = (c.i as usize, c.j as usize);
+        k[i] += c.kn;
+        k[j] += c.kn;
+        k_rot[i] += c.ks * discs[i].radius.powi(2);
+        k_rot[j] += c.ks * discs[j].radius.powi(2);
+    }
+    for c in &world.wall_contacts {
+        let j = c.j as usize;
+        k[j] += c.kn;
+        k_rot[j] += c.ks * discs[j].radius.powi(2);
+    }
+    if let Some(m) = &world.membrane {
+        for chain in &m.chains {
+            for i in chain.discs() {
+                k[i] += 2.0 * m.link_stiffness;
+            }
+        }
+    }
+    let mut dt = f64::INFINITY;
+    for (i, d) in discs.iter().enumerate() {
+        let (kn, ks) = law::linear::stiffness(&law.stiffness, d.radius, Some(d.radius));
+        let kt = if k[i] > 0.0 { k[i] } else { kn };
+        let kr = if k_rot[i] > 0.0 { k_rot[i] } else { ks * d.radius * d.radius };
+        dt = dt.min((d.mass / kt).sqrt());
+        if kr > 0.0 && world.discs.is_grain(i) {
+            dt = dt.min((d.inertia / kr).sqrt());
+        }
+    }
+    dt
+}

@@ -1,0 +1,225 @@
+//! Neighbour search: Rapier's BVH broad phase used as a Verlet list.
+//!
+//! Discs and walls are parentless Rapier colliders mirrored from the [`World`]. On a refresh
+//! (when the skin demands it) their poses are pushed to Rapier, `BroadPhaseBvh::update` reports
+//! the pairs whose boxes, loosened by half the skin, overlap, and the pairs closer than the skin
+//! are merged into the world's sorted contact tables, history kept. Rapier's solver and narrow
+//! phase are never called (see `RAPIER_NOTES.md`).
+
+use crate::math::to_glam;
+use crate::params::ContactLaw;
+use crate::step::{geometry, law};
+use crate::world::World;
+use crate::world::contacts::Contact;
+use rapier2d_f64::dynamics::{IntegrationParameters, RigidBodySet};
+use rapier2d_f64::geometry::{
+    ActiveCollisionTypes, BroadPhaseBvh, BroadPhasePairEvent, ColliderBuilder, ColliderHandle,
+    ColliderSet, SharedShape,
+};
+
+/// Rapier's mirror of the world's bodies, with the broad phase's current pair set.
+pub struct BroadPhase {
+    colliders: ColliderSet,
+    bodies: RigidBodySet,
+    bvh: BroadPhaseBvh,
+    handles: Vec<ColliderHandle>,
+    radii: Vec<f64>,
+    discs: usize,
+    walls: usize,
+    length_unit: f64,
+    events: Vec<BroadPhasePairEvent>,
+    /// Collider-index pairs `(a < b)` the broad phase reports, sorted.
+    pairs: Vec<(u32, u32)>,
+    added: Vec<(u32, u32)>,
+    removed: Vec<(u32, u32)>,
+}
+
+impl BroadPhase {
+    /// Mirrors `world`'s discs and walls; `length_unit` should be about a disc diameter, since
+    /// Rapier fattens every box by 4 % of it.
+    pub fn new(world: &World, length_unit: f64) -> Self {
+        let mut colliders = ColliderSet::new();
+        let mut handles = Vec::with_capacity(world.discs.len() + world.walls.walls.len());
+        for d in &world.discs.discs {
+            let c = ColliderBuilder::ball(d.radius)
+                .translation(to_glam(d.pos))
+                .active_collision_types(ActiveCollisionTypes::all());
+            handles.push(colliders.insert(c));
+        }
+        for w in &world.walls.walls {
+            let c = ColliderBuilder::cuboid(w.half_extents.x, w.half_extents.y)
+                .translation(to_glam(w.centre))
+                .active_collision_types(ActiveCollisionTypes::all());
+            handles.push(colliders.insert(c));
+        }
+        BroadPhase {
+            colliders,
+            bodies: RigidBodySet::new(),
+            bvh: BroadPhaseBvh::new(),
+            radii: world.discs.discs.iter().map(|d| d.radius).collect(),
+            handles,
+            discs: world.discs.len(),
+            walls: world.walls.walls.len(),
+            length_unit,
+            events: Vec::new(),
+            pairs: Vec::new(),
+            added: Vec::new(),
+            removed: Vec::new(),
+        }
+    }
+
+    /// Whether this mirror still matches the world's bodies.
+    pub fn matches(&self, world: &World) -> bool {
+        self.discs == world.discs.len() && self.walls == world.walls.walls.len()
+    }
+
+    /// Pushes the world's poses to Rapier and updates the pair set for a search range [m].
+    fn update(&mut self, world: &World, range: f64) {
+        for (k, d) in world.discs.discs.iter().enumerate() {
+            let c = &mut self.colliders[self.handles[k]];
+            c.set_translation(to_glam(d.pos));
+            if self.radii[k] != d.radius {
+                c.set_shape(SharedShape::ball(d.radius));
+                self.radii[k] = d.radius;
+            }
+        }
+        for (k, w) in world.walls.walls.iter().enumerate() {
+            self.colliders[self.handles[self.discs + k]].set_translation(to_glam(w.centre));
+        }
+        let params = IntegrationParameters {
+            length_unit: self.length_unit,
+            normalized_prediction_distance: range / self.length_unit,
+            ..IntegrationParameters::default()
+        };
+        self.events.clear();
+        self.bvh.update(
+            &params,
+            &self.colliders,
+            &self.bodies,
+            &self.handles,
+            &[],
+            &mut self.events,
+        );
+        self.added.clear();
+        self.removed.clear();
+        for e in &self.events {
+            match e {
+                BroadPhasePairEvent::AddPair(p) => self.added.push(key(p.collider1, p.collider2)),
+                BroadPhasePairEvent::DeletePair(p) => {
+                    self.removed.push(key(p.collider1, p.collider2))
+                }
+            }
+        }
+        // Event order is not deterministic: apply the events as sorted sets.
+        self.removed.sort_unstable();
+        let removed = &self.removed;
+        self.pairs.retain(|p| removed.binary_search(p).is_err());
+        self.pairs.extend_from_slice(&self.added);
+        self.pairs.sort_unstable();
+        self.pairs.dedup();
+    }
+}
+
+fn key(a: ColliderHandle, b: ColliderHandle) -> (u32, u32) {
+    let (a, b) = (a.into_raw_parts().0, b.into_raw_parts().0);
+    (a.min(b), a.max(b))
+}
+
+/// Friction coefficients by pair kind.
+#[derive(Debug, Clone, Copy)]
+pub struct PairFriction {
+    /// Grain–grain.
+    pub grain: f64,
+    /// Grain–membrane.
+    pub membrane: f64,
+}
+
+/// Refreshes the Verlet lists of `world`: every pair closer than `range` [m] plus every pair
+/// with an intact bond, history carried over; then resets the skin reference.
+pub fn refresh(
+    bp: &mut BroadPhase,
+    world: &mut World,
+    law: &ContactLaw,
+    friction: PairFriction,
+    range: f64,
+) {
+    bp.update(world, range);
+    let discs = &world.discs;
+    let mut disc_pairs: Vec<Contact> = Vec::with_capacity(world.contacts.len() + 16);
+    let mut wall_pairs: Vec<Contact> = Vec::with_capacity(world.wall_contacts.len() + 16);
+    for &(a, b) in &bp.pairs {
+        let (a, b) = (a as usize, b as usize);
+        if b < bp.discs {
+            if !discs.is_grain(a) && !discs.is_grain(b) {
+                continue; // membrane discs only meet through their links
+            }
+            let (da, db) = (&discs.discs[a], &discs.discs[b]);
+            if (db.pos - da.pos).norm() - da.radius - db.radius < range {
+                let mu = if discs.is_grain(a) && discs.is_grain(b) {
+                    friction.grain
+                } else {
+                    friction.membrane
+                };
+                disc_pairs.push(law::disc_pair(law, a as u32, b as u32, da, db, mu));
+            }
+        } else if a < bp.discs {
+            let wall = &world.walls.walls[b - bp.discs];
+            let disc = &discs.discs[a];
+            if wall.active
+                && discs.is_grain(a)
+                && geometry::wall_query(wall, disc, range).is_some()
+            {
+                let w = (b - bp.discs) as u32;
+                wall_pairs.push(law::wall_pair(law, w, a as u32, disc, wall.friction));
+            }
+        }
+    }
+    wall_pairs.sort_unstable_by_key(Contact::key);
+    world.contacts = merge(&world.contacts, disc_pairs);
+    world.wall_contacts = merge(&world.wall_contacts, wall_pairs);
+    let v = &mut world.verlet;
+    v.disc_ref.clear();
+    v.disc_ref.extend(discs.discs.iter().map(|d| d.pos));
+    v.radius_ref.clear();
+    v.radius_ref.extend(discs.discs.iter().map(|d| d.radius));
+    v.wall_ref.clear();
+    v.wall_ref.extend(world.walls.walls.iter().map(|w| w.centre));
+    v.max_disc_move = 0.0;
+    v.refreshes += 1;
+}
+
+/// Merges the sorted fresh pairs with the old table: a pair found in both keeps its old
+/// record (history); an old intact bond is kept even when out of range.
+fn merge(old: &[Contact], fresh: Vec<Contact>) -> Vec<Contact> {
+    let mut out = Vec::with_capacity(fresh.len());
+    let mut o = old.iter().peekable();
+    for f in fresh {
+        while let Some(prev) = o.next_if(|p| p.key() < f.key()) {
+            if prev.is_bonded() {
+                out.push(*prev);
+            }
+        }
+        match o.next_if(|p| p.key() == f.key()) {
+            Some(prev) => out.push(*prev),
+            None => out.push(f),
+        }
+    }
+    out.extend(o.filter(|p| p.is_bonded()).copied());
+    out
+}
+
+/// Whether the skin demands a refresh: two discs may have closed the skin, or a disc and a wall.
+pub fn needs_refresh(world: &World, skin: f64) -> bool {
+    let v = &world.verlet;
+    if v.disc_ref.len() != world.discs.len() || v.wall_ref.len() != world.walls.walls.len() {
+        return true;
+    }
+    let wall_move = world
+        .walls
+        .walls
+        .iter()
+        .zip(&v.wall_ref)
+        .map(|(w, r)| (w.centre - r).norm())
+        .fold(0.0, f64::max);
+    2.0 * v.max_disc_move > skin || v.max_disc_move + wall_move > skin
+}

@@ -1,0 +1,94 @@
+//! The disc set: grains first, then membrane discs, in flat arrays indexed by [`DiscId`].
+
+use crate::math::Vec2;
+use serde::{Deserialize, Serialize};
+
+/// Handle of a disc: its dense index in the [`DiscSet`] (discs are never removed mid-run).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+pub struct DiscId(pub u32);
+
+/// State of one disc of unit thickness (SPEC §1).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Disc {
+    /// Centre [m].
+    pub pos: Vec2,
+    /// Velocity [m/s].
+    pub vel: Vec2,
+    /// Rotation angle [rad].
+    pub angle: f64,
+    /// Angular velocity [rad/s].
+    pub omega: f64,
+    /// Radius [m].
+    pub radius: f64,
+    /// Inertial mass [kg] (after density scaling).
+    pub mass: f64,
+    /// Moment of inertia `m R² / 2` [kg m²] (after density scaling).
+    pub inertia: f64,
+}
+
+impl Disc {
+    /// A disc at rest with mass `ρ π R² t`.
+    pub fn new(pos: Vec2, radius: f64, density: f64) -> Self {
+        let mass = density * std::f64::consts::PI * radius * radius * crate::params::THICKNESS;
+        Disc {
+            pos,
+            vel: Vec2::zeros(),
+            angle: 0.0,
+            omega: 0.0,
+            radius,
+            mass,
+            inertia: 0.5 * mass * radius * radius,
+        }
+    }
+}
+
+/// All discs: `[0, grains)` are specimen grains, the rest belong to the membrane.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct DiscSet {
+    /// The discs, grains first.
+    pub discs: Vec<Disc>,
+    /// Number of grains at the front of `discs`.
+    pub grains: usize,
+}
+
+impl DiscSet {
+    /// A set of grains only.
+    pub fn from_grains(discs: Vec<Disc>) -> Self {
+        let grains = discs.len();
+        DiscSet { discs, grains }
+    }
+
+    /// Number of discs, membrane included.
+    pub fn len(&self) -> usize {
+        self.discs.len()
+    }
+
+    /// Whether there are no discs.
+    pub fn is_empty(&self) -> bool {
+        self.discs.is_empty()
+    }
+
+    /// Whether disc `i` is a grain (not a membrane disc).
+    #[inline]
+    pub fn is_grain(&self, i: usize) -> bool {
+        i < self.grains
+    }
+
+    /// The grains.
+    pub fn grains(&self) -> &[Disc] {
+        &self.discs[..self.grains]
+    }
+
+    /// Mean grain radius [m].
+    pub fn mean_grain_radius(&self) -> f64 {
+        self.grains().iter().map(|d| d.radius).sum::<f64>() / self.grains.max(1) as f64
+    }
+
+    /// Total grain area [m²].
+    pub fn grain_area(&self) -> f64 {
+        self.grains()
+            .iter()
+            .map(|d| std::f64::consts::PI * d.radius * d.radius)
+            .sum()
+    }
+}

@@ -1,0 +1,225 @@
+//! The simulation state: everything that changes during a run, in plain serde structs.
+//!
+//! Nothing that matters lives only in Rapier's sets: the broad phase is scratch of the step
+//! pipeline and is rebuilt from this state, so a serialised `World` continues bit for bit.
+
+pub mod contacts;
+pub mod discs;
+pub mod membrane;
+pub mod walls;
+
+use crate::math::Vec2;
+use crate::params::THICKNESS;
+use contacts::{BondCounts, Contact};
+use discs::DiscSet;
+use membrane::Membrane;
+use rand_chacha::ChaCha8Rng;
+use serde::{Deserialize, Serialize};
+use walls::{WallRole, WallSet};
+
+/// Force and torque accumulated on one disc during a step.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct Wrench {
+    /// Force [N].
+    pub force: Vec2,
+    /// Torque [N m].
+    pub torque: f64,
+}
+
+/// Simulated time.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct Clock {
+    /// Steps taken.
+    pub step: u64,
+    /// Time [s].
+    pub time: f64,
+    /// Current time step [s].
+    pub dt: f64,
+}
+
+/// How the platens move.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub enum PlatenDrive {
+    /// At rest.
+    Fixed,
+    /// Toward the centre at a prescribed speed [m/s]; with `top_only` the bottom one stays.
+    Velocity {
+        /// Speed of each moving platen [m/s].
+        speed: f64,
+        /// Only the top platen moves (oedometer).
+        top_only: bool,
+    },
+    /// Stress servo to a target axial stress [Pa].
+    Servo {
+        /// Target stress [Pa].
+        target: f64,
+    },
+}
+
+/// How the lateral boundary is driven.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub enum LateralDrive {
+    /// Rigid walls at rest.
+    Fixed,
+    /// Rigid walls under a stress servo [Pa].
+    Servo {
+        /// Target stress [Pa].
+        target: f64,
+    },
+    /// The membrane, loaded by its own pressure.
+    Membrane,
+}
+
+/// The boundary conditions in force.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Control {
+    /// Platens.
+    pub platens: PlatenDrive,
+    /// Lateral boundary.
+    pub lateral: LateralDrive,
+}
+
+/// Positions at the last neighbour refresh, for the Verlet skin test.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct VerletState {
+    /// Disc centres at the last refresh.
+    pub disc_ref: Vec<Vec2>,
+    /// Disc radii at the last refresh.
+    pub radius_ref: Vec<f64>,
+    /// Wall centres at the last refresh.
+    pub wall_ref: Vec<Vec2>,
+    /// Largest disc displacement (plus radius growth) since the last refresh [m].
+    pub max_disc_move: f64,
+    /// Number of refreshes so far.
+    pub refreshes: u64,
+}
+
+/// Sums gathered during the last step, for equilibrium checks and records.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct StepStats {
+    /// Σ |contact force| over force-carrying disc–disc contacts [N].
+    pub contact_force_sum: f64,
+    /// Force-carrying grain–grain contacts.
+    pub grain_contacts: usize,
+    /// Force-carrying contacts of all kinds.
+    pub active_contacts: usize,
+    /// Σ |unbalanced force| over grains [N].
+    pub unbalanced_sum: f64,
+}
+
+/// The whole simulation state.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct World {
+    /// Grains and membrane discs.
+    pub discs: DiscSet,
+    /// Rigid walls.
+    pub walls: WallSet,
+    /// The membrane, when on.
+    pub membrane: Option<Membrane>,
+    /// Disc–disc neighbour pairs, sorted by `(i, j)`.
+    pub contacts: Vec<Contact>,
+    /// Wall–disc neighbour pairs, sorted by `(wall, disc)`.
+    pub wall_contacts: Vec<Contact>,
+    /// Bond bookkeeping.
+    pub bonds: BondCounts,
+    /// Per-disc force accumulators, cleared at the start of every step.
+    pub forces: Vec<Wrench>,
+    /// Time.
+    pub clock: Clock,
+    /// Boundary conditions.
+    pub control: Control,
+    /// Verlet list reference state.
+    pub verlet: VerletState,
+    /// Statistics of the last step.
+    pub stats: StepStats,
+    /// The run's random stream.
+    pub rng: ChaCha8Rng,
+}
+
+impl World {
+    /// Height between the platen faces [m].
+    pub fn height(&self) -> f64 {
+        self.walls.get(WallRole::Top).face() - self.walls.get(WallRole::Bottom).face()
+    }
+
+    /// Width of the specimen [m]: between the membrane's inner surfaces (mean over each chain)
+    /// or between the lateral wall faces.
+    pub fn width(&self) -> f64 {
+        match &self.membrane {
+            Some(m) => {
+                let mean_x = |c: &membrane::Chain| {
+                    let d = &self.discs.discs[c.discs()];
+                    d.iter().map(|d| d.pos.x).sum::<f64>() / d.len() as f64
+                };
+                mean_x(&m.chains[1]) - mean_x(&m.chains[0]) - 2.0 * m.radius
+            }
+            None => self.walls.get(WallRole::Right).face() - self.walls.get(WallRole::Left).face(),
+        }
+    }
+
+    /// Area enclosed by the boundary [m²]: the membrane polygon (shoelace over the chains'
+    /// inner surfaces) or the wall box.
+    pub fn enclosed_area(&self) -> f64 {
+        let Some(m) = &self.membrane else {
+            return self.width() * self.height();
+        };
+        let inner = |c: &membrane::Chain, k: usize| {
+            let p = self.discs.discs[k].pos;
+            Vec2::new(p.x - c.side * m.radius, p.y)
+        };
+        let [left, right] = &m.chains;
+        let ring: Vec<Vec2> = left
+            .discs()
+            .map(|k| inner(left, k))
+            .chain(right.discs().rev().map(|k| inner(right, k)))
+            .collect();
+        let twice: f64 = (0..ring.len())
+            .map(|k| crate::math::cross(ring[k], ring[(k + 1) % ring.len()]))
+            .sum();
+        0.5 * twice.abs()
+    }
+
+    /// Axial stress σ1 [Pa]: mean platen reaction over the current width (SPEC §4).
+    pub fn axial_stress(&self) -> f64 {
+        let f = 0.5
+            * (self.walls.get(WallRole::Bottom).normal_force()
+                + self.walls.get(WallRole::Top).normal_force());
+        f / (self.width() * THICKNESS)
+    }
+
+    /// Lateral stress σ3 measured on the boundary [Pa]: the grains' push on the membrane chains
+    /// or the lateral walls, mean of both sides, over the current height.
+    pub fn lateral_stress(&self) -> f64 {
+        let f = match &self.membrane {
+            Some(m) => 0.5 * (m.chains[0].grain_force + m.chains[1].grain_force),
+            None => {
+                0.5 * (self.walls.get(WallRole::Left).normal_force()
+                    + self.walls.get(WallRole::Right).normal_force())
+            }
+        };
+        f / (self.height() * THICKNESS)
+    }
+
+    /// Unbalanced-force ratio: mean unbalanced grain force over mean contact force, the
+    /// latter floored at `floor` [N] so that a force-free loose packing reads as balanced.
+    pub fn unbalanced_ratio(&self, floor: f64) -> f64 {
+        let s = &self.stats;
+        let mean_unbalanced = s.unbalanced_sum / self.discs.grains.max(1) as f64;
+        let mean_contact = if s.active_contacts > 0 {
+            s.contact_force_sum / s.active_contacts as f64
+        } else {
+            0.0
+        };
+        mean_unbalanced / mean_contact.max(floor)
+    }
+
+    /// Grain porosity inside the boundary.
+    pub fn porosity(&self) -> f64 {
+        1.0 - self.discs.grain_area() / self.enclosed_area()
+    }
+
+    /// Mean coordination number of the grains (force-carrying grain–grain contacts).
+    pub fn coordination(&self) -> f64 {
+        2.0 * self.stats.grain_contacts as f64 / self.discs.grains.max(1) as f64
+    }
+}
