@@ -145,6 +145,8 @@ pub enum LateralParams {
         link_stiffness: f64,
         /// Grain–membrane friction.
         friction: f64,
+        /// Grain–membrane normal dashpot, fraction of critical damping.
+        damping: f64,
     },
     /// Rigid lateral walls.
     RigidWalls {

@@ -9,7 +9,7 @@ use crate::params::{LateralParams, Params, THICKNESS};
 use crate::records::{Record, StressMeter};
 use crate::scene::TestKind;
 use crate::specimen::{self, GROWTH_START, bonds};
-use crate::step::neighbours::PairFriction;
+use crate::step::neighbours::PairKinds;
 use crate::step::{StepParams, StepPipeline};
 use crate::world::contacts::BondCounts;
 use crate::world::discs::Disc;
@@ -79,15 +79,18 @@ pub struct TestRun {
 
 /// Builds the step settings of `params`; `frictionless` for generation.
 pub fn step_params(params: &Params, mean_radius: f64, frictionless: bool) -> StepParams {
-    let membrane = match params.boundary.lateral {
-        LateralParams::Membrane { friction, .. } => friction,
-        LateralParams::RigidWalls { .. } => 0.0,
+    let (membrane_friction, membrane_damping) = match params.boundary.lateral {
+        LateralParams::Membrane {
+            friction, damping, ..
+        } => (friction, damping),
+        LateralParams::RigidWalls { .. } => (0.0, 0.0),
     };
     StepParams {
         law: params.law,
-        friction: PairFriction {
-            grain: if frictionless { 0.0 } else { params.law.fric },
-            membrane,
+        kinds: PairKinds {
+            grain_friction: if frictionless { 0.0 } else { params.law.fric },
+            membrane_friction,
+            membrane_damping,
         },
         servo: params.protocol.servo,
         dt_safety: params.numerics.dt_safety,
@@ -150,6 +153,9 @@ pub fn prepare(params: &Params, monitor: &dyn Monitor) -> Result<(World, Specime
     )?;
     let (porosity, coordination) = (world.porosity(), world.coordination());
     let stress_kpa = 0.5 * (world.axial_stress() + world.lateral_stress()) / 1e3;
+    // Generation was frictionless, so no history is lost by renumbering for locality here.
+    specimen::sort_spatially(&mut world, 4.0 * mean_radius);
+    let mut pipeline = StepPipeline::new();
     let gap = params.bonding.gap_ratio * mean_radius;
     pipeline.refresh(&mut world, &sp, gap);
     let counts = bonds::install(&mut world, &params.law, params.bonding.rate, gap);
@@ -263,7 +269,7 @@ pub fn run_test(
         m.pressure = confining;
     }
     // The new friction and bodies apply from a fresh neighbour list.
-    world.contacts.iter_mut().for_each(|c| c.mu = sp.friction.grain);
+    world.contacts.iter_mut().for_each(|c| c.mu = sp.kinds.grain_friction);
     let walls = &world.walls.walls;
     world
         .wall_contacts
@@ -327,6 +333,7 @@ pub fn run_test(
             next += p.record_interval;
         }
     }
+    if std::env::var("LOESS_DEBUG").is_ok() { eprintln!("contacts {} wall {} discs {} active {}", world.contacts.len(), world.wall_contacts.len(), world.discs.len(), world.stats.active_contacts); }
     Ok(TestRun {
         confining,
         records,

@@ -291,6 +291,10 @@ pub struct MembraneSpec {
     pub link_stiffness_n_per_m: f64,
     /// Friction coefficient between grains and membrane discs (0 = frictionless).
     pub friction: f64,
+    /// Normal dashpot of grain–membrane contacts, as a fraction of critical damping. The
+    /// membrane discs themselves are undamped, so that the force they pass on averages to σ3;
+    /// this dashpot stops them chattering against the grains.
+    pub damping_ratio: f64,
 }
 
 impl Default for MembraneSpec {
@@ -299,6 +303,7 @@ impl Default for MembraneSpec {
             disc_diameter_mm: None,
             link_stiffness_n_per_m: 1.0e4,
             friction: 0.0,
+            damping_ratio: 0.5,
         }
     }
 }

@@ -160,10 +160,12 @@ pub fn validate(scene: &Scene, path: &Path) -> Result<Params> {
                 mem.link_stiffness_n_per_m,
             )?;
             check.non_negative("boundary.lateral.friction", mem.friction)?;
+            check.non_negative("boundary.lateral.damping_ratio", mem.damping_ratio)?;
             LateralParams::Membrane {
                 radius: 0.5 * diameter,
                 link_stiffness: mem.link_stiffness_n_per_m,
                 friction: mem.friction,
+                damping: mem.damping_ratio,
             }
         }
         Lateral::RigidWalls { friction } => {

@@ -9,7 +9,7 @@ use crate::error::Result;
 use crate::params::Params;
 use crate::world::discs::{Disc, DiscSet};
 use crate::world::walls::WallSet;
-use crate::world::{Clock, Control, LateralDrive, PlatenDrive, StepStats, VerletState, World};
+use crate::world::World;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
@@ -60,28 +60,34 @@ pub fn build(params: &Params) -> Result<Specimen> {
             (discs, radii)
         }
     };
-    let thickness = 2.0 * params.material.max_diameter().max(
-        target_radii.iter().copied().fold(0.0, f64::max) * 2.0,
-    );
-    let world = World {
-        discs: DiscSet::from_grains(discs),
-        walls: WallSet::rigid_box(w, h, thickness),
-        membrane: None,
-        contacts: Vec::new(),
-        wall_contacts: Vec::new(),
-        bonds: Default::default(),
-        forces: Vec::new(),
-        clock: Clock::default(),
-        control: Control {
-            platens: PlatenDrive::Fixed,
-            lateral: LateralDrive::Fixed,
-        },
-        verlet: VerletState::default(),
-        stats: StepStats::default(),
+    // Walls as thick as two of the largest discs.
+    let thickness = 4.0 * target_radii.iter().copied().fold(0.0, f64::max);
+    let world = World::new(
+        DiscSet::from_grains(discs),
+        WallSet::rigid_box(w, h, thickness),
         rng,
-    };
+    );
     Ok(Specimen {
         world,
         target_radii,
     })
+}
+
+/// Renumbers the grains in rows of `row_height` [m] (alternating direction), so that
+/// neighbours sit close in memory. Only for a world without contact history: the neighbour
+/// lists are cleared and must be rebuilt by a fresh step pipeline.
+pub fn sort_spatially(world: &mut World, row_height: f64) {
+    let key = |d: &crate::world::discs::Disc| {
+        let row = (d.pos.y / row_height).floor() as i64;
+        let x = if row % 2 == 0 { d.pos.x } else { -d.pos.x };
+        (row, x)
+    };
+    let grains = world.discs.grains;
+    world.discs.discs[..grains].sort_by(|a, b| {
+        let (ka, kb) = (key(a), key(b));
+        ka.0.cmp(&kb.0).then(ka.1.total_cmp(&kb.1))
+    });
+    world.contacts.clear();
+    world.wall_contacts.clear();
+    world.verlet.disc_ref.clear();
 }

@@ -15,15 +15,15 @@ use crate::world::contacts::Contact;
 use crate::world::discs::DiscSet;
 use crate::world::walls::WallSet;
 use crate::world::{StepStats, World, Wrench};
-use neighbours::{BroadPhase, PairFriction};
+use neighbours::{BroadPhase, PairKinds};
 
 /// Settings of the step loop, fixed during a stage.
 #[derive(Debug, Clone, Copy)]
 pub struct StepParams {
     /// The contact law.
     pub law: ContactLaw,
-    /// Friction by pair kind.
-    pub friction: PairFriction,
+    /// Properties by pair kind.
+    pub kinds: PairKinds,
     /// Servo gain and speed cap.
     pub servo: ServoParams,
     /// Time step as a fraction of the critical one.
@@ -54,7 +54,7 @@ impl StepPipeline {
             Some(bp) if bp.matches(world) => bp,
             slot => slot.insert(BroadPhase::new(world, length_unit)),
         };
-        neighbours::refresh(bp, world, &params.law, params.friction, range.max(params.skin));
+        neighbours::refresh(bp, world, &params.law, params.kinds, range.max(params.skin));
         world.clock.dt = params.dt_safety * critical_dt(world, &params.law);
     }
 
@@ -93,12 +93,14 @@ impl StepPipeline {
         stats.unbalanced_sum = unbalanced;
         integrate::walls(&mut world.walls, dt);
         if let Some(m) = &world.membrane {
+            // Undamped: local damping of these light discs would bias the force they pass on,
+            // time-averaged, away from σ3; the damped grains take the energy out.
             integrate::membrane(
                 &mut world.discs.discs,
                 &world.forces,
                 m,
                 &world.walls,
-                alpha,
+                0.0,
                 dt,
                 &mut world.verlet,
             );
@@ -143,14 +145,9 @@ fn disc_pass(
         let (i, j) = (c.i as usize, c.j as usize);
         let (a, b) = (&discs.discs[i], &discs.discs[j]);
         let g = geometry::disc_disc(a, b);
-        if g.overlap <= 0.0 && !c.is_bonded() {
-            c.force_n = 0.0;
-            c.force_s = 0.0;
-            continue;
-        }
-        let ratio = g.overlap / a.radius.min(b.radius);
-        if ratio > max_overlap && violation.is_none() {
-            violation = Some((c.i, c.j, ratio));
+        let r_min = a.radius.min(b.radius);
+        if g.overlap > max_overlap * r_min && violation.is_none() {
+            violation = Some((c.i, c.j, g.overlap / r_min));
         }
         let f = law::evaluate(c, &g, dt, step);
         if let Some(mode) = f.broke {
@@ -165,7 +162,7 @@ fn disc_pass(
         forces[j].torque -= g.arm_b * f.shear;
         forces[i].force -= force;
         forces[i].torque -= g.arm_a * f.shear;
-        stats.contact_force_sum += force.norm();
+        stats.contact_force_sum += f.normal.abs();
         stats.active_contacts += 1;
         if discs.is_grain(j) {
             stats.grain_contacts += 1;
@@ -206,7 +203,7 @@ fn wall_pass(
         forces[j].torque -= g.arm_b * f.shear;
         wall.force -= force;
         wall.stiffness += c.kn;
-        stats.contact_force_sum += force.norm();
+        stats.contact_force_sum += f.normal.abs();
         stats.active_contacts += 1;
     }
 }

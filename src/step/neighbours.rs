@@ -125,13 +125,15 @@ fn key(a: ColliderHandle, b: ColliderHandle) -> (u32, u32) {
     (a.min(b), a.max(b))
 }
 
-/// Friction coefficients by pair kind.
+/// Contact properties that depend on the pair's kind.
 #[derive(Debug, Clone, Copy)]
-pub struct PairFriction {
-    /// Grain–grain.
-    pub grain: f64,
-    /// Grain–membrane.
-    pub membrane: f64,
+pub struct PairKinds {
+    /// Grain–grain friction.
+    pub grain_friction: f64,
+    /// Grain–membrane friction.
+    pub membrane_friction: f64,
+    /// Grain–membrane normal dashpot, fraction of critical damping.
+    pub membrane_damping: f64,
 }
 
 /// Refreshes the Verlet lists of `world`: every pair closer than `range` [m] plus every pair
@@ -140,7 +142,7 @@ pub fn refresh(
     bp: &mut BroadPhase,
     world: &mut World,
     law: &ContactLaw,
-    friction: PairFriction,
+    kinds: PairKinds,
     range: f64,
 ) {
     bp.update(world, range);
@@ -155,12 +157,16 @@ pub fn refresh(
             }
             let (da, db) = (&discs.discs[a], &discs.discs[b]);
             if (db.pos - da.pos).norm() - da.radius - db.radius < range {
-                let mu = if discs.is_grain(a) && discs.is_grain(b) {
-                    friction.grain
+                let pair = if discs.is_grain(a) && discs.is_grain(b) {
+                    law::disc_pair(law, a as u32, b as u32, da, db, kinds.grain_friction)
                 } else {
-                    friction.membrane
+                    let mut c =
+                        law::disc_pair(law, a as u32, b as u32, da, db, kinds.membrane_friction);
+                    let reduced_mass = da.mass * db.mass / (da.mass + db.mass);
+                    c.cn = law::viscous::coefficient(kinds.membrane_damping, reduced_mass, c.kn);
+                    c
                 };
-                disc_pairs.push(law::disc_pair(law, a as u32, b as u32, da, db, mu));
+                disc_pairs.push(pair);
             }
         } else if a < bp.discs {
             let wall = &world.walls.walls[b - bp.discs];

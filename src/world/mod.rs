@@ -97,7 +97,7 @@ pub struct VerletState {
 /// Sums gathered during the last step, for equilibrium checks and records.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct StepStats {
-    /// Σ |contact force| over force-carrying disc–disc contacts [N].
+    /// Σ |normal contact force| over force-carrying contacts [N].
     pub contact_force_sum: f64,
     /// Force-carrying grain–grain contacts.
     pub grain_contacts: usize,
@@ -137,6 +137,27 @@ pub struct World {
 }
 
 impl World {
+    /// A world at rest of these discs and walls, with fixed boundaries and a seeded stream.
+    pub fn new(discs: DiscSet, walls: WallSet, rng: ChaCha8Rng) -> Self {
+        World {
+            discs,
+            walls,
+            membrane: None,
+            contacts: Vec::new(),
+            wall_contacts: Vec::new(),
+            bonds: BondCounts::default(),
+            forces: Vec::new(),
+            clock: Clock::default(),
+            control: Control {
+                platens: PlatenDrive::Fixed,
+                lateral: LateralDrive::Fixed,
+            },
+            verlet: VerletState::default(),
+            stats: StepStats::default(),
+            rng,
+        }
+    }
+
     /// Height between the platen faces [m].
     pub fn height(&self) -> f64 {
         self.walls.get(WallRole::Top).face() - self.walls.get(WallRole::Bottom).face()

@@ -52,7 +52,7 @@ fn record(law: &ContactLaw, i: u32, j: u32, kn: f64, ks: f64, mu: f64, mass: f64
 }
 
 /// Advances one contact by `dt` and returns the forces on B (SPEC §2).
-#[inline]
+#[inline(always)]
 pub fn evaluate(c: &mut Contact, g: &ContactGeometry, dt: f64, step: u64) -> ContactForce {
     let trial_shear = c.force_s - c.ks * g.sliding_speed * dt;
     let Bond::Intact {
@@ -92,7 +92,7 @@ pub fn evaluate(c: &mut Contact, g: &ContactGeometry, dt: f64, step: u64) -> Con
 }
 
 /// The plain linear law: no tension, Coulomb slip.
-#[inline]
+#[inline(always)]
 fn unbonded(c: &mut Contact, g: &ContactGeometry, trial_shear: f64) -> ContactForce {
     if g.overlap <= 0.0 {
         c.force_n = 0.0;

@@ -1,0 +1,35 @@
+//! Shared helpers of the integration tests: small scenes built in code.
+#![allow(dead_code)]
+
+use loess_dem::params::Params;
+use loess_dem::scene::{Lateral, MembraneSpec, Scene, validate};
+use std::path::Path;
+
+/// A small bonded specimen: 10 × 20 mm at the paper's size factor (about 400 discs),
+/// one confining pressure, a short shear.
+pub fn small_scene() -> Scene {
+    let mut s = Scene::default();
+    s.name = "small".into();
+    s.specimen.width_mm = 10.0;
+    s.specimen.height_mm = 20.0;
+    s.protocol.confining_kpa = vec![100.0];
+    s.protocol.final_strain = 0.01;
+    s.protocol.loading_rate_m_s = 0.05;
+    s.boundary.lateral = Lateral::Membrane(MembraneSpec::default());
+    s
+}
+
+/// Validated parameters of a scene built in code.
+pub fn params(scene: &Scene) -> Params {
+    validate::validate(scene, Path::new("<test>")).expect("test scenes are valid")
+}
+
+/// Reads a reference CSV of the paper (`tests/reference/`) as rows of numbers.
+pub fn reference(name: &str) -> Vec<Vec<f64>> {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/reference").join(name);
+    let text = std::fs::read_to_string(&path).expect("reference tables are shipped");
+    text.lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|v| v.trim().parse().expect("numeric table")).collect())
+        .collect()
+}
