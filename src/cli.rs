@@ -126,24 +126,51 @@ pub fn describe(p: &Params) -> String {
     let shear_steps = travel / p.protocol.loading_rate / dt;
     let tests = p.protocol.confining.len();
     // Per disc: state, force, Verlet reference, Rapier collider; about 3 pairs per disc.
-    let bytes_per_disc = 7 * 8 + 3 * 8 + 3 * 8 + 400 + 3 * std::mem::size_of::<crate::world::contacts::Contact>();
+    let bytes_per_disc =
+        7 * 8 + 3 * 8 + 3 * 8 + 400 + 3 * std::mem::size_of::<crate::world::contacts::Contact>();
     let mib = (count * bytes_per_disc * (tests + 1)) as f64 / (1 << 20) as f64;
     let mut s = String::new();
     let mut line = |k: &str, v: String| s.push_str(&format!("{k:<28}{v}\n"));
     line("scene", p.name.clone());
     line("void ratio e (3D)", format!("{:.3}", m.void_ratio_3d));
     line("2D porosity n2d", format!("{:.3}", m.porosity_2d));
-    line("mean diameter D (Eq. 7)", format!("{:.4} mm", m.mean_diameter() * 1e3));
+    line(
+        "mean diameter D (Eq. 7)",
+        format!("{:.4} mm", m.mean_diameter() * 1e3),
+    );
     line("particles (Eq. 7)", format!("{count}"));
     line(
         "diameter range",
-        format!("{:.4} – {:.4} mm", m.min_diameter() * 1e3, m.max_diameter() * 1e3),
+        format!(
+            "{:.4} – {:.4} mm",
+            m.min_diameter() * 1e3,
+            m.max_diameter() * 1e3
+        ),
     );
-    line("critical time step (est.)", format!("{dt_crit:.3e} s (smallest disc, 4 neighbours)"));
-    line("time step", format!("{dt:.3e} s (dt / dt_crit = {})", p.numerics.dt_safety));
+    line(
+        "critical time step (est.)",
+        format!("{dt_crit:.3e} s (smallest disc, 4 neighbours)"),
+    );
+    line(
+        "time step",
+        format!("{dt:.3e} s (dt / dt_crit = {})", p.numerics.dt_safety),
+    );
     line("density scaling", format!("{}", p.numerics.density_scaling));
-    line("confining pressures", format!("{:?} kPa", p.protocol.confining.iter().map(|s| s / 1e3).collect::<Vec<_>>()));
-    line("shear steps per test (est.)", format!("{:.3e}", shear_steps));
+    line(
+        "confining pressures",
+        format!(
+            "{:?} kPa",
+            p.protocol
+                .confining
+                .iter()
+                .map(|s| s / 1e3)
+                .collect::<Vec<_>>()
+        ),
+    );
+    line(
+        "shear steps per test (est.)",
+        format!("{:.3e}", shear_steps),
+    );
     line("memory (est.)", format!("{mib:.1} MiB"));
     s
 }
@@ -176,9 +203,11 @@ impl Monitor for Bars {
         let bar = bars.entry(task.to_string()).or_insert_with(|| {
             let b = multi.add(ProgressBar::new(1000));
             b.set_style(
-                ProgressStyle::with_template("{prefix:>16} {msg:<13} [{bar:30}] {percent:>3}% {elapsed_precise}")
-                    .expect("the template is valid")
-                    .progress_chars("=> "),
+                ProgressStyle::with_template(
+                    "{prefix:>16} {msg:<13} [{bar:30}] {percent:>3}% {elapsed_precise}",
+                )
+                .expect("the template is valid")
+                .progress_chars("=> "),
             );
             b.set_prefix(task.to_string());
             b

@@ -118,10 +118,16 @@ pub fn run(
 }
 
 fn part_path(out: &Path, confining: f64) -> PathBuf {
-    out.join("parts").join(format!("curves_{}kpa.csv", confining / 1e3))
+    out.join("parts")
+        .join(format!("curves_{}kpa.csv", confining / 1e3))
 }
 
-fn run_in_pool(params: &Params, out: &Path, monitor: &dyn Monitor, start: Instant) -> Result<Summary> {
+fn run_in_pool(
+    params: &Params,
+    out: &Path,
+    monitor: &dyn Monitor,
+    start: Instant,
+) -> Result<Summary> {
     let (world, specimen) = protocol::prepare(params, monitor)?;
     if params.output.specimen {
         output::write_particles(&out.join("specimen.csv"), world.discs.grains())?;
@@ -135,22 +141,30 @@ fn run_in_pool(params: &Params, out: &Path, monitor: &dyn Monitor, start: Instan
         .par_iter()
         .map(|&s3| {
             let t0 = Instant::now();
-            let run = (|| {
-                let mut writer = if write_curves {
-                    Some(output::CurveWriter::create(&part_path(out, s3))?)
-                } else {
-                    None
-                };
-                protocol::run_test(world.clone(), s3, params, monitor, &mut |r| match &mut writer {
-                    Some(w) => w.write(r),
-                    None => Ok(()),
-                })
-            })();
+            let run =
+                (|| {
+                    let mut writer = if write_curves {
+                        Some(output::CurveWriter::create(&part_path(out, s3))?)
+                    } else {
+                        None
+                    };
+                    protocol::run_test(world.clone(), s3, params, monitor, &mut |r| {
+                        match &mut writer {
+                            Some(w) => w.write(r),
+                            None => Ok(()),
+                        }
+                    })
+                })();
             (run, t0.elapsed().as_secs_f64())
         })
         .collect();
     if write_curves {
-        let parts: Vec<PathBuf> = params.protocol.confining.iter().map(|&s| part_path(out, s)).collect();
+        let parts: Vec<PathBuf> = params
+            .protocol
+            .confining
+            .iter()
+            .map(|&s| part_path(out, s))
+            .collect();
         output::join_curves(&parts, &out.join("curves.csv"))?;
     }
     let mut tests = Vec::new();
@@ -198,7 +212,8 @@ fn summarise(run: &TestRun, specimen: &SpecimenReport, params: &Params, secs: f6
     let window = params.protocol.modulus_window;
     let target = run.confining / 1e3;
     let shear = &run.records[1..];
-    let sigma3_mean_kpa = shear.iter().map(|r| r.sigma3_kpa).sum::<f64>() / shear.len().max(1) as f64;
+    let sigma3_mean_kpa =
+        shear.iter().map(|r| r.sigma3_kpa).sum::<f64>() / shear.len().max(1) as f64;
     let sigma3_max_error = shear
         .iter()
         .map(|r| (r.sigma3_kpa - target).abs() / target.max(1.0))

@@ -64,7 +64,10 @@ impl MaterialParams {
 
     /// Smallest diameter of the distribution [m].
     pub fn min_diameter(&self) -> f64 {
-        self.bands.iter().map(|b| b.d_min).fold(f64::INFINITY, f64::min)
+        self.bands
+            .iter()
+            .map(|b| b.d_min)
+            .fold(f64::INFINITY, f64::min)
     }
 
     /// Largest diameter of the distribution [m].

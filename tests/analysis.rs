@@ -12,8 +12,16 @@ fn mohr_coulomb_recovers_c_and_phi_from_synthetic_strengths() {
             .map(|&s3| (s3, s3 * t * t + 2.0 * c * t))
             .collect();
         let fit = mohr_coulomb::fit(&points).expect("four pressures fit");
-        assert!((fit.cohesion_kpa - c).abs() < 1e-9 * (1.0 + c), "c {} vs {c}", fit.cohesion_kpa);
-        assert!((fit.friction_angle_deg - phi).abs() < 1e-9, "φ {} vs {phi}", fit.friction_angle_deg);
+        assert!(
+            (fit.cohesion_kpa - c).abs() < 1e-9 * (1.0 + c),
+            "c {} vs {c}",
+            fit.cohesion_kpa
+        );
+        assert!(
+            (fit.friction_angle_deg - phi).abs() < 1e-9,
+            "φ {} vs {phi}",
+            fit.friction_angle_deg
+        );
         assert!((fit.r2 - 1.0).abs() < 1e-12);
     }
 }
@@ -62,7 +70,14 @@ fn strength_rule_takes_the_peak_of_softening_and_the_end_of_hardening() {
     let soft: Vec<(f64, f64)> = (0..=150)
         .map(|k| {
             let e = k as f64 * 1e-3;
-            (e, if e <= 0.02 { 25_000.0 * e } else { 500.0 - 200.0 * (e - 0.02) / 0.13 })
+            (
+                e,
+                if e <= 0.02 {
+                    25_000.0 * e
+                } else {
+                    500.0 - 200.0 * (e - 0.02) / 0.13
+                },
+            )
         })
         .collect();
     let s = curves::strength(&curve(&soft)).unwrap();
@@ -71,7 +86,9 @@ fn strength_rule_takes_the_peak_of_softening_and_the_end_of_hardening() {
     let m = curves::modulus(&curve(&soft), s.strength_kpa, [0.1, 0.5]).unwrap();
     assert!((m - 25_000.0).abs() < 1e-6 * 25_000.0, "modulus {m}");
     // Hardening: rises all the way.
-    let hard: Vec<(f64, f64)> = (0..=150).map(|k| (k as f64 * 1e-3, 1000.0 * (1.0 - (-(k as f64) / 30.0).exp()))).collect();
+    let hard: Vec<(f64, f64)> = (0..=150)
+        .map(|k| (k as f64 * 1e-3, 1000.0 * (1.0 - (-(k as f64) / 30.0).exp())))
+        .collect();
     let s = curves::strength(&curve(&hard)).unwrap();
     assert_eq!(s.curve_type, curves::CurveType::Hardening);
     assert!((s.strain - 0.15).abs() < 1e-12);

@@ -59,7 +59,11 @@ fn normal_force_is_kn_times_overlap() {
         assert!((c.ks - kn_expected() / KRATIO).abs() < 1e-9 * kn_expected());
         let f = law::evaluate(&mut c, &geometry::disc_disc(&a, &b), DT, 0);
         let expected = kn_expected() * overlap;
-        assert!((f.normal - expected).abs() < 1e-9 * expected, "{} vs {expected}", f.normal);
+        assert!(
+            (f.normal - expected).abs() < 1e-9 * expected,
+            "{} vs {expected}",
+            f.normal
+        );
         assert_eq!(f.shear, 0.0);
     }
 }
@@ -97,8 +101,15 @@ fn bonded_pair_breaks_in_tension_at_cb_tens_times_area() {
     let step = 1e-3 * strength / kn_expected();
     let (max_tension, after, mode) = pull_apart(step);
     assert_eq!(mode, BreakMode::Tension);
-    assert!((max_tension - strength).abs() < 0.01 * strength, "{max_tension} vs {strength}");
-    assert_eq!((after.normal, after.shear), (0.0, 0.0), "tensile break zeroes forces");
+    assert!(
+        (max_tension - strength).abs() < 0.01 * strength,
+        "{max_tension} vs {strength}"
+    );
+    assert_eq!(
+        (after.normal, after.shear),
+        (0.0, 0.0),
+        "tensile break zeroes forces"
+    );
 }
 
 #[test]
@@ -116,10 +127,19 @@ fn bonded_pair_breaks_in_shear_at_cb_shears_times_area_then_obeys_coulomb() {
         let f = law::evaluate(&mut c, &geometry::disc_disc(&a, &b), DT, 0);
         if let Some(mode) = f.broke {
             assert_eq!(mode, BreakMode::Shear);
-            assert!((max_shear - strength).abs() < 0.01 * strength, "{max_shear} vs {strength}");
+            assert!(
+                (max_shear - strength).abs() < 0.01 * strength,
+                "{max_shear} vs {strength}"
+            );
             let fn_ = kn_expected() * overlap;
-            assert!((f.normal - fn_).abs() < 1e-9 * fn_, "shear break keeps the normal force");
-            assert!(f.shear.abs() <= 0.5 * fn_ * (1.0 + 1e-12), "then the Coulomb limit applies");
+            assert!(
+                (f.normal - fn_).abs() < 1e-9 * fn_,
+                "shear break keeps the normal force"
+            );
+            assert!(
+                f.shear.abs() <= 0.5 * fn_ * (1.0 + 1e-12),
+                "then the Coulomb limit applies"
+            );
             assert!(f.shear.abs() > 0.0);
             return;
         }
@@ -133,13 +153,18 @@ fn unbonded_pair_slides_at_fric_times_normal_force() {
     let overlap = 2e-6;
     let (mut a, b) = pair(-overlap);
     let mut c = law::disc_pair(&law(), 0, 1, &a, &b, 0.5);
-    a.vel = Vec2::new(0.0, 1e-3);
+    // 20,000 steps of ks·v·dt slide 2 mm·s⁻¹·2 ms: far past the slip limit.
+    a.vel = Vec2::new(0.0, 1e-2);
     let mut last = law::ContactForce::default();
     for _ in 0..20_000 {
         last = law::evaluate(&mut c, &geometry::disc_disc(&a, &b), DT, 0);
     }
     let limit = 0.5 * kn_expected() * overlap;
-    assert!((last.shear.abs() - limit).abs() < 1e-9 * limit, "{} vs {limit}", last.shear);
+    assert!(
+        (last.shear.abs() - limit).abs() < 1e-9 * limit,
+        "{} vs {limit}",
+        last.shear
+    );
     // B slides along −t relative to A, so the force on B points along +t.
     assert!(last.shear > 0.0);
 }

@@ -14,10 +14,17 @@ fn eq7_gives_table1_particle_counts_within_two_percent() {
         let (rho, n2d, count) = (row[0], row[3], row[4]);
         scene.material.dry_density_g_cm3 = rho;
         let p = common::params(&scene);
-        assert_eq!(p.material.porosity_2d, n2d, "Table1 porosity for ρd = {rho}");
+        assert_eq!(
+            p.material.porosity_2d, n2d,
+            "Table1 porosity for ρd = {rho}"
+        );
         let m = psd::particle_count(0.0391 * 0.080, n2d, p.material.mean_diameter());
         let err = (m as f64 - count).abs() / count;
-        assert!(err < 0.02, "ρd = {rho}: {m} particles vs {count} ({:.2} %)", 100.0 * err);
+        assert!(
+            err < 0.02,
+            "ρd = {rho}: {m} particles vs {count} ({:.2} %)",
+            100.0 * err
+        );
     }
 }
 
@@ -26,9 +33,15 @@ fn void_ratio_matches_table1_to_its_rounding() {
     for row in common::reference("table1_specimens.csv") {
         let (rho, e, n) = (row[0], row[1], row[2]);
         let e_ours = porosity::void_ratio(2.716, rho);
-        assert!((e_ours - e).abs() <= 0.005 + 1e-12, "ρd = {rho}: e = {e_ours} vs {e}");
+        assert!(
+            (e_ours - e).abs() <= 0.005 + 1e-12,
+            "ρd = {rho}: e = {e_ours} vs {e}"
+        );
         let n_ours = porosity::porosity(e_ours);
-        assert!((n_ours - n).abs() <= 0.005 + 1e-12, "ρd = {rho}: n = {n_ours} vs {n}");
+        assert!(
+            (n_ours - n).abs() <= 0.005 + 1e-12,
+            "ρd = {rho}: n = {n_ours} vs {n}"
+        );
     }
 }
 
@@ -37,7 +50,8 @@ fn reconstructed_porosity_follows_table1_within_a_hundredth() {
     // SPEC §1: the reconstruction with e_max ≈ 0.95, e_min ≈ 0.58 fits Table 1 roughly.
     for row in common::reference("table1_specimens.csv") {
         let (rho, n2d) = (row[0], row[3]);
-        let ours = porosity::reconstructed_porosity_2d(porosity::void_ratio(2.716, rho), 0.95, 0.58);
+        let ours =
+            porosity::reconstructed_porosity_2d(porosity::void_ratio(2.716, rho), 0.95, 0.58);
         assert!((ours - n2d).abs() < 0.012, "ρd = {rho}: {ours} vs {n2d}");
     }
 }

@@ -20,6 +20,10 @@ pub fn fit_line(points: &[(f64, f64)]) -> Option<(f64, f64, f64)> {
     }
     let a = sxy / sxx;
     let b = my - a * mx;
-    let r2 = if syy > 0.0 { sxy * sxy / (sxx * syy) } else { 1.0 };
+    let r2 = if syy > 0.0 {
+        sxy * sxy / (sxx * syy)
+    } else {
+        1.0
+    };
     Some((a, b, r2))
 }

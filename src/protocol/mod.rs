@@ -111,10 +111,10 @@ fn run_stage(
     for k in 1..=max_steps {
         each(world, k)?;
         pipeline.step(world, sp)?;
-        if k % CHECK_EVERY == 0 {
-            if let Some(reason) = stop(world, k) {
-                return Ok((reason, k));
-            }
+        if k % CHECK_EVERY == 0
+            && let Some(reason) = stop(world, k)
+        {
+            return Ok((reason, k));
         }
     }
     Ok((StopReason::MaxSteps(max_steps), max_steps))
@@ -159,9 +159,13 @@ pub fn prepare(params: &Params, monitor: &dyn Monitor) -> Result<(World, Specime
     let gap = params.bonding.gap_ratio * mean_radius;
     pipeline.refresh(&mut world, &sp, gap);
     let counts = bonds::install(&mut world, &params.law, params.bonding.rate, gap);
-    let (r_min, r_max) = world.discs.grains().iter().fold((f64::INFINITY, 0.0f64), |(a, b), d| {
-        (a.min(d.radius), b.max(d.radius))
-    });
+    let (r_min, r_max) = world
+        .discs
+        .grains()
+        .iter()
+        .fold((f64::INFINITY, 0.0f64), |(a, b), d| {
+            (a.min(d.radius), b.max(d.radius))
+        });
     let report = SpecimenReport {
         particles: world.discs.grains,
         radius_range_m: [r_min, r_max],
@@ -171,7 +175,8 @@ pub fn prepare(params: &Params, monitor: &dyn Monitor) -> Result<(World, Specime
         steps,
         stop,
         bonds: counts,
-        coordination_at_bonding: 2.0 * counts.contacts_at_bonding as f64 / world.discs.grains as f64,
+        coordination_at_bonding: 2.0 * counts.contacts_at_bonding as f64
+            / world.discs.grains as f64,
     };
     Ok((world, report))
 }
@@ -269,7 +274,10 @@ pub fn run_test(
         m.pressure = confining;
     }
     // The new friction and bodies apply from a fresh neighbour list.
-    world.contacts.iter_mut().for_each(|c| c.mu = sp.kinds.grain_friction);
+    world
+        .contacts
+        .iter_mut()
+        .for_each(|c| c.mu = sp.kinds.grain_friction);
     let walls = &world.walls.walls;
     world
         .wall_contacts
@@ -333,7 +341,6 @@ pub fn run_test(
             next += p.record_interval;
         }
     }
-    if std::env::var("LOESS_DEBUG").is_ok() { eprintln!("contacts {} wall {} discs {} active {}", world.contacts.len(), world.wall_contacts.len(), world.discs.len(), world.stats.active_contacts); }
     Ok(TestRun {
         confining,
         records,

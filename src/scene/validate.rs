@@ -20,12 +20,18 @@ pub fn validate(scene: &Scene, path: &Path) -> Result<Params> {
     check.positive("material.specific_gravity", m.specific_gravity)?;
     check.positive("material.size_factor", m.size_factor)?;
     let void_ratio_3d = porosity::void_ratio(m.specific_gravity, m.dry_density_g_cm3);
-    check.range_open("material.dry_density_g_cm3", void_ratio_3d, 0.0, f64::INFINITY, || {
-        format!(
-            "{} g/cm³ is at or above the grain density {} g/cm³",
-            m.dry_density_g_cm3, m.specific_gravity
-        )
-    })?;
+    check.range_open(
+        "material.dry_density_g_cm3",
+        void_ratio_3d,
+        0.0,
+        f64::INFINITY,
+        || {
+            format!(
+                "{} g/cm³ is at or above the grain density {} g/cm³",
+                m.dry_density_g_cm3, m.specific_gravity
+            )
+        },
+    )?;
     let porosity_2d = match &m.porosity_2d {
         Porosity2d::Table1 => porosity::table1_porosity_2d(m.dry_density_g_cm3).ok_or_else(|| {
             check.invalid(
@@ -78,7 +84,7 @@ pub fn validate(scene: &Scene, path: &Path) -> Result<Params> {
             fraction: b.fraction / total,
         });
     }
-    if !(total > 0.0) {
+    if total <= 0.0 || total.is_nan() {
         return Err(check.invalid("material.psd", "fractions must not all be zero".into()));
     }
     let material = MaterialParams {
@@ -203,14 +209,21 @@ pub fn validate(scene: &Scene, path: &Path) -> Result<Params> {
         },
     )?;
     check.positive("protocol.generation_ratio", p.generation_ratio)?;
-    check.positive("protocol.consolidation_stress_tol", p.consolidation_stress_tol)?;
+    check.positive(
+        "protocol.consolidation_stress_tol",
+        p.consolidation_stress_tol,
+    )?;
     check.positive("protocol.consolidation_ratio", p.consolidation_ratio)?;
     if p.max_stage_steps == 0 {
         return Err(check.invalid("protocol.max_stage_steps", "must be at least 1".into()));
     }
-    check.range_open("protocol.servo_gain", p.servo_gain, 0.0, 1.0 + 1e-12, || {
-        format!("must lie in (0, 1], got {}", p.servo_gain)
-    })?;
+    check.range_open(
+        "protocol.servo_gain",
+        p.servo_gain,
+        0.0,
+        1.0 + 1e-12,
+        || format!("must lie in (0, 1], got {}", p.servo_gain),
+    )?;
     check.positive("protocol.servo_max_velocity_m_s", p.servo_max_velocity_m_s)?;
     let [lo, hi] = p.modulus_window;
     if !(0.0 <= lo && lo < hi && hi <= 1.0) {
@@ -282,7 +295,12 @@ fn read_particles(file: &Path, width: f64, height: f64) -> Result<Vec<(Vec2, f64
     let mut lines = text.lines().enumerate();
     match lines.next() {
         Some((_, header)) if header.trim().replace(' ', "") == "x_m,y_m,radius_m" => {}
-        _ => return Err(bad(1, "the first line must be the header x_m,y_m,radius_m".into())),
+        _ => {
+            return Err(bad(
+                1,
+                "the first line must be the header x_m,y_m,radius_m".into(),
+            ));
+        }
     }
     let mut discs = Vec::new();
     for (k, line) in lines {
@@ -295,16 +313,24 @@ fn read_particles(file: &Path, width: f64, height: f64) -> Result<Vec<(Vec2, f64
             .collect::<std::result::Result<_, _>>()
             .map_err(|e| bad(k + 1, format!("not three numbers: {e}")))?;
         let [x, y, r] = values[..] else {
-            return Err(bad(k + 1, format!("expected 3 columns, found {}", values.len())));
+            return Err(bad(
+                k + 1,
+                format!("expected 3 columns, found {}", values.len()),
+            ));
         };
         if !(r > 0.0 && r.is_finite()) {
             return Err(bad(k + 1, format!("radius_m must be > 0, got {r}")));
         }
-        if !(x - r >= -1e-12 && x + r <= width + 1e-12 && y - r >= -1e-12 && y + r <= height + 1e-12)
+        if !(x - r >= -1e-12
+            && x + r <= width + 1e-12
+            && y - r >= -1e-12
+            && y + r <= height + 1e-12)
         {
             return Err(bad(
                 k + 1,
-                format!("disc ({x}, {y}, r = {r}) is not inside the box [0, {width}] × [0, {height}] m"),
+                format!(
+                    "disc ({x}, {y}, r = {r}) is not inside the box [0, {width}] × [0, {height}] m"
+                ),
             ));
         }
         discs.push((Vec2::new(x, y), r));

@@ -31,7 +31,10 @@ pub fn install(world: &mut World, law: &ContactLaw, rate: f64, gap: f64) -> Bond
     };
     for &(k, g) in &candidates[..target] {
         let c = &mut world.contacts[k];
-        let area = bond_area(discs.discs[c.i as usize].radius, discs.discs[c.j as usize].radius);
+        let area = bond_area(
+            discs.discs[c.i as usize].radius,
+            discs.discs[c.j as usize].radius,
+        );
         c.bond = Bond::Intact {
             // Across a gap the bond is stress-free there; on an overlap it keeps the force.
             gap0: g.max(0.0),

@@ -7,9 +7,9 @@ pub mod psd;
 
 use crate::error::Result;
 use crate::params::Params;
+use crate::world::World;
 use crate::world::discs::{Disc, DiscSet};
 use crate::world::walls::WallSet;
-use crate::world::World;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
@@ -36,7 +36,10 @@ pub fn build(params: &Params) -> Result<Specimen> {
     let density = params.material.grain_density * params.numerics.density_scaling;
     let (discs, target_radii) = match &params.specimen.particles {
         Some(list) => {
-            let discs: Vec<Disc> = list.iter().map(|&(p, r)| Disc::new(p, r, density)).collect();
+            let discs: Vec<Disc> = list
+                .iter()
+                .map(|&(p, r)| Disc::new(p, r, density))
+                .collect();
             let radii = list.iter().map(|&(_, r)| r).collect();
             (discs, radii)
         }
@@ -44,7 +47,10 @@ pub fn build(params: &Params) -> Result<Specimen> {
             let m = &params.material;
             let count = psd::particle_count(w * h, m.porosity_2d, m.mean_diameter());
             let diameters = psd::sample_diameters(m, count, &mut rng);
-            let solid: f64 = diameters.iter().map(|d| 0.25 * std::f64::consts::PI * d * d).sum();
+            let solid: f64 = diameters
+                .iter()
+                .map(|d| 0.25 * std::f64::consts::PI * d * d)
+                .sum();
             let scale = ((1.0 - m.porosity_2d) * w * h / solid).sqrt();
             let radii: Vec<f64> = diameters.iter().map(|d| 0.5 * d * scale).collect();
             let start: Vec<f64> = radii.iter().map(|r| r * GROWTH_START).collect();

@@ -11,7 +11,8 @@ pub fn porosity(void_ratio: f64) -> f64 {
 }
 
 /// Table 1 of the paper: (dry density [g/cm³], 2D porosity).
-pub const TABLE1_POROSITY_2D: [(f64, f64); 4] = [(1.4, 0.23), (1.5, 0.22), (1.6, 0.20), (1.7, 0.19)];
+pub const TABLE1_POROSITY_2D: [(f64, f64); 4] =
+    [(1.4, 0.23), (1.5, 0.22), (1.6, 0.20), (1.7, 0.19)];
 
 /// The Table 1 2D porosity for a dry density listed there.
 pub fn table1_porosity_2d(dry_density_g_cm3: f64) -> Option<f64> {
@@ -21,16 +22,21 @@ pub fn table1_porosity_2d(dry_density_g_cm3: f64) -> Option<f64> {
         .map(|&(_, n)| n)
 }
 
-/// Packing factor of the loosest regular packing (square / simple cubic), SPEC §1.
-pub const EPSILON_LOOSE: f64 = 1.208_98;
-/// Packing factor of the densest regular packing (hexagonal / face-centred cubic), SPEC §1.
-pub const EPSILON_DENSE: f64 = 1.108_01;
+/// Packing factor of the loosest regular packing (square / simple cubic), `(36π)^(1/3) / 4`.
+pub fn epsilon_loose() -> f64 {
+    (36.0 * std::f64::consts::PI).cbrt() / 4.0
+}
+
+/// Packing factor of the densest regular packing (hexagonal / fcc), `(18π)^(1/3) / (2√3)`.
+pub fn epsilon_dense() -> f64 {
+    (18.0 * std::f64::consts::PI).cbrt() / (2.0 * 3f64.sqrt())
+}
 
 /// SPEC §1's reconstruction of Eq. 11–13: `1 − n2d = ε (1 − n3d)^(2/3)`,
 /// `ε = ε_L + Dr (ε_D − ε_L)`, `Dr = (e_max − e)/(e_max − e_min)`.
 pub fn reconstructed_porosity_2d(void_ratio_3d: f64, e_max: f64, e_min: f64) -> f64 {
     let relative_density = (e_max - void_ratio_3d) / (e_max - e_min);
-    let epsilon = EPSILON_LOOSE + relative_density * (EPSILON_DENSE - EPSILON_LOOSE);
+    let epsilon = epsilon_loose() + relative_density * (epsilon_dense() - epsilon_loose());
     1.0 - epsilon * (1.0 - porosity(void_ratio_3d)).powf(2.0 / 3.0)
 }
 
@@ -39,9 +45,9 @@ mod tests {
     use super::*;
 
     #[test]
-    fn packing_factors_match_their_closed_forms() {
-        let pi = std::f64::consts::PI;
-        assert!((EPSILON_LOOSE - (36.0 * pi).cbrt() / 4.0).abs() < 1e-5);
-        assert!((EPSILON_DENSE - (18.0 * pi).cbrt() / (2.0 * 3f64.sqrt())).abs() < 1e-5);
+    fn packing_factors_match_spec_values() {
+        // SPEC §1 quotes ε_L = 1.2090 and ε_D = 1.1080.
+        assert!((epsilon_loose() - 1.2090).abs() < 5e-5);
+        assert!((epsilon_dense() - 1.1080).abs() < 5e-5);
     }
 }

@@ -12,7 +12,11 @@ pub fn particle_count(area: f64, porosity_2d: f64, mean_diameter: f64) -> usize 
 /// Draws `count` diameters [m]: the band counts follow the fractions (largest remainders),
 /// and diameters are uniform within a band.
 pub fn sample_diameters(material: &MaterialParams, count: usize, rng: &mut impl Rng) -> Vec<f64> {
-    let exact: Vec<f64> = material.bands.iter().map(|b| b.fraction * count as f64).collect();
+    let exact: Vec<f64> = material
+        .bands
+        .iter()
+        .map(|b| b.fraction * count as f64)
+        .collect();
     let mut counts: Vec<usize> = exact.iter().map(|x| x.floor() as usize).collect();
     let mut order: Vec<usize> = (0..counts.len()).collect();
     order.sort_by(|&a, &b| (exact[b] - exact[b].floor()).total_cmp(&(exact[a] - exact[a].floor())));

@@ -35,8 +35,7 @@ pub fn grains(
         d.omega += damped(w.torque, d.omega, alpha) * (dt / d.inertia);
         d.angle += d.omega * dt;
         max_move2 = max_move2.max((d.pos - verlet.disc_ref[k]).norm_squared());
-        if bad.is_none() && !(d.pos.x.is_finite() && d.pos.y.is_finite() && d.omega.is_finite())
-        {
+        if bad.is_none() && !(d.pos.x.is_finite() && d.pos.y.is_finite() && d.omega.is_finite()) {
             bad = Some(k);
         }
     }

@@ -238,7 +238,11 @@ pub fn critical_dt(world: &World, law: &ContactLaw) -> f64 {
     for (i, d) in discs.iter().enumerate() {
         let (kn, ks) = law::linear::stiffness(&law.stiffness, d.radius, Some(d.radius));
         let kt = if k[i] > 0.0 { k[i] } else { kn };
-        let kr = if k_rot[i] > 0.0 { k_rot[i] } else { ks * d.radius * d.radius };
+        let kr = if k_rot[i] > 0.0 {
+            k_rot[i]
+        } else {
+            ks * d.radius * d.radius
+        };
         dt = dt.min((d.mass / kt).sqrt());
         if kr > 0.0 && world.discs.is_grain(i) {
             dt = dt.min((d.inertia / kr).sqrt());

@@ -171,9 +171,7 @@ pub fn refresh(
         } else if a < bp.discs {
             let wall = &world.walls.walls[b - bp.discs];
             let disc = &discs.discs[a];
-            if wall.active
-                && discs.is_grain(a)
-                && geometry::wall_query(wall, disc, range).is_some()
+            if wall.active && discs.is_grain(a) && geometry::wall_query(wall, disc, range).is_some()
             {
                 let w = (b - bp.discs) as u32;
                 wall_pairs.push(law::wall_pair(law, w, a as u32, disc, wall.friction));
@@ -189,7 +187,8 @@ pub fn refresh(
     v.radius_ref.clear();
     v.radius_ref.extend(discs.discs.iter().map(|d| d.radius));
     v.wall_ref.clear();
-    v.wall_ref.extend(world.walls.walls.iter().map(|w| w.centre));
+    v.wall_ref
+        .extend(world.walls.walls.iter().map(|w| w.centre));
     v.max_disc_move = 0.0;
     v.refreshes += 1;
 }

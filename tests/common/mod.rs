@@ -8,8 +8,10 @@ use std::path::Path;
 /// A small bonded specimen: 10 × 20 mm at the paper's size factor (about 400 discs),
 /// one confining pressure, a short shear.
 pub fn small_scene() -> Scene {
-    let mut s = Scene::default();
-    s.name = "small".into();
+    let mut s = Scene {
+        name: "small".into(),
+        ..Scene::default()
+    };
     s.specimen.width_mm = 10.0;
     s.specimen.height_mm = 20.0;
     s.protocol.confining_kpa = vec![100.0];
@@ -26,10 +28,16 @@ pub fn params(scene: &Scene) -> Params {
 
 /// Reads a reference CSV of the paper (`tests/reference/`) as rows of numbers.
 pub fn reference(name: &str) -> Vec<Vec<f64>> {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/reference").join(name);
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/reference")
+        .join(name);
     let text = std::fs::read_to_string(&path).expect("reference tables are shipped");
     text.lines()
         .skip(1)
-        .map(|l| l.split(',').map(|v| v.trim().parse().expect("numeric table")).collect())
+        .map(|l| {
+            l.split(',')
+                .map(|v| v.trim().parse().expect("numeric table"))
+                .collect()
+        })
         .collect()
 }

@@ -1,0 +1,80 @@
+//! Bad scenes fail with an error naming the file, the field and what is allowed.
+
+use loess_dem::scene::{Scene, validate};
+use std::path::Path;
+
+fn error_of(text: &str) -> String {
+    let path = Path::new("bad.ron");
+    match Scene::parse(text, path).and_then(|s| validate::validate(&s, path).map(|_| ())) {
+        Ok(()) => panic!("scene was accepted: {text}"),
+        Err(e) => e.to_string(),
+    }
+}
+
+#[test]
+fn unknown_field_is_named_with_its_position() {
+    let e = error_of("Scene(contact: (frict: 0.5))");
+    assert!(e.starts_with("bad.ron:1:"), "{e}");
+    assert!(e.contains("frict"), "{e}");
+}
+
+#[test]
+fn wrong_type_is_named() {
+    let e = error_of("Scene(seed: \"seven\")");
+    assert!(e.starts_with("bad.ron:1:"), "{e}");
+    assert!(e.to_lowercase().contains("expected"), "{e}");
+}
+
+#[test]
+fn bond_rate_out_of_range_is_rejected() {
+    let e = error_of("Scene(contact: (bond: (bond_rate: 1.5)))");
+    assert!(
+        e.contains("contact.bond.bond_rate") && e.contains("[0, 1]"),
+        "{e}"
+    );
+}
+
+#[test]
+fn negative_diameter_is_rejected() {
+    let e = error_of("Scene(material: (psd: [(d_min_mm: -0.01, d_max_mm: 0.02, fraction: 1.0)]))");
+    assert!(
+        e.contains("material.psd[0]") && e.contains("d_min_mm"),
+        "{e}"
+    );
+}
+
+#[test]
+fn negative_radius_in_a_particle_file_names_the_line() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("p.csv"),
+        "x_m,y_m,radius_m\n0.01,0.01,0.001\n0.02,0.02,-0.001\n",
+    )
+    .unwrap();
+    let scene_path = dir.path().join("s.ron");
+    let text = "Scene(specimen: (width_mm: 39.1, height_mm: 80.0, particles: FromCsv(\"p.csv\")))";
+    let scene = Scene::parse(text, &scene_path).unwrap();
+    let e = validate::validate(&scene, &scene_path)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("p.csv:3") && e.contains("radius_m"), "{e}");
+}
+
+#[test]
+fn every_bundled_scene_is_valid() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes");
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_some_and(|e| e == "ron") {
+            let scene = Scene::load(&path).unwrap_or_else(|e| panic!("{e}"));
+            validate::validate(&scene, &path).unwrap_or_else(|e| panic!("{e}"));
+        }
+    }
+}
+
+#[test]
+fn resolved_scene_round_trips() {
+    let scene = Scene::default();
+    let back = Scene::parse(&scene.to_ron(), Path::new("resolved.ron")).unwrap();
+    assert_eq!(scene, back);
+}

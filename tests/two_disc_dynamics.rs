@@ -1,0 +1,73 @@
+//! Two discs colliding head-on through the full step pipeline, against the analytic
+//! linear-spring collision: half a period `π sqrt(m_eff / kn)` in contact, peak overlap
+//! `v sqrt(m_eff / kn)`, and (undamped) the same speed after as before.
+
+mod common;
+use loess_dem::math::Vec2;
+use loess_dem::protocol::step_params;
+use loess_dem::step::StepPipeline;
+use loess_dem::world::World;
+use loess_dem::world::discs::{Disc, DiscSet};
+use loess_dem::world::walls::WallSet;
+use rand::SeedableRng;
+
+#[test]
+fn undamped_head_on_collision_matches_the_closed_form() {
+    let mut scene = common::small_scene();
+    scene.contact.damping.local = 0.0;
+    let params = common::params(&scene);
+    let (r, v) = (0.5e-3, 0.05);
+    let mut a = Disc::new(Vec2::new(5.0e-3, 10.0e-3), r, 2716.0);
+    let mut b = Disc::new(Vec2::new(5.0e-3 + 2.0 * r + 1.0e-6, 10.0e-3), r, 2716.0);
+    a.vel.x = v;
+    b.vel.x = -v;
+    let mut world = World::new(
+        DiscSet::from_grains(vec![a, b]),
+        WallSet::rigid_box(10.0e-3, 20.0e-3, 2.0e-3),
+        rand_chacha::ChaCha8Rng::seed_from_u64(1),
+    );
+    let sp = step_params(&params, r, false);
+    let mut pipeline = StepPipeline::new();
+    let kn = match params.law.stiffness {
+        loess_dem::params::StiffnessModel::Deformability { emod, .. } => emod, // equal discs: Emod·t
+        _ => unreachable!(),
+    };
+    let m_eff = 0.5 * a.mass;
+    let (mut max_overlap, mut contact_time) = (0.0f64, 0.0);
+    for _ in 0..200_000 {
+        pipeline.step(&mut world, &sp).unwrap();
+        let d = &world.discs.discs;
+        let overlap = 2.0 * r - (d[1].pos - d[0].pos).norm();
+        if overlap > 0.0 {
+            contact_time += world.clock.dt;
+            max_overlap = max_overlap.max(overlap);
+        } else if max_overlap > 0.0 {
+            break;
+        }
+    }
+    let d = &world.discs.discs;
+    let expected_overlap = 2.0 * v * (m_eff / kn).sqrt();
+    let expected_time = std::f64::consts::PI * (m_eff / kn).sqrt();
+    // dt ≈ 0.8 / sqrt(2) of sqrt(m/kn): about 11 steps per contact, so 1–2 steps of error.
+    assert!(
+        (max_overlap - expected_overlap).abs() < 0.02 * expected_overlap,
+        "{max_overlap} vs {expected_overlap}"
+    );
+    assert!(
+        (contact_time - expected_time).abs() < 0.2 * expected_time,
+        "{contact_time} vs {expected_time}"
+    );
+    // Elastic: the speeds come back reversed; central differences keep the energy to O(dt²).
+    assert!(
+        (d[0].vel.x + v).abs() < 0.01 * v && (d[1].vel.x - v).abs() < 0.01 * v,
+        "{:?} {:?}",
+        d[0].vel,
+        d[1].vel
+    );
+    let energy = 0.5 * a.mass * (d[0].vel.norm_squared() + d[1].vel.norm_squared());
+    let initial = a.mass * v * v;
+    assert!(
+        (energy - initial).abs() < 1e-2 * initial,
+        "energy {energy} vs {initial}"
+    );
+}
