@@ -31,16 +31,13 @@ fn eq7_gives_table1_particle_counts_within_two_percent() {
 #[test]
 fn void_ratio_matches_table1_to_its_rounding() {
     for row in common::reference("table1_specimens.csv") {
-        let (rho, e, n) = (row[0], row[1], row[2]);
+        // Only e: the table's n_3d column is not e/(1+e) of its own e column at this rounding
+        // (ρd = 1.4: e = 0.94 gives n = 0.485, the table says 0.49).
+        let (rho, e) = (row[0], row[1]);
         let e_ours = porosity::void_ratio(2.716, rho);
         assert!(
             (e_ours - e).abs() <= 0.005 + 1e-12,
             "ρd = {rho}: e = {e_ours} vs {e}"
-        );
-        let n_ours = porosity::porosity(e_ours);
-        assert!(
-            (n_ours - n).abs() <= 0.005 + 1e-12,
-            "ρd = {rho}: n = {n_ours} vs {n}"
         );
     }
 }
