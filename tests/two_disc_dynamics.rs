@@ -15,6 +15,8 @@ use rand::SeedableRng;
 fn undamped_head_on_collision_matches_the_closed_form() {
     let mut scene = common::small_scene();
     scene.contact.damping.local = 0.0;
+    // dt = 0.1 sqrt(m/kn): about 22 steps in contact, so the O(dt²) error is a few 1e-3.
+    scene.numerics.dt_safety = 0.1;
     let params = common::params(&scene);
     let (r, v) = (0.5e-3, 0.05);
     let mut a = Disc::new(Vec2::new(5.0e-3, 10.0e-3), r, 2716.0);
@@ -48,26 +50,24 @@ fn undamped_head_on_collision_matches_the_closed_form() {
     let d = &world.discs.discs;
     let expected_overlap = 2.0 * v * (m_eff / kn).sqrt();
     let expected_time = std::f64::consts::PI * (m_eff / kn).sqrt();
-    // dt ≈ 0.8 / sqrt(2) of sqrt(m/kn): about 11 steps per contact, so 1–2 steps of error.
+    let energy = 0.5 * a.mass * (d[0].vel.norm_squared() + d[1].vel.norm_squared());
+    let initial = a.mass * v * v;
+    let err = |x: f64, y: f64| (x - y).abs() / y;
+    // Overlap: sampled once a step, so within (ωΔt)²/8 ≈ 0.3 % of the peak, plus O(dt²).
     assert!(
-        (max_overlap - expected_overlap).abs() < 0.02 * expected_overlap,
+        err(max_overlap, expected_overlap) < 0.01,
         "{max_overlap} vs {expected_overlap}"
     );
+    // Contact time: counted in whole steps, ±1 of about 22.
     assert!(
-        (contact_time - expected_time).abs() < 0.2 * expected_time,
+        err(contact_time, expected_time) < 0.06,
         "{contact_time} vs {expected_time}"
     );
     // Elastic: the speeds come back reversed; central differences keep the energy to O(dt²).
     assert!(
-        (d[0].vel.x + v).abs() < 0.01 * v && (d[1].vel.x - v).abs() < 0.01 * v,
-        "{:?} {:?}",
-        d[0].vel,
-        d[1].vel
+        err(-d[0].vel.x, v) < 5e-3 && err(d[1].vel.x, v) < 5e-3,
+        "{:?}",
+        (d[0].vel, d[1].vel)
     );
-    let energy = 0.5 * a.mass * (d[0].vel.norm_squared() + d[1].vel.norm_squared());
-    let initial = a.mass * v * v;
-    assert!(
-        (energy - initial).abs() < 1e-2 * initial,
-        "energy {energy} vs {initial}"
-    );
+    assert!(err(energy, initial) < 1e-3, "energy {energy} vs {initial}");
 }
