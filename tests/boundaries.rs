@@ -1,0 +1,102 @@
+//! The other boundaries and tests: rigid servo walls, the oedometer, particles from a file,
+//! and a snapshot of the state continuing bit for bit.
+
+mod common;
+use loess_dem::protocol::{self, step_params};
+use loess_dem::scene::{Lateral, Particles, TestKind};
+use loess_dem::step::StepPipeline;
+use loess_dem::world::World;
+
+#[test]
+fn rigid_servo_walls_hold_the_confining_pressure() {
+    let mut scene = common::small_scene();
+    scene.boundary.lateral = Lateral::RigidWalls { friction: 0.0 };
+    let params = common::params(&scene);
+    let (world, _) = protocol::prepare(&params, &()).unwrap();
+    let run = protocol::run_test(world, 150.0e3, &params, &(), &mut |_| Ok(())).unwrap();
+    let shear = &run.records[1..];
+    let mean = shear.iter().map(|r| r.sigma3_kpa).sum::<f64>() / shear.len() as f64;
+    // A proportional servo lags a dilating specimen by about v k Δt / (α A): with the walls
+    // moving out at ~0.02 m/s, Σk ~ 1e10 N/m, Δt ~ 2e-7 s, α = 0.5 and A = 0.02 m² that is
+    // ~4 kPa, hence 5 % here; the membrane has no such lag (tests/membrane_servo.rs).
+    assert!(
+        (mean - 150.0).abs() < 0.05 * 150.0,
+        "mean lateral stress {mean} kPa"
+    );
+}
+
+#[test]
+fn oedometer_keeps_the_width_and_gives_k0_below_one() {
+    let mut scene = common::small_scene();
+    scene.protocol.test = TestKind::Oedometer;
+    scene.contact.bond.bond_rate = 0.0;
+    scene.protocol.final_strain = 0.004;
+    let params = common::params(&scene);
+    let (world, _) = protocol::prepare(&params, &()).unwrap();
+    let width = world.width();
+    let mut last = None;
+    let run = protocol::run_test(world, 0.0, &params, &(), &mut |r| {
+        last = Some(r.clone());
+        Ok(())
+    })
+    .unwrap();
+    let r = last.unwrap();
+    assert_eq!(run.records.last(), Some(&r), "the sink saw every record");
+    assert!(
+        r.sigma1_kpa > 10.0,
+        "the platen loads the specimen: σ1 = {}",
+        r.sigma1_kpa
+    );
+    let k0 = r.sigma3_kpa / r.sigma1_kpa;
+    assert!(k0 > 0.0 && k0 < 1.0, "K0 = {k0}");
+    // Volumetric strain equals axial strain when the width is fixed.
+    assert!((r.volumetric_strain - r.axial_strain).abs() < 1e-9, "{r:?}");
+    assert!(width > 0.0);
+}
+
+#[test]
+fn a_specimen_written_out_loads_back_from_csv() {
+    let params = common::params(&common::small_scene());
+    let (world, _) = protocol::prepare(&params, &()).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("specimen.csv");
+    loess_dem::output::write_particles(&file, world.discs.grains()).unwrap();
+    let mut scene = common::small_scene();
+    scene.specimen.particles = Particles::FromCsv(file);
+    let params = common::params(&scene);
+    let (loaded, report) = protocol::prepare(&params, &()).unwrap();
+    assert_eq!(loaded.discs.grains, world.discs.grains);
+    let (a, b) = (world.discs.grain_area(), loaded.discs.grain_area());
+    assert!((a - b).abs() < 1e-12 * a, "same solid area");
+    assert!(report.bonds.contacts_at_bonding > 0);
+}
+
+#[test]
+fn a_snapshot_continues_bit_for_bit_with_a_fresh_pipeline() {
+    let params = common::params(&common::small_scene());
+    let (mut world, _) = protocol::prepare(&params, &()).unwrap();
+    world.control.platens = loess_dem::world::PlatenDrive::Velocity {
+        speed: 0.05,
+        top_only: false,
+    };
+    let sp = step_params(&params, world.discs.mean_grain_radius(), false);
+    let mut pipeline = StepPipeline::new();
+    for _ in 0..500 {
+        pipeline.step(&mut world, &sp).unwrap();
+    }
+    let text = serde_json::to_string(&world).unwrap();
+    let mut restored: World = serde_json::from_str(&text).unwrap();
+    let mut fresh = StepPipeline::new();
+    for k in 0..3000 {
+        pipeline.step(&mut world, &sp).unwrap();
+        fresh.step(&mut restored, &sp).unwrap();
+    }
+    assert!(
+        world.verlet.refreshes > 1,
+        "the run crossed neighbour refreshes"
+    );
+    assert_eq!(
+        serde_json::to_string(&world).unwrap(),
+        serde_json::to_string(&restored).unwrap()
+    );
+}
