@@ -87,7 +87,7 @@ fn a_snapshot_continues_bit_for_bit_with_a_fresh_pipeline() {
     let text = serde_json::to_string(&world).unwrap();
     let mut restored: World = serde_json::from_str(&text).unwrap();
     let mut fresh = StepPipeline::new();
-    for k in 0..3000 {
+    for _ in 0..3000 {
         pipeline.step(&mut world, &sp).unwrap();
         fresh.step(&mut restored, &sp).unwrap();
     }

@@ -91,7 +91,7 @@ impl StressMeter {
             bonds_intact: b.intact(),
             bonds_broken_tension: b.broken_tension,
             bonds_broken_shear: b.broken_shear,
-            contacts: world.stats.grain_contacts,
+            contacts: world.grain_contacts(),
         }
     }
 }

@@ -59,22 +59,20 @@ pub fn wall_disc(wall: &Wall, disc: &Disc) -> Option<ContactGeometry> {
     })
 }
 
-/// parry's ball–cuboid contact query within `prediction` [m] of touching.
+/// parry's cuboid–ball contact query within `prediction` [m] of touching, in the world frame
+/// (walls are not rotated). The typed query, not the `dyn Shape` dispatcher: the dispatcher's
+/// downcasts cost more than the whole disc–disc law.
 #[inline]
 pub fn wall_query(
     wall: &Wall,
     disc: &Disc,
     prediction: f64,
 ) -> Option<parry2d_f64::query::Contact> {
-    let wall_pose = Pose::from_translation(to_glam(wall.centre));
-    let disc_pose = Pose::from_translation(to_glam(disc.pos));
-    parry2d_f64::query::contact(
-        &wall_pose,
+    let relative = Pose::from_translation(to_glam(disc.pos - wall.centre));
+    parry2d_f64::query::details::contact_convex_polyhedron_ball(
+        &relative,
         &Cuboid::new(to_glam(wall.half_extents)),
-        &disc_pose,
         &Ball::new(disc.radius),
         prediction,
     )
-    .ok()
-    .flatten()
 }

@@ -6,26 +6,25 @@ use crate::world::membrane::Membrane;
 use crate::world::walls::{WallRole, WallSet};
 use crate::world::{VerletState, Wrench};
 
-/// Local damping force of one degree of freedom: `−α |F| sign(v)` (SPEC §2).
-#[inline]
+/// Local damping force of one degree of freedom: `F − α |F| sign(v)`, `sign(0) = 0` (SPEC §2).
+#[inline(always)]
 fn damped(force: f64, velocity: f64, alpha: f64) -> f64 {
-    force - alpha * force.abs() * velocity.signum()
+    let sign = (velocity > 0.0) as i32 as f64 - (velocity < 0.0) as i32 as f64;
+    force - alpha * force.abs() * sign
 }
 
-/// Advances the grains by `dt`; returns Σ |unbalanced force| and updates the Verlet
-/// displacement record. A non-finite state is reported as the first offending disc.
+/// Advances the grains by `dt` and updates the Verlet displacement record. Returns the first
+/// disc whose state became non-finite, if any (checked once per step on a running sum).
 pub fn grains(
     discs: &mut [Disc],
     forces: &[Wrench],
     alpha: f64,
     dt: f64,
     verlet: &mut VerletState,
-) -> (f64, Option<usize>) {
-    let mut unbalanced = 0.0;
+) -> Option<usize> {
     let mut max_move2: f64 = 0.0;
-    let mut bad = None;
-    for (k, (d, w)) in discs.iter_mut().zip(forces).enumerate() {
-        unbalanced += w.force.norm();
+    let mut check = 0.0;
+    for ((d, w), reference) in discs.iter_mut().zip(forces).zip(&verlet.disc_ref) {
         let f = Vec2::new(
             damped(w.force.x, d.vel.x, alpha),
             damped(w.force.y, d.vel.y, alpha),
@@ -34,13 +33,18 @@ pub fn grains(
         d.pos += d.vel * dt;
         d.omega += damped(w.torque, d.omega, alpha) * (dt / d.inertia);
         d.angle += d.omega * dt;
-        max_move2 = max_move2.max((d.pos - verlet.disc_ref[k]).norm_squared());
-        if bad.is_none() && !(d.pos.x.is_finite() && d.pos.y.is_finite() && d.omega.is_finite()) {
-            bad = Some(k);
-        }
+        let moved = (d.pos - reference).norm_squared();
+        max_move2 = max_move2.max(moved);
+        check += moved + d.omega;
     }
     verlet.max_disc_move = verlet.max_disc_move.max(max_move2.sqrt());
-    (unbalanced, bad)
+    if check.is_finite() {
+        None
+    } else {
+        discs
+            .iter()
+            .position(|d| !(d.pos.x.is_finite() && d.pos.y.is_finite() && d.omega.is_finite()))
+    }
 }
 
 /// Advances the walls at their velocities.

@@ -14,7 +14,7 @@ use crate::params::{ContactLaw, ServoParams};
 use crate::world::contacts::Contact;
 use crate::world::discs::DiscSet;
 use crate::world::walls::WallSet;
-use crate::world::{StepStats, World, Wrench};
+use crate::world::{World, Wrench};
 use neighbours::{BroadPhase, PairKinds};
 
 /// Settings of the step loop, fixed during a stage.
@@ -66,8 +66,7 @@ impl StepPipeline {
         let (dt, step) = (world.clock.dt, world.clock.step);
         world.forces.clear();
         world.forces.resize(world.discs.len(), Wrench::default());
-        let mut stats = StepStats::default();
-        let overlap = disc_pass(world, dt, step, params.max_overlap_ratio, &mut stats);
+        let overlap = disc_pass(world, dt, step, params.max_overlap_ratio);
         wall_pass(
             &world.discs,
             &mut world.walls,
@@ -75,7 +74,6 @@ impl StepPipeline {
             &mut world.forces,
             dt,
             step,
-            &mut stats,
         );
         if let Some(m) = &mut world.membrane {
             membrane_pressure::apply(&world.discs.discs, m, &mut world.forces);
@@ -83,14 +81,13 @@ impl StepPipeline {
         servo::drive(world, &params.servo, dt);
         let alpha = params.law.local_damping;
         let grains = world.discs.grains;
-        let (unbalanced, bad) = integrate::grains(
+        let bad = integrate::grains(
             &mut world.discs.discs[..grains],
             &world.forces[..grains],
             alpha,
             dt,
             &mut world.verlet,
         );
-        stats.unbalanced_sum = unbalanced;
         integrate::walls(&mut world.walls, dt);
         if let Some(m) = &world.membrane {
             // Undamped: local damping of these light discs would bias the force they pass on,
@@ -105,7 +102,6 @@ impl StepPipeline {
                 &mut world.verlet,
             );
         }
-        world.stats = stats;
         world.clock.step += 1;
         world.clock.time += dt;
         if let Some(k) = bad {
@@ -131,13 +127,7 @@ impl StepPipeline {
 
 /// Disc–disc contacts: geometry, law, and the forces summed onto both discs in table order
 /// (deterministic). Returns the first overlap beyond `max_overlap` of the smaller radius.
-fn disc_pass(
-    world: &mut World,
-    dt: f64,
-    step: u64,
-    max_overlap: f64,
-    stats: &mut StepStats,
-) -> Option<(u32, u32, f64)> {
+fn disc_pass(world: &mut World, dt: f64, step: u64, max_overlap: f64) -> Option<(u32, u32, f64)> {
     let discs = &world.discs;
     let forces = &mut world.forces;
     let mut violation = None;
@@ -162,11 +152,6 @@ fn disc_pass(
         forces[j].torque -= g.arm_b * f.shear;
         forces[i].force -= force;
         forces[i].torque -= g.arm_a * f.shear;
-        stats.contact_force_sum += f.normal.abs();
-        stats.active_contacts += 1;
-        if discs.is_grain(j) {
-            stats.grain_contacts += 1;
-        }
     }
     violation
 }
@@ -179,7 +164,6 @@ fn wall_pass(
     forces: &mut [Wrench],
     dt: f64,
     step: u64,
-    stats: &mut StepStats,
 ) {
     for w in &mut walls.walls {
         w.force = crate::math::Vec2::zeros();
@@ -203,8 +187,6 @@ fn wall_pass(
         forces[j].torque -= g.arm_b * f.shear;
         wall.force -= force;
         wall.stiffness += c.kn;
-        stats.contact_force_sum += f.normal.abs();
-        stats.active_contacts += 1;
     }
 }
 

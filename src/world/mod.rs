@@ -94,19 +94,6 @@ pub struct VerletState {
     pub refreshes: u64,
 }
 
-/// Sums gathered during the last step, for equilibrium checks and records.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
-pub struct StepStats {
-    /// Σ |normal contact force| over force-carrying contacts [N].
-    pub contact_force_sum: f64,
-    /// Force-carrying grain–grain contacts.
-    pub grain_contacts: usize,
-    /// Force-carrying contacts of all kinds.
-    pub active_contacts: usize,
-    /// Σ |unbalanced force| over grains [N].
-    pub unbalanced_sum: f64,
-}
-
 /// The whole simulation state.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct World {
@@ -130,8 +117,6 @@ pub struct World {
     pub control: Control,
     /// Verlet list reference state.
     pub verlet: VerletState,
-    /// Statistics of the last step.
-    pub stats: StepStats,
     /// The run's random stream.
     pub rng: ChaCha8Rng,
 }
@@ -153,7 +138,6 @@ impl World {
                 lateral: LateralDrive::Fixed,
             },
             verlet: VerletState::default(),
-            stats: StepStats::default(),
             rng,
         }
     }
@@ -221,17 +205,33 @@ impl World {
         f / (self.height() * THICKNESS)
     }
 
-    /// Unbalanced-force ratio: mean unbalanced grain force over mean contact force, the
-    /// latter floored at `floor` [N] so that a force-free loose packing reads as balanced.
+    /// Whether a contact record carried force in the last step.
+    fn carries_force(c: &Contact) -> bool {
+        c.force_n != 0.0 || c.force_s != 0.0
+    }
+
+    /// Force-carrying grain–grain contacts in the last step.
+    pub fn grain_contacts(&self) -> usize {
+        self.contacts
+            .iter()
+            .filter(|c| self.discs.is_grain(c.j as usize) && Self::carries_force(c))
+            .count()
+    }
+
+    /// Unbalanced-force ratio of the last step: mean unbalanced grain force over mean normal
+    /// contact force, the latter floored at `floor` [N] so that a force-free loose packing
+    /// reads as balanced. Computed from the force buffer and the contact records on demand.
     pub fn unbalanced_ratio(&self, floor: f64) -> f64 {
-        let s = &self.stats;
-        let mean_unbalanced = s.unbalanced_sum / self.discs.grains.max(1) as f64;
-        let mean_contact = if s.active_contacts > 0 {
-            s.contact_force_sum / s.active_contacts as f64
-        } else {
-            0.0
-        };
-        mean_unbalanced / mean_contact.max(floor)
+        let grains = self.discs.grains.min(self.forces.len());
+        let unbalanced: f64 = self.forces[..grains].iter().map(|w| w.force.norm()).sum();
+        let (sum, count) = self
+            .contacts
+            .iter()
+            .chain(&self.wall_contacts)
+            .filter(|c| Self::carries_force(c))
+            .fold((0.0, 0usize), |(s, n), c| (s + c.force_n.abs(), n + 1));
+        let mean_contact = if count > 0 { sum / count as f64 } else { 0.0 };
+        unbalanced / grains.max(1) as f64 / mean_contact.max(floor)
     }
 
     /// Grain porosity inside the boundary.
@@ -241,6 +241,6 @@ impl World {
 
     /// Mean coordination number of the grains (force-carrying grain–grain contacts).
     pub fn coordination(&self) -> f64 {
-        2.0 * self.stats.grain_contacts as f64 / self.discs.grains.max(1) as f64
+        2.0 * self.grain_contacts() as f64 / self.discs.grains.max(1) as f64
     }
 }
