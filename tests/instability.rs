@@ -2,13 +2,8 @@
 
 mod common;
 use loess_dem::Error;
-use loess_dem::math::Vec2;
 use loess_dem::protocol::step_params;
 use loess_dem::step::StepPipeline;
-use loess_dem::world::World;
-use loess_dem::world::discs::{Disc, DiscSet};
-use loess_dem::world::walls::WallSet;
-use rand::SeedableRng;
 
 /// Two discs closing at `speed` [m/s], stepped until something happens.
 fn collide(speed: f64, dt_safety: f64) -> Result<(), Error> {
@@ -16,15 +11,7 @@ fn collide(speed: f64, dt_safety: f64) -> Result<(), Error> {
     scene.numerics.dt_safety = dt_safety;
     let params = common::params(&scene);
     let r = 0.5e-3;
-    let mut a = Disc::new(Vec2::new(4.0e-3, 10.0e-3), r, 2716.0);
-    let mut b = Disc::new(Vec2::new(4.0e-3 + 2.0 * r + 1e-6, 10.0e-3), r, 2716.0);
-    a.vel.x = speed;
-    b.vel.x = -speed;
-    let mut world = World::new(
-        DiscSet::from_grains(vec![a, b]),
-        WallSet::rigid_box(10.0e-3, 20.0e-3, 2.0e-3),
-        rand_chacha::ChaCha8Rng::seed_from_u64(1),
-    );
+    let mut world = common::head_on_pair(r, speed);
     let sp = step_params(&params, r, false);
     let mut pipeline = StepPipeline::new();
     for _ in 0..20_000 {

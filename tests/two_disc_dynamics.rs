@@ -3,13 +3,8 @@
 //! `v sqrt(m_eff / kn)`, and (undamped) the same speed after as before.
 
 mod common;
-use loess_dem::math::Vec2;
 use loess_dem::protocol::step_params;
 use loess_dem::step::StepPipeline;
-use loess_dem::world::World;
-use loess_dem::world::discs::{Disc, DiscSet};
-use loess_dem::world::walls::WallSet;
-use rand::SeedableRng;
 
 #[test]
 fn undamped_head_on_collision_matches_the_closed_form() {
@@ -19,15 +14,8 @@ fn undamped_head_on_collision_matches_the_closed_form() {
     scene.numerics.dt_safety = 0.1;
     let params = common::params(&scene);
     let (r, v) = (0.5e-3, 0.05);
-    let mut a = Disc::new(Vec2::new(5.0e-3, 10.0e-3), r, 2716.0);
-    let mut b = Disc::new(Vec2::new(5.0e-3 + 2.0 * r + 1.0e-6, 10.0e-3), r, 2716.0);
-    a.vel.x = v;
-    b.vel.x = -v;
-    let mut world = World::new(
-        DiscSet::from_grains(vec![a, b]),
-        WallSet::rigid_box(10.0e-3, 20.0e-3, 2.0e-3),
-        rand_chacha::ChaCha8Rng::seed_from_u64(1),
-    );
+    let mut world = common::head_on_pair(r, v);
+    let a = world.discs.discs[0];
     let sp = step_params(&params, r, false);
     let mut pipeline = StepPipeline::new();
     let kn = match params.law.stiffness {
