@@ -4,7 +4,7 @@ use crate::error::Result;
 use crate::job::{self, JobOptions};
 use crate::params::Params;
 use crate::protocol::Monitor;
-use crate::scene::{Scene, TestKind, validate};
+use crate::scene::{Scene, TestKind, overrides, validate};
 use crate::specimen::psd;
 use crate::step::law::linear;
 use clap::{Parser, Subcommand};
@@ -38,6 +38,10 @@ pub enum Command {
         /// Seed of the random stream, replacing the scene's.
         #[arg(long)]
         seed: Option<u64>,
+        /// Override a scene field, e.g. `--set bond_rate=0.4` or
+        /// `--set protocol.confining_kpa=[100,300]` (repeatable; see docs/scene.md).
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        overrides: Vec<String>,
         /// No progress bars.
         #[arg(long, short)]
         quiet: bool,
@@ -57,9 +61,13 @@ pub fn run(cli: Cli) -> Result<()> {
             out,
             threads,
             seed,
+            overrides,
             quiet,
         } => {
             let mut s = Scene::load(&scene)?;
+            for o in &overrides {
+                overrides::apply(&mut s, o, &scene)?;
+            }
             if let Some(seed) = seed {
                 s.seed = seed;
             }

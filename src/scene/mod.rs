@@ -5,6 +5,7 @@
 //! their unit (`_kpa`, `_mm`, `_g_cm3`, `_m_s`); [`validate`] converts them to SI once and checks
 //! every range. `docs/scene.md` is the user-facing reference of this schema.
 
+pub mod overrides;
 pub mod validate;
 
 use crate::error::{Error, Result};
