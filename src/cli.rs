@@ -46,6 +46,35 @@ pub enum Command {
         #[arg(long, short)]
         quiet: bool,
     },
+    /// Run the scene's parameter sweep: one case per combination, cases in parallel.
+    Sweep {
+        /// Scene file (RON) with a `sweep`.
+        scene: PathBuf,
+        /// Output folder [default: out/<scene name>/].
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Worker threads [default: one per core]; results do not depend on it.
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Override a scene field in every case (repeatable).
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        overrides: Vec<String>,
+        /// Run only the cases whose index is K modulo N (K from 0), e.g. one task of a Slurm array.
+        #[arg(long, value_name = "K/N")]
+        shard: Option<crate::sweep::Shard>,
+        /// No progress bars.
+        #[arg(long, short)]
+        quiet: bool,
+    },
+    /// Join the sweep.json of shard folders into one sweep.csv and sweep.json.
+    Merge {
+        /// Shard output folders.
+        #[arg(required = true)]
+        dirs: Vec<PathBuf>,
+        /// Folder for the merged table.
+        #[arg(long, default_value = "out/merged")]
+        out: PathBuf,
+    },
     /// Validate a scene and print what it derives, without running it.
     Check {
         /// Scene file (RON).
@@ -103,12 +132,61 @@ pub fn run(cli: Cli) -> Result<()> {
             }
             Ok(())
         }
+        Command::Sweep {
+            scene,
+            out,
+            threads,
+            overrides,
+            shard,
+            quiet,
+        } => {
+            let mut s = Scene::load(&scene)?;
+            for o in &overrides {
+                overrides::apply(&mut s, o, &scene)?;
+            }
+            let out_dir = out.unwrap_or_else(|| Path::new("out").join(&s.name));
+            let bars = Bars::new(quiet);
+            let result = crate::sweep::run(&s, &scene, &out_dir, threads, shard, &bars);
+            bars.clear();
+            print_sweep(&result?, &out_dir)
+        }
+        Command::Merge { dirs, out } => {
+            let report = crate::sweep::merge(&dirs, &out)?;
+            print_sweep(&report, &out)
+        }
         Command::Check { scene } => {
             let s = Scene::load(&scene)?;
             let params = validate::validate(&s, &scene)?;
             print!("{}", describe(&params));
             Ok(())
         }
+    }
+}
+
+/// Prints a sweep's table location and its failed cases; failed cases make an error.
+fn print_sweep(report: &crate::sweep::SweepReport, out: &Path) -> Result<()> {
+    let failed: Vec<_> = report.cases.iter().filter(|c| c.error.is_some()).collect();
+    println!(
+        "{}: {} of {} cases, {} failed; table in {}",
+        report.scene,
+        report.cases.len(),
+        report.total_cases,
+        failed.len(),
+        out.join("sweep.csv").display()
+    );
+    for c in &failed {
+        println!(
+            "  case {}: {}",
+            c.case.index,
+            c.error.as_deref().unwrap_or_default()
+        );
+    }
+    match failed.len() {
+        0 => Ok(()),
+        n => Err(crate::Error::CasesFailed {
+            failed: n,
+            total: report.cases.len(),
+        }),
     }
 }
 

@@ -58,6 +58,14 @@ pub enum Error {
         /// What was detected, with the values.
         cause: String,
     },
+    /// Some cases of a sweep failed; the others and the table were written.
+    #[error("{failed} of {total} sweep cases failed (see sweep.csv)")]
+    CasesFailed {
+        /// Failed cases.
+        failed: usize,
+        /// Cases run.
+        total: usize,
+    },
     /// The run was interrupted by the user.
     #[error("interrupted")]
     Interrupted,

@@ -92,29 +92,43 @@ pub struct JobOptions {
     pub threads: Option<usize>,
 }
 
-/// Runs `scene` (read from `scene_path`) and writes its outputs into `options.out_dir`.
-/// A failed test is reported in the summary and makes the job return its error, after
-/// everything else is written.
+/// Runs `scene` (read from `scene_path`) and writes its outputs into `options.out_dir`, on a
+/// thread pool of its own. A failed test is reported in the summary and makes the job return
+/// its error, after everything else is written.
 pub fn run(
     scene: &Scene,
     scene_path: &Path,
     options: &JobOptions,
     monitor: &dyn Monitor,
 ) -> Result<Summary> {
-    let start = Instant::now();
-    let params = validate::validate(scene, scene_path)?;
-    let out = &options.out_dir;
-    std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
-    output::write_text(&out.join("scene.resolved.ron"), &scene.to_ron())?;
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(options.threads.unwrap_or(0))
+    let pool = thread_pool(options.threads, scene_path)?;
+    pool.install(|| run_here(scene, scene_path, &options.out_dir, monitor))
+}
+
+/// A rayon pool of `threads` workers (`None`: one per core).
+pub fn thread_pool(threads: Option<usize>, scene_path: &Path) -> Result<rayon::ThreadPool> {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads.unwrap_or(0))
         .build()
         .map_err(|e| Error::Invalid {
             path: scene_path.to_path_buf(),
             field: "--threads".into(),
             reason: e.to_string(),
-        })?;
-    pool.install(|| run_in_pool(&params, out, monitor, start))
+        })
+}
+
+/// [`run`] on the current rayon pool (a sweep runs its cases this way, side by side).
+pub fn run_here(
+    scene: &Scene,
+    scene_path: &Path,
+    out: &Path,
+    monitor: &dyn Monitor,
+) -> Result<Summary> {
+    let start = Instant::now();
+    let params = validate::validate(scene, scene_path)?;
+    std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
+    output::write_text(&out.join("scene.resolved.ron"), &scene.to_ron())?;
+    run_in_pool(&params, out, monitor, start)
 }
 
 fn part_path(out: &Path, confining: f64) -> PathBuf {

@@ -27,6 +27,7 @@ pub mod records;
 pub mod scene;
 pub mod specimen;
 pub mod step;
+pub mod sweep;
 pub mod world;
 
 pub use error::{Error, Result};

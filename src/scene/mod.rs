@@ -34,6 +34,46 @@ pub struct Scene {
     pub numerics: Numerics,
     /// Which outputs to write.
     pub output: Output,
+    /// Parameter sweep run by `loess-dem sweep` (ignored by `run`).
+    pub sweep: Option<Sweep>,
+}
+
+/// A parameter study: every case is the scene with some fields overridden.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Sweep {
+    /// How the value lists combine.
+    pub mode: SweepMode,
+    /// The swept fields, each with its values.
+    pub parameters: Vec<SweepParameter>,
+}
+
+impl Default for Sweep {
+    fn default() -> Self {
+        Sweep {
+            mode: SweepMode::Grid,
+            parameters: Vec::new(),
+        }
+    }
+}
+
+/// How the value lists of a sweep combine.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum SweepMode {
+    /// Every combination; the first parameter varies slowest.
+    Grid,
+    /// The k-th values of every list together; the lists have equal lengths.
+    Zip,
+}
+
+/// One swept field.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SweepParameter {
+    /// The field, as for `--set`: a dotted path or a unique field name.
+    pub key: String,
+    /// Its values.
+    pub values: Vec<f64>,
 }
 
 impl Default for Scene {
@@ -48,6 +88,7 @@ impl Default for Scene {
             protocol: Protocol::default(),
             numerics: Numerics::default(),
             output: Output::default(),
+            sweep: None,
         }
     }
 }

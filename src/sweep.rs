@@ -1,0 +1,321 @@
+//! Parameter sweeps: one job per case, cases in parallel, one table for the whole study.
+//!
+//! A case is the scene with the swept fields overridden ([`crate::scene::overrides`]). Its
+//! result depends only on the scene and its values, never on which other cases ran or on the
+//! thread count, so `--shard K/N` (every N-th case, from case K) on several machines and
+//! [`merge`] of their folders give the same `sweep.csv` as one machine.
+
+use crate::error::{Error, Result};
+use crate::job;
+use crate::output;
+use crate::protocol::Monitor;
+use crate::scene::{Scene, SweepMode, overrides};
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+
+/// One case of a sweep.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Case {
+    /// Index in the full sweep.
+    pub index: usize,
+    /// The value of each swept key, in the sweep's order.
+    pub values: Vec<f64>,
+}
+
+/// What one case produced (a row of `sweep.csv`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CaseResult {
+    /// The case.
+    pub case: Case,
+    /// Its output folder, relative to the sweep's.
+    pub folder: String,
+    /// Confining pressures that finished [kPa].
+    pub confining_kpa: Vec<f64>,
+    /// Strength at each of them [kPa].
+    pub strength_kpa: Vec<f64>,
+    /// Modulus of the first test [kPa].
+    pub modulus_kpa: Option<f64>,
+    /// Mohr–Coulomb cohesion [kPa].
+    pub cohesion_kpa: Option<f64>,
+    /// Mohr–Coulomb friction angle [°].
+    pub friction_angle_deg: Option<f64>,
+    /// R² of the Mohr–Coulomb fit.
+    pub r2: Option<f64>,
+    /// Wall-clock time of the case [s].
+    pub wall_seconds: f64,
+    /// The error that stopped the case, if any.
+    pub error: Option<String>,
+}
+
+/// `sweep.json`: the swept keys and every case's result, by case index.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SweepReport {
+    /// Scene name.
+    pub scene: String,
+    /// Swept keys.
+    pub keys: Vec<String>,
+    /// Number of cases in the whole sweep (all shards).
+    pub total_cases: usize,
+    /// Results, sorted by case index.
+    pub cases: Vec<CaseResult>,
+}
+
+/// Every case of the scene's sweep, in order.
+pub fn cases(scene: &Scene, path: &Path) -> Result<Vec<Case>> {
+    let invalid = |reason: String| Error::Invalid {
+        path: path.to_path_buf(),
+        field: "sweep".into(),
+        reason,
+    };
+    let sweep = scene.sweep.as_ref().ok_or_else(|| {
+        invalid("the scene declares no sweep: add sweep: Some((parameters: [...]))".into())
+    })?;
+    let lists: Vec<&Vec<f64>> = sweep.parameters.iter().map(|p| &p.values).collect();
+    if lists.is_empty() || lists.iter().any(|l| l.is_empty()) {
+        return Err(invalid(
+            "needs at least one parameter, each with at least one value".into(),
+        ));
+    }
+    let values: Vec<Vec<f64>> = match sweep.mode {
+        SweepMode::Zip => {
+            let n = lists[0].len();
+            if lists.iter().any(|l| l.len() != n) {
+                return Err(invalid("Zip needs value lists of equal length".into()));
+            }
+            (0..n)
+                .map(|k| lists.iter().map(|l| l[k]).collect())
+                .collect()
+        }
+        SweepMode::Grid => lists.iter().fold(vec![Vec::new()], |acc, list| {
+            acc.iter()
+                .flat_map(|prefix| {
+                    list.iter().map(move |&v| {
+                        let mut row = prefix.clone();
+                        row.push(v);
+                        row
+                    })
+                })
+                .collect()
+        }),
+    };
+    Ok(values
+        .into_iter()
+        .enumerate()
+        .map(|(index, values)| Case { index, values })
+        .collect())
+}
+
+/// The scene of one case: the sweep removed, the values set, the name suffixed.
+pub fn case_scene(scene: &Scene, case: &Case, path: &Path) -> Result<Scene> {
+    let mut s = scene.clone();
+    let keys: Vec<String> = keys(scene);
+    s.sweep = None;
+    s.name = format!("{}_case{:03}", scene.name, case.index);
+    for (key, value) in keys.iter().zip(&case.values) {
+        overrides::apply(&mut s, &format!("{key}={value:?}"), path)?;
+    }
+    Ok(s)
+}
+
+fn keys(scene: &Scene) -> Vec<String> {
+    scene
+        .sweep
+        .iter()
+        .flat_map(|s| s.parameters.iter().map(|p| p.key.clone()))
+        .collect()
+}
+
+/// A shard `K/N`: cases whose index is K modulo N (K from 0).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Shard {
+    /// This shard, `0 ≤ k < n`.
+    pub k: usize,
+    /// Number of shards.
+    pub n: usize,
+}
+
+impl std::str::FromStr for Shard {
+    type Err = String;
+    fn from_str(s: &str) -> std::result::Result<Self, String> {
+        let (k, n) = s
+            .split_once('/')
+            .ok_or("a shard is written K/N, e.g. 0/4")?;
+        let (k, n): (usize, usize) = (
+            k.trim()
+                .parse()
+                .map_err(|_| format!("K in {s} is not a number"))?,
+            n.trim()
+                .parse()
+                .map_err(|_| format!("N in {s} is not a number"))?,
+        );
+        if n == 0 || k >= n {
+            return Err(format!("{s}: needs 0 <= K < N"));
+        }
+        Ok(Shard { k, n })
+    }
+}
+
+/// Runs the sweep of `scene` (or one shard of it) into `out`, cases in parallel; every case
+/// that fails is reported with its error and the others are kept.
+pub fn run(
+    scene: &Scene,
+    path: &Path,
+    out: &Path,
+    threads: Option<usize>,
+    shard: Option<Shard>,
+    monitor: &dyn Monitor,
+) -> Result<SweepReport> {
+    let all = cases(scene, path)?;
+    let total_cases = all.len();
+    let mine: Vec<Case> = all
+        .into_iter()
+        .filter(|c| shard.is_none_or(|s| c.index % s.n == s.k))
+        .collect();
+    // Check every case's overrides before running any.
+    let scenes: Vec<Scene> = mine
+        .iter()
+        .map(|c| case_scene(scene, c, path))
+        .collect::<Result<_>>()?;
+    std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
+    let pool = job::thread_pool(threads, path)?;
+    let cases: Vec<CaseResult> = pool.install(|| {
+        mine.par_iter()
+            .zip(&scenes)
+            .map(|(case, s)| {
+                let folder = format!("case_{:03}", case.index);
+                let start = std::time::Instant::now();
+                let result = job::run_here(s, path, &out.join(&folder), monitor);
+                row(case.clone(), folder, result, start.elapsed().as_secs_f64())
+            })
+            .collect()
+    });
+    let report = SweepReport {
+        scene: scene.name.clone(),
+        keys: keys(scene),
+        total_cases,
+        cases,
+    };
+    write(&report, out)?;
+    Ok(report)
+}
+
+fn row(case: Case, folder: String, result: Result<job::Summary>, secs: f64) -> CaseResult {
+    match result {
+        Ok(s) => CaseResult {
+            case,
+            folder,
+            confining_kpa: s.tests.iter().map(|t| t.confining_kpa).collect(),
+            strength_kpa: s.tests.iter().map(|t| t.strength_kpa).collect(),
+            modulus_kpa: s.tests.first().and_then(|t| t.modulus_kpa),
+            cohesion_kpa: s.mohr_coulomb.map(|m| m.cohesion_kpa),
+            friction_angle_deg: s.mohr_coulomb.map(|m| m.friction_angle_deg),
+            r2: s.mohr_coulomb.map(|m| m.r2),
+            wall_seconds: secs,
+            error: None,
+        },
+        Err(e) => CaseResult {
+            case,
+            folder,
+            confining_kpa: Vec::new(),
+            strength_kpa: Vec::new(),
+            modulus_kpa: None,
+            cohesion_kpa: None,
+            friction_angle_deg: None,
+            r2: None,
+            wall_seconds: secs,
+            error: Some(e.to_string()),
+        },
+    }
+}
+
+/// Writes `sweep.json` and `sweep.csv` of a report into `out`.
+pub fn write(report: &SweepReport, out: &Path) -> Result<()> {
+    output::write_json(&out.join("sweep.json"), report)?;
+    output::write_text(&out.join("sweep.csv"), &table(report))
+}
+
+/// `sweep.csv`: a row per case, the swept values, strength per σ3, modulus, c, φ, R², time.
+pub fn table(report: &SweepReport) -> String {
+    let mut pressures: Vec<f64> = report
+        .cases
+        .iter()
+        .flat_map(|c| c.confining_kpa.iter().copied())
+        .collect();
+    pressures.sort_by(f64::total_cmp);
+    pressures.dedup();
+    let mut header = vec!["case".to_string()];
+    header.extend(report.keys.iter().cloned());
+    header.extend(pressures.iter().map(|p| format!("strength_{p}kpa")));
+    header.extend(
+        [
+            "modulus_kpa",
+            "cohesion_kpa",
+            "friction_angle_deg",
+            "r2",
+            "wall_seconds",
+            "error",
+        ]
+        .map(String::from),
+    );
+    let opt = |v: Option<f64>| v.map_or(String::new(), |v| v.to_string());
+    let mut text = header.join(",") + "\n";
+    for c in &report.cases {
+        let mut cells = vec![c.case.index.to_string()];
+        cells.extend(c.case.values.iter().map(|v| v.to_string()));
+        cells.extend(pressures.iter().map(|p| {
+            opt(c
+                .confining_kpa
+                .iter()
+                .position(|q| q == p)
+                .map(|k| c.strength_kpa[k]))
+        }));
+        cells.extend([
+            opt(c.modulus_kpa),
+            opt(c.cohesion_kpa),
+            opt(c.friction_angle_deg),
+            opt(c.r2),
+            c.wall_seconds.to_string(),
+            c.error.as_deref().unwrap_or("").replace([',', '\n'], ";"),
+        ]);
+        text += &(cells.join(",") + "\n");
+    }
+    text
+}
+
+/// Joins the `sweep.json` of several shard folders into one report written to `out`.
+pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<SweepReport> {
+    let mut merged: Option<SweepReport> = None;
+    for dir in dirs {
+        let file = dir.join("sweep.json");
+        let text = std::fs::read_to_string(&file).map_err(|e| Error::io(&file, e))?;
+        let part: SweepReport = serde_json::from_str(&text).map_err(|e| Error::Invalid {
+            path: file.clone(),
+            field: "sweep.json".into(),
+            reason: e.to_string(),
+        })?;
+        match &mut merged {
+            None => merged = Some(part),
+            Some(m) => {
+                if m.keys != part.keys || m.total_cases != part.total_cases {
+                    return Err(Error::Invalid {
+                        path: file,
+                        field: "keys".into(),
+                        reason: "this shard belongs to another sweep".into(),
+                    });
+                }
+                m.cases.extend(part.cases);
+            }
+        }
+    }
+    let mut report = merged.ok_or_else(|| Error::Invalid {
+        path: out.to_path_buf(),
+        field: "DIR".into(),
+        reason: "merge needs at least one folder".into(),
+    })?;
+    report.cases.sort_by_key(|c| c.case.index);
+    report.cases.dedup_by_key(|c| c.case.index);
+    std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
+    write(&report, out)?;
+    Ok(report)
+}

@@ -1,0 +1,112 @@
+//! Sweeps: grid and zip cases, shards merged into the single-machine table, failures kept.
+
+mod common;
+use loess_dem::scene::{Sweep, SweepMode, SweepParameter};
+use loess_dem::sweep::{self, Shard};
+use std::path::Path;
+
+fn scene() -> loess_dem::scene::Scene {
+    let mut s = common::small_scene();
+    s.protocol.final_strain = 0.003;
+    s.sweep = Some(Sweep {
+        mode: SweepMode::Grid,
+        parameters: vec![
+            SweepParameter {
+                key: "bond_rate".into(),
+                values: vec![1.0, 0.0],
+            },
+            SweepParameter {
+                key: "dt_safety".into(),
+                values: vec![0.8, 5.0],
+            },
+        ],
+    });
+    s
+}
+
+/// `sweep.csv` without its wall-time column, which no two runs share.
+fn table_without_time(dir: &Path) -> Vec<String> {
+    let text = std::fs::read_to_string(dir.join("sweep.csv")).unwrap();
+    let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+    let time = header.iter().position(|h| *h == "wall_seconds").unwrap();
+    text.lines()
+        .map(|l| {
+            let mut cells: Vec<&str> = l.split(',').collect();
+            cells.remove(time);
+            cells.join(",")
+        })
+        .collect()
+}
+
+#[test]
+fn grid_and_zip_enumerate_cases_in_order() {
+    let s = scene();
+    let cases = sweep::cases(&s, Path::new("s.ron")).unwrap();
+    let values: Vec<Vec<f64>> = cases.iter().map(|c| c.values.clone()).collect();
+    assert_eq!(
+        values,
+        vec![
+            vec![1.0, 0.8],
+            vec![1.0, 5.0],
+            vec![0.0, 0.8],
+            vec![0.0, 5.0]
+        ]
+    );
+    let mut z = s.clone();
+    z.sweep.as_mut().unwrap().mode = SweepMode::Zip;
+    let values: Vec<Vec<f64>> = sweep::cases(&z, Path::new("s.ron"))
+        .unwrap()
+        .into_iter()
+        .map(|c| c.values)
+        .collect();
+    assert_eq!(values, vec![vec![1.0, 0.8], vec![0.0, 5.0]]);
+    let case = sweep::case_scene(
+        &s,
+        &sweep::cases(&s, Path::new("s.ron")).unwrap()[2],
+        Path::new("s.ron"),
+    )
+    .unwrap();
+    assert_eq!(case.contact.bond.bond_rate, 0.0);
+    assert_eq!(case.numerics.dt_safety, 0.8);
+    assert!(case.sweep.is_none());
+}
+
+#[test]
+fn shards_merge_into_the_single_machine_table_and_failures_are_kept() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (s, p) = (scene(), Path::new("<test>"));
+    let whole = sweep::run(&s, p, &tmp.path().join("whole"), Some(2), None, &()).unwrap();
+    // dt_safety = 5.0 is out of range: those cases fail, the others run.
+    let failed: Vec<usize> = whole
+        .cases
+        .iter()
+        .filter(|c| c.error.is_some())
+        .map(|c| c.case.index)
+        .collect();
+    assert_eq!(failed, vec![1, 3]);
+    assert!(
+        whole.cases[1]
+            .error
+            .as_deref()
+            .unwrap()
+            .contains("numerics.dt_safety")
+    );
+    assert_eq!(whole.cases[0].strength_kpa.len(), 1);
+    for k in 0..2 {
+        let dir = tmp.path().join(format!("shard{k}"));
+        sweep::run(&s, p, &dir, Some(1), Some(Shard { k, n: 2 }), &()).unwrap();
+    }
+    let shards = [tmp.path().join("shard0"), tmp.path().join("shard1")];
+    sweep::merge(&shards, &tmp.path().join("merged")).unwrap();
+    assert_eq!(
+        table_without_time(&tmp.path().join("whole")),
+        table_without_time(&tmp.path().join("merged"))
+    );
+}
+
+#[test]
+fn shard_syntax_is_checked() {
+    assert_eq!("1/4".parse::<Shard>(), Ok(Shard { k: 1, n: 4 }));
+    assert!("4/4".parse::<Shard>().is_err());
+    assert!("x".parse::<Shard>().is_err());
+}
