@@ -61,15 +61,30 @@ fn negative_radius_in_a_particle_file_names_the_line() {
 }
 
 #[test]
-fn every_bundled_scene_is_valid() {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes");
-    for entry in std::fs::read_dir(dir).unwrap() {
-        let path = entry.unwrap().path();
-        if path.extension().is_some_and(|e| e == "ron") {
+fn every_bundled_scene_and_sweep_case_is_valid() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes");
+    let mut checked = 0;
+    for dir in [root.clone(), root.join("paper")] {
+        for entry in std::fs::read_dir(dir).unwrap() {
+            let path = entry.unwrap().path();
+            if path.extension().is_none_or(|e| e != "ron") {
+                continue;
+            }
             let scene = Scene::load(&path).unwrap_or_else(|e| panic!("{e}"));
             validate::validate(&scene, &path).unwrap_or_else(|e| panic!("{e}"));
+            if scene.sweep.is_some() {
+                for case in loess_dem::sweep::cases(&scene, &path).unwrap() {
+                    let s = loess_dem::sweep::case_scene(&scene, &case, &path).unwrap();
+                    validate::validate(&s, &path).unwrap_or_else(|e| panic!("{e}"));
+                }
+            }
+            checked += 1;
         }
     }
+    assert!(
+        checked >= 9,
+        "the quickstart, the reference and the paper's seven studies"
+    );
 }
 
 #[test]
