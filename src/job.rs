@@ -19,6 +19,8 @@ pub struct TestSummary {
     pub confining_kpa: f64,
     /// Deviatoric stress at failure [kPa].
     pub strength_kpa: f64,
+    /// Measured axial stress σ1 at failure [kPa] (the Mohr–Coulomb fit's σ1f).
+    pub sigma1_at_strength_kpa: f64,
     /// Axial strain at failure.
     pub strain_at_strength: f64,
     /// `"softening"` or `"hardening"`.
@@ -198,7 +200,7 @@ fn run_in_pool(
     }
     let points: Vec<(f64, f64)> = tests
         .iter()
-        .map(|t| (t.confining_kpa, t.confining_kpa + t.strength_kpa))
+        .map(|t| (t.confining_kpa, t.sigma1_at_strength_kpa))
         .collect();
     let summary = Summary {
         scene: params.name.clone(),
@@ -236,6 +238,7 @@ fn summarise(run: &TestRun, specimen: &SpecimenReport, params: &Params, secs: f6
     TestSummary {
         confining_kpa: target,
         strength_kpa: s.strength_kpa,
+        sigma1_at_strength_kpa: s.sigma1_kpa,
         strain_at_strength: s.strain,
         curve_type: s.curve_type,
         modulus_kpa: curves::modulus(&run.records, s.strength_kpa, window),

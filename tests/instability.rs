@@ -9,6 +9,7 @@ use loess_dem::step::StepPipeline;
 fn collide(speed: f64, dt_safety: f64) -> Result<(), Error> {
     let mut scene = common::small_scene();
     scene.numerics.dt_safety = dt_safety;
+    scene.contact.damping.local = 0.0; // so that the closed-form estimates below hold
     let params = common::params(&scene);
     let r = 0.5e-3;
     let mut world = common::head_on_pair(r, speed);
@@ -23,10 +24,23 @@ fn collide(speed: f64, dt_safety: f64) -> Result<(), Error> {
 #[test]
 fn an_impact_beyond_half_a_radius_of_overlap_is_an_instability() {
     // Peak overlap v_rel sqrt(m_eff / kn) ≈ 0.29 mm at 2 × 100 m/s: beyond half the radius.
-    match collide(100.0, 0.8) {
+    // dt_safety 0.3: each disc moves 0.12 R per step, under the per-step limit.
+    match collide(100.0, 0.3) {
         Err(Error::Instability { body, cause, .. }) => {
             assert_eq!(body, "discs 0 and 1");
             assert!(cause.contains("overlap"), "{cause}");
+        }
+        other => panic!("expected an instability, got {other:?}"),
+    }
+}
+
+#[test]
+fn a_disc_crossing_a_quarter_radius_in_one_step_is_an_instability() {
+    // At dt_safety 0.8 the pair has one contact, dt ≈ 1.65 µs, and 100 m/s is 0.33 R per step.
+    match collide(100.0, 0.8) {
+        Err(Error::Instability { body, cause, .. }) => {
+            assert!(body == "disc 0" || body == "disc 1", "{body}");
+            assert!(cause.contains("one step"), "{cause}");
         }
         other => panic!("expected an instability, got {other:?}"),
     }

@@ -93,3 +93,39 @@ fn resolved_scene_round_trips() {
     let back = Scene::parse(&scene.to_ron(), Path::new("resolved.ron")).unwrap();
     assert_eq!(scene, back);
 }
+
+#[test]
+fn scenes_that_would_crash_or_blow_up_are_rejected() {
+    let cases = [
+        (
+            "Scene(specimen: (width_mm: 0.3, height_mm: 0.3))",
+            "specimen",
+        ),
+        ("Scene(material: (size_factor: 0.001))", "specimen"),
+        (
+            "Scene(material: (psd: [(d_min_mm: 0.01, d_max_mm: 0.02, fraction: 1e308), (d_min_mm: 0.01, d_max_mm: 0.02, fraction: 1e308)]))",
+            "material.psd",
+        ),
+        (
+            "Scene(protocol: (confining_kpa: [100.0, 100.0]))",
+            "protocol.confining_kpa[1]",
+        ),
+        (
+            "Scene(protocol: (max_stage_steps: 18446744073709551615))",
+            "protocol.max_stage_steps",
+        ),
+        ("Scene(numerics: (dt_safety: 1.3))", "numerics.dt_safety"),
+        (
+            "Scene(contact: (damping: (viscous_normal: 3.0)))",
+            "contact.damping.viscous_normal",
+        ),
+        (
+            "Scene(boundary: (lateral: Membrane((disc_diameter_mm: Some(1e-9)))))",
+            "boundary.lateral.disc_diameter_mm",
+        ),
+    ];
+    for (text, field) in cases {
+        let e = error_of(text);
+        assert!(e.contains(&format!("`{field}`")), "{text}: {e}");
+    }
+}

@@ -23,6 +23,8 @@ pub const SOFTENING_DROP: f64 = 0.01;
 pub struct Strength {
     /// Deviatoric stress at failure [kPa].
     pub strength_kpa: f64,
+    /// Measured axial stress σ1 at failure [kPa].
+    pub sigma1_kpa: f64,
     /// Axial strain at failure.
     pub strain: f64,
     /// Curve shape.
@@ -40,12 +42,14 @@ pub fn strength(records: &[Record]) -> Option<Strength> {
         if last.deviatoric_kpa < peak.deviatoric_kpa * (1.0 - SOFTENING_DROP) {
             Strength {
                 strength_kpa: peak.deviatoric_kpa,
+                sigma1_kpa: peak.sigma1_kpa,
                 strain: peak.axial_strain,
                 curve_type: CurveType::Softening,
             }
         } else {
             Strength {
                 strength_kpa: last.deviatoric_kpa,
+                sigma1_kpa: last.sigma1_kpa,
                 strain: last.axial_strain,
                 curve_type: CurveType::Hardening,
             }

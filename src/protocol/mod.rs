@@ -9,6 +9,7 @@ use crate::params::{LateralParams, Params, THICKNESS};
 use crate::records::{Record, StressMeter};
 use crate::scene::TestKind;
 use crate::specimen::{self, GROWTH_START, bonds};
+use crate::step::law::viscous;
 use crate::step::neighbours::PairKinds;
 use crate::step::{StepParams, StepPipeline};
 use crate::world::contacts::BondCounts;
@@ -132,7 +133,10 @@ pub fn prepare(params: &Params, monitor: &dyn Monitor) -> Result<(World, Specime
     let grow = params.specimen.particles.is_none();
     let floor = REFERENCE_STRESS * 2.0 * mean_radius * THICKNESS;
     let tol = params.protocol.generation_ratio;
-    let max = params.protocol.max_stage_steps + if grow { GROWTH_STEPS } else { 0 };
+    let max = params
+        .protocol
+        .max_stage_steps
+        .saturating_add(if grow { GROWTH_STEPS } else { 0 });
     let (stop, steps) = run_stage(
         &mut pipeline,
         &mut world,
@@ -184,19 +188,29 @@ pub fn prepare(params: &Params, monitor: &dyn Monitor) -> Result<(World, Specime
 /// Radius expansion: linear growth from [`GROWTH_START`] to the target over [`GROWTH_STEPS`].
 fn grow_radii(world: &mut World, target: &[f64], k: u64) {
     let s = GROWTH_START + (1.0 - GROWTH_START) * (k as f64 / GROWTH_STEPS as f64);
-    let mut grown: f64 = 0.0;
     for (d, &r) in world.discs.discs.iter_mut().zip(target) {
-        let new = r * s;
-        grown = grown.max(new - d.radius);
-        d.radius = new;
+        d.radius = r * s;
     }
     // Growth closes gaps like motion does: count it against the Verlet skin.
-    world.verlet.max_disc_move += grown;
+    let v = &mut world.verlet;
+    if v.radius_ref.len() == target.len() {
+        v.max_growth = target
+            .iter()
+            .zip(&v.radius_ref)
+            .map(|(&r, &r0)| r * s - r0)
+            .fold(0.0, f64::max);
+    }
 }
 
 /// Puts the membrane on: retires the lateral walls and lays a chain of discs of `radius`
 /// just outside each, from platen to platen, spaced at most one diameter apart.
-fn attach_membrane(world: &mut World, params: &Params, radius: f64, link_stiffness: f64) {
+fn attach_membrane(
+    world: &mut World,
+    params: &Params,
+    radius: f64,
+    link_stiffness: f64,
+    damping: f64,
+) {
     let (bottom, top) = (
         world.walls.get(WallRole::Bottom).face(),
         world.walls.get(WallRole::Top).face(),
@@ -222,10 +236,12 @@ fn attach_membrane(world: &mut World, params: &Params, radius: f64, link_stiffne
         });
     }
     let [left, right]: [Chain; 2] = chains.try_into().expect("two chains were built");
+    let mass = world.discs.discs[left.first].mass;
     world.membrane = Some(Membrane {
         chains: [left, right],
         radius,
         link_stiffness,
+        link_damping: viscous::coefficient(damping, 0.5 * mass, link_stiffness),
         pressure: 0.0,
     });
 }
@@ -254,9 +270,10 @@ pub fn run_test(
             LateralParams::Membrane {
                 radius,
                 link_stiffness,
+                damping,
                 ..
             } => {
-                attach_membrane(&mut world, params, radius, link_stiffness);
+                attach_membrane(&mut world, params, radius, link_stiffness, damping);
                 LateralDrive::Membrane
             }
             LateralParams::RigidWalls { friction } => {

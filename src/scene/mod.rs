@@ -328,14 +328,16 @@ pub enum Lateral {
 pub struct MembraneSpec {
     /// Diameter of the membrane discs [mm, after scaling]; `None` = the smallest particle diameter.
     pub disc_diameter_mm: Option<f64>,
-    /// Stiffness of the lateral link between neighbouring membrane discs [N/m]; small, so that
-    /// the membrane transmits the confining pressure rather than carrying load itself.
+    /// Stiffness of the lateral link between neighbouring membrane discs [N/m]. The links sum
+    /// to nothing over a chain, so they do not change the mean σ3 it applies; they keep a grain
+    /// from pushing one membrane disc out into a pocket that traps it.
     pub link_stiffness_n_per_m: f64,
     /// Friction coefficient between grains and membrane discs (0 = frictionless).
     pub friction: f64,
-    /// Normal dashpot of grain–membrane contacts, as a fraction of critical damping. The
-    /// membrane discs themselves are undamped, so that the force they pass on averages to σ3;
-    /// this dashpot stops them chattering against the grains.
+    /// Dashpots of the grain–membrane contacts (normal) and of the links between membrane discs,
+    /// as a fraction of critical damping, in [0, 1]. The membrane discs themselves are undamped,
+    /// so that the force they pass on averages to σ3; these internal dashpots stop them
+    /// chattering.
     pub damping_ratio: f64,
 }
 
@@ -343,7 +345,7 @@ impl Default for MembraneSpec {
     fn default() -> Self {
         MembraneSpec {
             disc_diameter_mm: None,
-            link_stiffness_n_per_m: 1.0e4,
+            link_stiffness_n_per_m: 1.0e6,
             friction: 0.0,
             damping_ratio: 0.5,
         }
@@ -412,7 +414,7 @@ pub enum TestKind {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct Numerics {
-    /// Time step as a fraction of the critical time step, in (0, 2].
+    /// Time step as a fraction of the critical time step, in (0, 1].
     pub dt_safety: f64,
     /// Verlet skin as a fraction of the mean radius.
     pub verlet_skin_ratio: f64,

@@ -8,6 +8,10 @@ use crate::specimen::porosity;
 use std::path::Path;
 
 const KPA: f64 = 1.0e3;
+/// Most particles a scene may ask for (about 1 GiB of state per test).
+pub const MAX_PARTICLES: usize = 2_000_000;
+/// Most steps a stage may be given.
+const MAX_STAGE_STEPS: u64 = 1_000_000_000_000;
 const MM: f64 = 1.0e-3;
 /// Density of water [kg/m³].
 const WATER_DENSITY: f64 = 1000.0;
@@ -84,8 +88,11 @@ pub fn validate(scene: &Scene, path: &Path) -> Result<Params> {
             fraction: b.fraction / total,
         });
     }
-    if total <= 0.0 || total.is_nan() {
-        return Err(check.invalid("material.psd", "fractions must not all be zero".into()));
+    if !(total.is_finite() && total > 0.0) {
+        return Err(check.invalid(
+            "material.psd",
+            format!("the fractions must add up to a finite number > 0, got {total}"),
+        ));
     }
     let material = MaterialParams {
         grain_density: m.specific_gravity * WATER_DENSITY,
@@ -105,6 +112,21 @@ pub fn validate(scene: &Scene, path: &Path) -> Result<Params> {
             Some(read_particles(&file, width, height)?)
         }
     };
+    let count = match &particles {
+        Some(list) => list.len() as f64,
+        None => {
+            let d = material.mean_diameter();
+            4.0 * width * height * (1.0 - porosity_2d) / (std::f64::consts::PI * d * d)
+        }
+    };
+    if !(count.round() >= 1.0 && count <= MAX_PARTICLES as f64) {
+        return Err(check.invalid(
+            "specimen",
+            format!(
+                "gives {count:.3e} particles (Eq. 7); between 1 and {MAX_PARTICLES} are allowed: check width_mm, height_mm, size_factor and psd"
+            ),
+        ));
+    }
 
     let c = &scene.contact;
     let stiffness = match c.stiffness {
@@ -134,8 +156,19 @@ pub fn validate(scene: &Scene, path: &Path) -> Result<Params> {
     check.range_closed("contact.bond.bond_rate", c.bond.bond_rate, 0.0, 1.0)?;
     check.non_negative("contact.bond.bonding_gap_ratio", c.bond.bonding_gap_ratio)?;
     check.range_half_open("contact.damping.local", c.damping.local, 0.0, 1.0)?;
-    check.non_negative("contact.damping.viscous_normal", c.damping.viscous_normal)?;
-    check.non_negative("contact.damping.viscous_shear", c.damping.viscous_shear)?;
+    // Beyond critical damping the explicit dashpot needs a smaller step than dt_crit.
+    check.range_closed(
+        "contact.damping.viscous_normal",
+        c.damping.viscous_normal,
+        0.0,
+        1.0,
+    )?;
+    check.range_closed(
+        "contact.damping.viscous_shear",
+        c.damping.viscous_shear,
+        0.0,
+        1.0,
+    )?;
     let law = ContactLaw {
         stiffness,
         fric: c.fric,
@@ -166,7 +199,19 @@ pub fn validate(scene: &Scene, path: &Path) -> Result<Params> {
                 mem.link_stiffness_n_per_m,
             )?;
             check.non_negative("boundary.lateral.friction", mem.friction)?;
-            check.non_negative("boundary.lateral.damping_ratio", mem.damping_ratio)?;
+            check.range_closed(
+                "boundary.lateral.damping_ratio",
+                mem.damping_ratio,
+                0.0,
+                1.0,
+            )?;
+            let discs = height / diameter + 2.0;
+            if discs > MAX_PARTICLES as f64 {
+                return Err(check.invalid(
+                    "boundary.lateral.disc_diameter_mm",
+                    format!("gives {discs:.3e} membrane discs per side; at most {MAX_PARTICLES}"),
+                ));
+            }
             LateralParams::Membrane {
                 radius: 0.5 * diameter,
                 link_stiffness: mem.link_stiffness_n_per_m,
@@ -190,7 +235,11 @@ pub fn validate(scene: &Scene, path: &Path) -> Result<Params> {
         ));
     }
     for (k, &s3) in p.confining_kpa.iter().enumerate() {
-        check.non_negative(&format!("protocol.confining_kpa[{k}]"), s3)?;
+        let field = format!("protocol.confining_kpa[{k}]");
+        check.non_negative(&field, s3)?;
+        if p.confining_kpa[..k].contains(&s3) {
+            return Err(check.invalid(&field, format!("{s3} kPa is listed twice")));
+        }
     }
     check.positive("protocol.loading_rate_m_s", p.loading_rate_m_s)?;
     check.range_open("protocol.final_strain", p.final_strain, 0.0, 0.9, || {
@@ -214,8 +263,14 @@ pub fn validate(scene: &Scene, path: &Path) -> Result<Params> {
         p.consolidation_stress_tol,
     )?;
     check.positive("protocol.consolidation_ratio", p.consolidation_ratio)?;
-    if p.max_stage_steps == 0 {
-        return Err(check.invalid("protocol.max_stage_steps", "must be at least 1".into()));
+    if !(1..=MAX_STAGE_STEPS).contains(&p.max_stage_steps) {
+        return Err(check.invalid(
+            "protocol.max_stage_steps",
+            format!(
+                "must lie in [1, {MAX_STAGE_STEPS}], got {}",
+                p.max_stage_steps
+            ),
+        ));
     }
     check.range_open(
         "protocol.servo_gain",
@@ -250,8 +305,10 @@ pub fn validate(scene: &Scene, path: &Path) -> Result<Params> {
     };
 
     let n = &scene.numerics;
-    check.range_open("numerics.dt_safety", n.dt_safety, 0.0, 2.0 + 1e-12, || {
-        format!("must lie in (0, 2], got {}", n.dt_safety)
+    // Central differences are stable up to √2 sqrt(m/k) for a pair and 2/√3 for the coupled
+    // shear–rotation mode at kratio 1: beyond 1 the run can blow up.
+    check.range_open("numerics.dt_safety", n.dt_safety, 0.0, 1.0 + 1e-12, || {
+        format!("must lie in (0, 1], got {}", n.dt_safety)
     })?;
     check.positive("numerics.verlet_skin_ratio", n.verlet_skin_ratio)?;
     check.positive("numerics.density_scaling", n.density_scaling)?;

@@ -23,22 +23,25 @@ pub struct ContactGeometry {
     pub arm_b: f64,
 }
 
-/// Disc–disc geometry; the contact point sits on each surface along the line of centres.
+/// Disc–disc geometry; the contact point sits in the middle of the overlap (or of the gap, for
+/// a bond across one), so the two lever arms add up to the centre distance.
 #[inline]
 pub fn disc_disc(a: &Disc, b: &Disc) -> ContactGeometry {
     let d = b.pos - a.pos;
     let dist = d.norm();
     let normal = d / dist;
     let t = perp(normal);
-    // v_B + ω_B × (−R_B n) − (v_A + ω_A × (R_A n)); ω × (R n) = ω R perp(n) in 2D.
-    let rel = b.vel - a.vel - t * (b.omega * b.radius + a.omega * a.radius);
+    let overlap = a.radius + b.radius - dist;
+    let (arm_a, arm_b) = (a.radius - 0.5 * overlap, b.radius - 0.5 * overlap);
+    // v_B + ω_B × (−arm_B n) − (v_A + ω_A × (arm_A n)); ω × (r n) = ω r perp(n) in 2D.
+    let rel = b.vel - a.vel - t * (b.omega * arm_b + a.omega * arm_a);
     ContactGeometry {
         normal,
-        overlap: a.radius + b.radius - dist,
+        overlap,
         closing_speed: -rel.dot(&normal),
         sliding_speed: rel.dot(&t),
-        arm_a: a.radius,
-        arm_b: b.radius,
+        arm_a,
+        arm_b,
     }
 }
 
@@ -48,14 +51,15 @@ pub fn wall_disc(wall: &Wall, disc: &Disc) -> Option<ContactGeometry> {
     let c = wall_query(wall, disc, 0.0)?;
     let normal = from_glam(c.normal1);
     let t = perp(normal);
-    let rel = disc.vel - t * (disc.omega * disc.radius) - wall.velocity;
+    let arm = disc.radius + 0.5 * c.dist; // mid-overlap, as for two discs
+    let rel = disc.vel - t * (disc.omega * arm) - wall.velocity;
     Some(ContactGeometry {
         normal,
         overlap: -c.dist,
         closing_speed: -rel.dot(&normal),
         sliding_speed: rel.dot(&t),
         arm_a: 0.0,
-        arm_b: disc.radius,
+        arm_b: arm,
     })
 }
 

@@ -13,8 +13,12 @@ fn damped(force: f64, velocity: f64, alpha: f64) -> f64 {
     force - alpha * force.abs() * sign
 }
 
+/// A disc moving more than this fraction of its radius in one step is unstable.
+pub const MAX_STEP_MOVE: f64 = 0.25;
+
 /// Advances the grains by `dt` and updates the Verlet displacement record. Returns the first
-/// disc whose state became non-finite, if any (checked once per step on a running sum).
+/// disc whose state became non-finite or that moved more than [`MAX_STEP_MOVE`] of its radius
+/// in the step, if any (checked once per step on running values).
 pub fn grains(
     discs: &mut [Disc],
     forces: &[Wrench],
@@ -24,13 +28,16 @@ pub fn grains(
 ) -> Option<usize> {
     let mut max_move2: f64 = 0.0;
     let mut check = 0.0;
+    let mut too_fast = false;
     for ((d, w), reference) in discs.iter_mut().zip(forces).zip(&verlet.disc_ref) {
         let f = Vec2::new(
             damped(w.force.x, d.vel.x, alpha),
             damped(w.force.y, d.vel.y, alpha),
         );
         d.vel += f * (dt / d.mass);
-        d.pos += d.vel * dt;
+        let step = d.vel * dt;
+        too_fast |= step.norm_squared() > (MAX_STEP_MOVE * d.radius).powi(2);
+        d.pos += step;
         d.omega += damped(w.torque, d.omega, alpha) * (dt / d.inertia);
         d.angle += d.omega * dt;
         let moved = (d.pos - reference).norm_squared();
@@ -38,12 +45,13 @@ pub fn grains(
         check += moved + d.omega;
     }
     verlet.max_disc_move = verlet.max_disc_move.max(max_move2.sqrt());
-    if check.is_finite() {
+    if check.is_finite() && !too_fast {
         None
     } else {
-        discs
-            .iter()
-            .position(|d| !(d.pos.x.is_finite() && d.pos.y.is_finite() && d.omega.is_finite()))
+        discs.iter().position(|d| {
+            !(d.pos.x.is_finite() && d.pos.y.is_finite() && d.omega.is_finite())
+                || (d.vel * dt).norm() > MAX_STEP_MOVE * d.radius
+        })
     }
 }
 

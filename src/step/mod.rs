@@ -104,13 +104,6 @@ impl StepPipeline {
         }
         world.clock.step += 1;
         world.clock.time += dt;
-        if let Some(k) = bad {
-            return Err(Error::Instability {
-                step,
-                body: format!("disc {k}"),
-                cause: "non-finite position or rotation".into(),
-            });
-        }
         if let Some((i, j, ratio)) = overlap {
             return Err(Error::Instability {
                 step,
@@ -118,6 +111,16 @@ impl StepPipeline {
                 cause: format!(
                     "overlap is {ratio:.3} of the smaller radius (limit {}); lower numerics.dt_safety or the loading rate",
                     params.max_overlap_ratio
+                ),
+            });
+        }
+        if let Some(k) = bad {
+            return Err(Error::Instability {
+                step,
+                body: format!("disc {k}"),
+                cause: format!(
+                    "non-finite state, or it moved more than {} of its radius in one step; lower numerics.dt_safety or the loading rate",
+                    integrate::MAX_STEP_MOVE
                 ),
             });
         }

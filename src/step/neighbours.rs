@@ -190,6 +190,7 @@ pub fn refresh(
     v.wall_ref
         .extend(world.walls.walls.iter().map(|w| w.centre));
     v.max_disc_move = 0.0;
+    v.max_growth = 0.0;
     v.refreshes += 1;
 }
 
@@ -213,7 +214,8 @@ fn merge(old: &[Contact], fresh: Vec<Contact>) -> Vec<Contact> {
     out
 }
 
-/// Whether the skin demands a refresh: two discs may have closed the skin, or a disc and a wall.
+/// Whether the skin demands a refresh: two discs, each moved and grown by at most
+/// `move + growth`, may have closed the skin, or a disc and a wall.
 pub fn needs_refresh(world: &World, skin: f64) -> bool {
     let v = &world.verlet;
     if v.disc_ref.len() != world.discs.len() || v.wall_ref.len() != world.walls.walls.len() {
@@ -226,5 +228,6 @@ pub fn needs_refresh(world: &World, skin: f64) -> bool {
         .zip(&v.wall_ref)
         .map(|(w, r)| (w.centre - r).norm())
         .fold(0.0, f64::max);
-    2.0 * v.max_disc_move > skin || v.max_disc_move + wall_move > skin
+    let reach = v.max_disc_move + v.max_growth;
+    2.0 * reach > skin || reach + wall_move > skin
 }

@@ -38,6 +38,9 @@ pub struct Membrane {
     pub radius: f64,
     /// Lateral link stiffness between neighbours [N/m].
     pub link_stiffness: f64,
+    /// Dashpot coefficient of the links [N s/m]; internal to the chain, so it damps the
+    /// chain's own waves without biasing the pressure it passes on.
+    pub link_damping: f64,
     /// Confining pressure σ3 applied by Eq. 14 [Pa].
     pub pressure: f64,
 }

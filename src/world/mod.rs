@@ -88,8 +88,10 @@ pub struct VerletState {
     pub radius_ref: Vec<f64>,
     /// Wall centres at the last refresh.
     pub wall_ref: Vec<Vec2>,
-    /// Largest disc displacement (plus radius growth) since the last refresh [m].
+    /// Largest disc displacement since the last refresh [m].
     pub max_disc_move: f64,
+    /// Largest radius growth since the last refresh [m] (generation only).
+    pub max_growth: f64,
     /// Number of refreshes so far.
     pub refreshes: u64,
 }

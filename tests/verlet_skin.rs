@@ -1,0 +1,71 @@
+//! Regressions found in review: the Verlet refresh test with growing radii, and the lever arms
+//! of a bond installed across a gap.
+
+mod common;
+use loess_dem::math::Vec2;
+use loess_dem::params::{ContactLaw, StiffnessModel};
+use loess_dem::step::{geometry, law, neighbours};
+use loess_dem::world::contacts::Bond;
+use loess_dem::world::discs::Disc;
+
+#[test]
+fn motion_and_growth_add_up_against_the_skin() {
+    let mut world = common::head_on_pair(0.5e-3, 0.0);
+    let skin = 1.0e-4;
+    world.verlet.disc_ref = world.discs.discs.iter().map(|d| d.pos).collect();
+    world.verlet.radius_ref = world.discs.discs.iter().map(|d| d.radius).collect();
+    world.verlet.wall_ref = world.walls.walls.iter().map(|w| w.centre).collect();
+    world.verlet.max_disc_move = 0.3 * skin;
+    world.verlet.max_growth = 0.1 * skin;
+    assert!(
+        !neighbours::needs_refresh(&world, skin),
+        "2 × 0.4 of the skin is still inside it"
+    );
+    // Each disc moved 0.3 and grew 0.25 of the skin: a gap can close by 1.1 skins.
+    world.verlet.max_growth = 0.25 * skin;
+    assert!(neighbours::needs_refresh(&world, skin));
+}
+
+#[test]
+fn a_pair_bonded_across_a_gap_spinning_rigidly_has_no_shear() {
+    let law = ContactLaw {
+        stiffness: StiffnessModel::Deformability {
+            emod: 5e8,
+            kratio: 3.0,
+        },
+        fric: 0.5,
+        cb_tens: 1e12,
+        cb_shears: 1e12,
+        viscous_normal: 0.0,
+        viscous_shear: 0.0,
+        local_damping: 0.0,
+    };
+    let (r, gap, omega) = (0.5e-3, 0.1 * 0.5e-3, 100.0);
+    let mut a = Disc::new(Vec2::zeros(), r, 2716.0);
+    let mut b = Disc::new(Vec2::new(2.0 * r + gap, 0.0), r, 2716.0);
+    // Rigid rotation about the midpoint: v = ω × (x − centre), every disc spinning at ω.
+    let centre = Vec2::new(r + 0.5 * gap, 0.0);
+    for d in [&mut a, &mut b] {
+        let x = d.pos - centre;
+        d.vel = Vec2::new(-omega * x.y, omega * x.x);
+        d.omega = omega;
+    }
+    let mut c = law::disc_pair(&law, 0, 1, &a, &b, 0.5);
+    c.bond = Bond::Intact {
+        gap0: gap,
+        tension: 1e9,
+        shear: 1e9,
+    };
+    let g = geometry::disc_disc(&a, &b);
+    assert!(
+        g.sliding_speed.abs() < 1e-12 * omega * r,
+        "sliding {}",
+        g.sliding_speed
+    );
+    assert!(
+        (g.arm_a + g.arm_b - (2.0 * r + gap)).abs() < 1e-15,
+        "the arms span the centres"
+    );
+    let f = law::evaluate(&mut c, &g, 1e-7, 0);
+    assert!(f.shear.abs() < 1e-9, "shear {}", f.shear);
+}
