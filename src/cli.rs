@@ -79,6 +79,9 @@ pub enum Command {
     Check {
         /// Scene file (RON).
         scene: PathBuf,
+        /// Override a scene field first, as for `run` (repeatable).
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        overrides: Vec<String>,
     },
 }
 
@@ -93,10 +96,7 @@ pub fn run(cli: Cli) -> Result<()> {
             overrides,
             quiet,
         } => {
-            let mut s = Scene::load(&scene)?;
-            for o in &overrides {
-                overrides::apply(&mut s, o, &scene)?;
-            }
+            let mut s = load(&scene, &overrides)?;
             if let Some(seed) = seed {
                 s.seed = seed;
             }
@@ -140,10 +140,7 @@ pub fn run(cli: Cli) -> Result<()> {
             shard,
             quiet,
         } => {
-            let mut s = Scene::load(&scene)?;
-            for o in &overrides {
-                overrides::apply(&mut s, o, &scene)?;
-            }
+            let s = load(&scene, &overrides)?;
             let out_dir = out.unwrap_or_else(|| Path::new("out").join(&s.name));
             let bars = Bars::new(quiet);
             let result = crate::sweep::run(&s, &scene, &out_dir, threads, shard, &bars);
@@ -154,13 +151,22 @@ pub fn run(cli: Cli) -> Result<()> {
             let report = crate::sweep::merge(&dirs, &out)?;
             print_sweep(&report, &out)
         }
-        Command::Check { scene } => {
-            let s = Scene::load(&scene)?;
+        Command::Check { scene, overrides } => {
+            let s = load(&scene, &overrides)?;
             let params = validate::validate(&s, &scene)?;
             print!("{}", describe(&params));
             Ok(())
         }
     }
+}
+
+/// Reads a scene and applies the `--set` overrides.
+fn load(path: &Path, assignments: &[String]) -> Result<Scene> {
+    let mut scene = Scene::load(path)?;
+    for a in assignments {
+        overrides::apply(&mut scene, a, path)?;
+    }
+    Ok(scene)
 }
 
 /// Prints a sweep's table location and its failed cases; failed cases make an error.
