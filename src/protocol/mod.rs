@@ -256,14 +256,52 @@ pub fn run_test(
     on_record: &mut dyn FnMut(&Record) -> Result<()>,
 ) -> Result<TestRun> {
     let task = format!("σ3 = {} kPa", confining / 1e3);
-    let mean_radius = world.discs.mean_grain_radius();
-    let sp = step_params(params, mean_radius, false);
+    let sp = step_params(params, world.discs.mean_grain_radius(), false);
     let mut pipeline = StepPipeline::new();
-    let p = &params.protocol;
-    let oedometer = p.test == TestKind::Oedometer;
     let refreshes0 = world.verlet.refreshes;
+    let lateral = set_boundaries(&mut world, confining, params, sp.kinds.grain_friction);
+    let (consolidation, consolidation_steps) = if params.protocol.test == TestKind::Oedometer {
+        (StopReason::Skipped, 0) // the oedometer starts from the generated state
+    } else {
+        consolidate(
+            &mut pipeline,
+            &mut world,
+            &sp,
+            confining,
+            lateral,
+            params,
+            &|f| monitor.progress(&task, "consolidation", f),
+        )?
+    };
+    let (records, shear_steps) = shear(
+        &mut pipeline,
+        &mut world,
+        &sp,
+        confining,
+        lateral,
+        params,
+        &|f| monitor.progress(&task, "shearing", f),
+        on_record,
+    )?;
+    Ok(TestRun {
+        confining,
+        records,
+        consolidation,
+        steps: [consolidation_steps, shear_steps],
+        refreshes: world.verlet.refreshes - refreshes0,
+        dt: world.clock.dt,
+    })
+}
 
-    let lateral = if oedometer {
+/// Puts on the test's boundaries (membrane or servo walls, or fixed walls for the oedometer)
+/// and the friction of every contact kind; returns the lateral drive.
+fn set_boundaries(
+    world: &mut World,
+    confining: f64,
+    params: &Params,
+    grain_friction: f64,
+) -> LateralDrive {
+    let lateral = if params.protocol.test == TestKind::Oedometer {
         LateralDrive::Fixed
     } else {
         match params.boundary.lateral {
@@ -273,7 +311,7 @@ pub fn run_test(
                 damping,
                 ..
             } => {
-                attach_membrane(&mut world, params, radius, link_stiffness, damping);
+                attach_membrane(world, params, radius, link_stiffness, damping);
                 LateralDrive::Membrane
             }
             LateralParams::RigidWalls { friction } => {
@@ -290,80 +328,95 @@ pub fn run_test(
     if let Some(m) = &mut world.membrane {
         m.pressure = confining;
     }
-    // The new friction and bodies apply from a fresh neighbour list.
+    // Generation was frictionless; the test's friction applies to the existing records too.
     world
         .contacts
         .iter_mut()
-        .for_each(|c| c.mu = sp.kinds.grain_friction);
+        .for_each(|c| c.mu = grain_friction);
     let walls = &world.walls.walls;
     world
         .wall_contacts
         .iter_mut()
         .for_each(|c| c.mu = walls[c.i as usize].friction);
+    // New bodies: the next step rebuilds the neighbour lists.
     world.verlet.disc_ref.clear();
+    lateral
+}
 
-    // Consolidation (skipped for the oedometer, which starts from the generated state).
-    let (consolidation, consolidation_steps) = if oedometer {
-        (StopReason::Skipped, 0)
-    } else {
-        world.control.platens = PlatenDrive::Servo { target: confining };
-        world.control.lateral = lateral;
-        let floor_stress = confining.max(REFERENCE_STRESS);
-        let floor = REFERENCE_STRESS * 2.0 * mean_radius * THICKNESS;
-        let max = p.max_stage_steps;
-        run_stage(
-            &mut pipeline,
-            &mut world,
-            &sp,
-            max,
-            |_, _| Ok(()),
-            |world, k| {
-                monitor.progress(&task, "consolidation", (k as f64 / max as f64).min(1.0));
-                let err_a = (world.axial_stress() - confining).abs() / floor_stress;
-                let err_l = (world.lateral_stress() - confining).abs() / floor_stress;
-                let ratio = world.unbalanced_ratio(floor);
-                (err_a < p.consolidation_stress_tol
-                    && err_l < p.consolidation_stress_tol
-                    && ratio < p.consolidation_ratio)
-                    .then_some(StopReason::Equilibrium { ratio })
-            },
-        )?
-    };
+/// Consolidation (SPEC §4 step 3): platen servo and lateral boundary at σ3 until the stresses
+/// and the unbalanced-force ratio are within tolerance.
+fn consolidate(
+    pipeline: &mut StepPipeline,
+    world: &mut World,
+    sp: &StepParams,
+    confining: f64,
+    lateral: LateralDrive,
+    params: &Params,
+    progress: &dyn Fn(f64),
+) -> Result<(StopReason, u64)> {
+    let p = &params.protocol;
+    world.control.platens = PlatenDrive::Servo { target: confining };
+    world.control.lateral = lateral;
+    let floor_stress = confining.max(REFERENCE_STRESS);
+    let floor = REFERENCE_STRESS * 2.0 * world.discs.mean_grain_radius() * THICKNESS;
+    let max = p.max_stage_steps;
+    run_stage(
+        pipeline,
+        world,
+        sp,
+        max,
+        |_, _| Ok(()),
+        |world, k| {
+            progress((k as f64 / max as f64).min(1.0));
+            let err_a = (world.axial_stress() - confining).abs() / floor_stress;
+            let err_l = (world.lateral_stress() - confining).abs() / floor_stress;
+            let ratio = world.unbalanced_ratio(floor);
+            (err_a < p.consolidation_stress_tol
+                && err_l < p.consolidation_stress_tol
+                && ratio < p.consolidation_ratio)
+                .then_some(StopReason::Equilibrium { ratio })
+        },
+    )
+}
 
-    // Shearing at the loading rate, lateral boundary as in consolidation.
+/// Shearing (SPEC §4 step 4): platens at the loading rate (the top one only for the
+/// oedometer), lateral boundary as in consolidation, a record every strain interval.
+#[allow(clippy::too_many_arguments)]
+fn shear(
+    pipeline: &mut StepPipeline,
+    world: &mut World,
+    sp: &StepParams,
+    confining: f64,
+    lateral: LateralDrive,
+    params: &Params,
+    progress: &dyn Fn(f64),
+    on_record: &mut dyn FnMut(&Record) -> Result<()>,
+) -> Result<(Vec<Record>, u64)> {
+    let p = &params.protocol;
     world.control.platens = PlatenDrive::Velocity {
         speed: p.loading_rate,
-        top_only: oedometer,
+        top_only: p.test == TestKind::Oedometer,
     };
     world.control.lateral = lateral;
-    let mut meter = StressMeter::new(&world, confining);
-    let mut records = vec![meter.record(&world)];
+    let mut meter = StressMeter::new(world, confining);
+    let mut records = vec![meter.record(world)];
     on_record(&records[0])?;
     let mut next = p.record_interval;
-    let mut shear_steps = 0u64;
-    let final_strain = p.final_strain;
+    let mut steps = 0u64;
     loop {
-        pipeline.step(&mut world, &sp)?;
-        shear_steps += 1;
-        meter.accumulate(&world);
-        let strain = meter.axial_strain(&world);
-        if strain + 1e-12 >= next.min(final_strain) {
-            let r = meter.record(&world);
+        pipeline.step(world, sp)?;
+        steps += 1;
+        meter.accumulate(world);
+        let strain = meter.axial_strain(world);
+        if strain + 1e-12 >= next.min(p.final_strain) {
+            let r = meter.record(world);
             on_record(&r)?;
             records.push(r);
-            monitor.progress(&task, "shearing", strain / final_strain);
-            if strain + 1e-12 >= final_strain {
-                break;
+            progress(strain / p.final_strain);
+            if strain + 1e-12 >= p.final_strain {
+                return Ok((records, steps));
             }
             next += p.record_interval;
         }
     }
-    Ok(TestRun {
-        confining,
-        records,
-        consolidation,
-        steps: [consolidation_steps, shear_steps],
-        refreshes: world.verlet.refreshes - refreshes0,
-        dt: world.clock.dt,
-    })
 }
