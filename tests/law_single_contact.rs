@@ -186,3 +186,15 @@ fn bond_across_a_gap_is_stress_free_at_that_gap() {
     let f = law::evaluate(&mut c, &geometry::disc_disc(&a, &b), DT, 0);
     assert!((f.normal - kn_expected() * 1e-6).abs() < 1e-6 * kn_expected() * 1e-6);
 }
+
+#[test]
+fn direct_stiffnesses_are_used_as_given() {
+    let mut l = law();
+    l.stiffness = StiffnessModel::Direct { kn: 1e8, ks: 2.5e7 };
+    let (a, b) = pair(-1e-6);
+    let c = law::disc_pair(&l, 0, 1, &a, &b, 0.5);
+    assert_eq!((c.kn, c.ks), (1e8, 2.5e7));
+    let mut c = c;
+    let f = law::evaluate(&mut c, &geometry::disc_disc(&a, &b), DT, 0);
+    assert!((f.normal - 100.0).abs() < 1e-9);
+}

@@ -59,3 +59,43 @@ fn undamped_head_on_collision_matches_the_closed_form() {
     );
     assert!(err(energy, initial) < 1e-3, "energy {energy} vs {initial}");
 }
+
+#[test]
+fn normal_dashpot_gives_the_linear_restitution_coefficient() {
+    let beta = 0.3;
+    let mut scene = common::small_scene();
+    scene.contact.damping.local = 0.0;
+    scene.contact.damping.viscous_normal = beta;
+    scene.numerics.dt_safety = 0.1;
+    let params = common::params(&scene);
+    let (r, v) = (0.5e-3, 0.05);
+    let mut world = common::head_on_pair(r, v);
+    let sp = step_params(&params, r, false);
+    let mut pipeline = StepPipeline::new();
+    let mut touched = false;
+    for _ in 0..200_000 {
+        pipeline.step(&mut world, &sp).unwrap();
+        let d = &world.discs.discs;
+        let gap = (d[1].pos - d[0].pos).norm() - 2.0 * r;
+        touched |= gap < 0.0;
+        if touched && gap > 1e-7 {
+            break;
+        }
+    }
+    let d = &world.discs.discs;
+    let e = (d[1].vel.x - d[0].vel.x) / (2.0 * v);
+    // Reference: the spring–dashpot ODE δ'' = −ω²δ − 2βωδ' integrated finely, the contact ending
+    // when the force would pull (F = 0) as the law has it. That gives e ≈ 0.451 for β = 0.3,
+    // above the linear theory's exp(−πβ/sqrt(1−β²)) = 0.372, which lets the dashpot pull.
+    let (mut x, mut xv, h) = (0.0f64, 1.0f64, 1e-5);
+    while !(x > 0.0 && x + 2.0 * beta * xv < 0.0) {
+        xv -= (x + 2.0 * beta * xv) * h;
+        x += xv * h;
+    }
+    // ~22 steps per contact: a 2 % discretisation allowance.
+    assert!(
+        (e - xv.abs()).abs() < 0.02 * xv.abs(),
+        "e = {e}, reference {}",
+        xv.abs()
+    );
+}
