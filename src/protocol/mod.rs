@@ -20,8 +20,14 @@ use crate::world::{LateralDrive, PlatenDrive, World};
 use serde::Serialize;
 pub use stop::StopReason;
 
-/// Steps over which the radii grow to their final size during generation.
-pub const GROWTH_STEPS: u64 = 4000;
+/// Radius growth lasts this many critical time steps, whatever the safety factor: a growth
+/// counted in steps would, at a small factor, push discs together faster than they can part.
+pub const GROWTH_CRITICAL_STEPS: f64 = 3200.0;
+
+/// Steps of radius growth at a time-step safety factor.
+pub fn growth_steps(dt_safety: f64) -> u64 {
+    (GROWTH_CRITICAL_STEPS / dt_safety).ceil() as u64
+}
 /// Steps between two equilibrium checks.
 const CHECK_EVERY: u64 = 100;
 /// Stress scale [Pa] that floors the mean contact force in the unbalanced-force ratio, so that
@@ -131,27 +137,28 @@ pub fn prepare(params: &Params, monitor: &dyn Monitor) -> Result<(World, Specime
     let sp = step_params(params, mean_radius, true);
     let mut pipeline = StepPipeline::new();
     let grow = params.specimen.particles.is_none();
+    let growth = growth_steps(params.numerics.dt_safety);
     let floor = REFERENCE_STRESS * 2.0 * mean_radius * THICKNESS;
     let tol = params.protocol.generation_ratio;
     let max = params
         .protocol
         .max_stage_steps
-        .saturating_add(if grow { GROWTH_STEPS } else { 0 });
+        .saturating_add(if grow { growth } else { 0 });
     let (stop, steps) = run_stage(
         &mut pipeline,
         &mut world,
         &sp,
         max,
         |world, k| {
-            if grow && k <= GROWTH_STEPS {
-                grow_radii(world, &target_radii, k);
+            if grow && k <= growth {
+                grow_radii(world, &target_radii, k as f64 / growth as f64);
             }
             Ok(())
         },
         |world, k| {
             monitor.progress("specimen", "generation", (k as f64 / max as f64).min(1.0));
             let ratio = world.unbalanced_ratio(floor);
-            let grown = !grow || k > GROWTH_STEPS;
+            let grown = !grow || k > growth;
             (grown && ratio < tol).then_some(StopReason::Equilibrium { ratio })
         },
     )?;
@@ -185,9 +192,9 @@ pub fn prepare(params: &Params, monitor: &dyn Monitor) -> Result<(World, Specime
     Ok((world, report))
 }
 
-/// Radius expansion: linear growth from [`GROWTH_START`] to the target over [`GROWTH_STEPS`].
-fn grow_radii(world: &mut World, target: &[f64], k: u64) {
-    let s = GROWTH_START + (1.0 - GROWTH_START) * (k as f64 / GROWTH_STEPS as f64);
+/// Radius expansion: linear growth from [`GROWTH_START`] to the target; `progress` in [0, 1].
+fn grow_radii(world: &mut World, target: &[f64], progress: f64) {
+    let s = GROWTH_START + (1.0 - GROWTH_START) * progress;
     for (d, &r) in world.discs.discs.iter_mut().zip(target) {
         d.radius = r * s;
     }

@@ -193,23 +193,24 @@ fn wall_pass(
     }
 }
 
-/// Critical time step (SPEC §5): the smallest `sqrt(m / Σkn)` and `sqrt(I / Σ ks R²)` over
-/// discs, summing over every pair in the Verlet lists (a superset of the contacts that can
-/// form before the next refresh). A disc with no neighbour counts one contact with its twin.
+/// Critical time step (SPEC §5): the smallest `sqrt(m / Σk)` and `sqrt(I / Σ ks R²)` over
+/// discs, with `k = max(kn, ks)` (the stiffer direction; ks exceeds kn when kratio < 1),
+/// summing over every pair in the Verlet lists (a superset of the contacts that can form
+/// before the next refresh). A disc with no neighbour counts one contact with its twin.
 pub fn critical_dt(world: &World, law: &ContactLaw) -> f64 {
     let discs = &world.discs.discs;
     let mut k = vec![0.0f64; discs.len()];
     let mut k_rot = vec![0.0f64; discs.len()];
     for c in &world.contacts {
         let (i, j) = (c.i as usize, c.j as usize);
-        k[i] += c.kn;
-        k[j] += c.kn;
+        k[i] += c.kn.max(c.ks);
+        k[j] += c.kn.max(c.ks);
         k_rot[i] += c.ks * discs[i].radius.powi(2);
         k_rot[j] += c.ks * discs[j].radius.powi(2);
     }
     for c in &world.wall_contacts {
         let j = c.j as usize;
-        k[j] += c.kn;
+        k[j] += c.kn.max(c.ks);
         k_rot[j] += c.ks * discs[j].radius.powi(2);
     }
     if let Some(m) = &world.membrane {
@@ -222,7 +223,7 @@ pub fn critical_dt(world: &World, law: &ContactLaw) -> f64 {
     let mut dt = f64::INFINITY;
     for (i, d) in discs.iter().enumerate() {
         let (kn, ks) = law::linear::stiffness(&law.stiffness, d.radius, Some(d.radius));
-        let kt = if k[i] > 0.0 { k[i] } else { kn };
+        let kt = if k[i] > 0.0 { k[i] } else { kn.max(ks) };
         let kr = if k_rot[i] > 0.0 {
             k_rot[i]
         } else {
