@@ -236,6 +236,33 @@ impl World {
         unbalanced / grains.max(1) as f64 / mean_contact.max(floor)
     }
 
+    /// Kinetic energy of all discs [J], translation and rotation, at the current velocities.
+    pub fn kinetic_energy(&self) -> f64 {
+        self.discs
+            .discs
+            .iter()
+            .map(|d| 0.5 * (d.mass * d.vel.norm_squared() + d.inertia * d.omega * d.omega))
+            .sum()
+    }
+
+    /// Elastic energy stored in the contact springs [J] at the last step's positions:
+    /// `F_n² / 2kn + F_s² / 2ks` for each contact (bonds included).
+    pub fn elastic_energy(&self) -> f64 {
+        let spring = |c: &Contact| {
+            let shear = if c.ks > 0.0 {
+                c.force_s * c.force_s / (2.0 * c.ks)
+            } else {
+                0.0
+            };
+            c.force_n * c.force_n / (2.0 * c.kn) + shear
+        };
+        self.contacts
+            .iter()
+            .chain(&self.wall_contacts)
+            .map(spring)
+            .sum()
+    }
+
     /// Grain porosity inside the boundary.
     pub fn porosity(&self) -> f64 {
         1.0 - self.discs.grain_area() / self.enclosed_area()
