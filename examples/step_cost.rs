@@ -1,8 +1,8 @@
 //! Cost of one time step on a bonded specimen: prints ns per disc-step and per contact-step.
 //!
-//! `cargo run --release --example step_cost -- [SCENE.ron] [STEPS]` (default: the quickstart,
-//! 5,000 steps). The specimen is generated and bonded, then stepped in its box with the
-//! platens moving at the loading rate; generation is not timed.
+//! `cargo run --release --example step_cost -- [SCENE.ron] [STEPS] [static]` (default: the
+//! quickstart, 5,000 steps). The specimen is generated and bonded, then stepped in its box with
+//! the platens moving at the loading rate (or at rest with `static`); generation is not timed.
 
 use loess_dem::protocol::{self, step_params};
 use loess_dem::scene::{Scene, validate};
@@ -15,13 +15,16 @@ fn main() -> loess_dem::Result<()> {
     let mut args = std::env::args().skip(1);
     let path = PathBuf::from(args.next().unwrap_or("scenes/quickstart.ron".into()));
     let steps: u64 = args.next().and_then(|s| s.parse().ok()).unwrap_or(5000);
+    let moving = args.next().is_none_or(|a| a != "static");
     let scene = Scene::load(&path)?;
     let params = validate::validate(&scene, &path)?;
     let (mut world, _) = protocol::prepare(&params, &())?;
-    world.control.platens = PlatenDrive::Velocity {
-        speed: params.protocol.loading_rate,
-        top_only: false,
-    };
+    if moving {
+        world.control.platens = PlatenDrive::Velocity {
+            speed: params.protocol.loading_rate,
+            top_only: false,
+        };
+    }
     let sp = step_params(&params, world.discs.mean_grain_radius(), false);
     let mut pipeline = StepPipeline::new();
     pipeline.step(&mut world, &sp)?;

@@ -200,17 +200,28 @@ fn print_sweep(report: &crate::sweep::SweepReport, out: &Path) -> Result<()> {
 pub fn describe(p: &Params) -> String {
     let m = &p.material;
     let (w, h) = (p.specimen.width, p.specimen.height);
-    let count = match &p.specimen.particles {
-        Some(list) => list.len(),
-        None => psd::particle_count(w * h, m.porosity_2d, m.mean_diameter()),
+    let (count, source, r_min, r_max) = match &p.specimen.particles {
+        Some(list) => {
+            let radii = list.iter().map(|&(_, r)| r);
+            let r_min = radii.clone().fold(f64::INFINITY, f64::min);
+            (list.len(), "from file", r_min, radii.fold(0.0, f64::max))
+        }
+        None => (
+            psd::particle_count(w * h, m.porosity_2d, m.mean_diameter()),
+            "Eq. 7",
+            0.5 * m.min_diameter(),
+            0.5 * m.max_diameter(),
+        ),
     };
-    let r_min = 0.5 * m.min_diameter();
     let density = m.grain_density * p.numerics.density_scaling;
     let mass = density * std::f64::consts::PI * r_min * r_min * crate::params::THICKNESS;
     let (kn, _) = linear::stiffness(&p.law.stiffness, r_min, Some(r_min));
     // Estimate: the smallest disc with four neighbours of its own size.
     let dt_crit = (mass / (4.0 * kn)).sqrt();
-    let dt = p.numerics.dt_safety * dt_crit;
+    let dt = p
+        .numerics
+        .fixed_dt
+        .unwrap_or(p.numerics.dt_safety * dt_crit);
     let travel = match p.protocol.test {
         TestKind::Biaxial => 0.5 * p.protocol.final_strain * h,
         TestKind::Oedometer => p.protocol.final_strain * h,
@@ -230,14 +241,10 @@ pub fn describe(p: &Params) -> String {
         "mean diameter D (Eq. 7)",
         format!("{:.4} mm", m.mean_diameter() * 1e3),
     );
-    line("particles (Eq. 7)", format!("{count}"));
+    line("particles", format!("{count} ({source})"));
     line(
         "diameter range",
-        format!(
-            "{:.4} – {:.4} mm",
-            m.min_diameter() * 1e3,
-            m.max_diameter() * 1e3
-        ),
+        format!("{:.4} – {:.4} mm", 2e3 * r_min, 2e3 * r_max),
     );
     line(
         "critical time step (est.)",
@@ -245,7 +252,7 @@ pub fn describe(p: &Params) -> String {
     );
     line(
         "time step",
-        format!("{dt:.3e} s (dt / dt_crit = {})", p.numerics.dt_safety),
+        format!("{dt:.3e} s (dt / dt_crit = {:.3})", dt / dt_crit),
     );
     line("density scaling", format!("{}", p.numerics.density_scaling));
     line(

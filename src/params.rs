@@ -208,6 +208,8 @@ pub struct ServoParams {
 pub struct NumericsParams {
     /// dt / dt_critical.
     pub dt_safety: f64,
+    /// A fixed time step [s], overriding the automatic one.
+    pub fixed_dt: Option<f64>,
     /// Verlet skin as a fraction of the mean radius.
     pub skin_ratio: f64,
     /// Inertial mass multiplier.

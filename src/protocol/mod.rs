@@ -101,6 +101,7 @@ pub fn step_params(params: &Params, mean_radius: f64, frictionless: bool) -> Ste
         },
         servo: params.protocol.servo,
         dt_safety: params.numerics.dt_safety,
+        fixed_dt: params.numerics.fixed_dt,
         skin: params.numerics.skin_ratio * mean_radius,
         max_overlap_ratio: params.numerics.max_overlap_ratio,
     }

@@ -192,7 +192,8 @@ pub enum Particles {
     /// Radius expansion: count by Eq. 7, random placement, growth to the target porosity.
     Generate,
     /// An explicit list `x_m,y_m,radius_m` (header line required), inside the box
-    /// `[0, width] × [0, height]`; a relative path is taken from the scene file's folder.
+    /// `[0, width] × [0, height]` (a wall overlap below half a radius is allowed); a relative
+    /// path is taken from the scene file's folder.
     FromCsv(PathBuf),
 }
 
@@ -416,6 +417,9 @@ pub enum TestKind {
 pub struct Numerics {
     /// Time step as a fraction of the critical time step, in (0, 1].
     pub dt_safety: f64,
+    /// A fixed time step [s] instead of `dt_safety × dt_crit`, for side-by-side comparisons
+    /// with other codes; `None` = automatic.
+    pub dt_s: Option<f64>,
     /// Verlet skin as a fraction of the mean radius.
     pub verlet_skin_ratio: f64,
     /// Density scaling: every inertial mass is multiplied by this (1 = physical density).
@@ -429,6 +433,7 @@ impl Default for Numerics {
     fn default() -> Self {
         Numerics {
             dt_safety: 0.8,
+            dt_s: None,
             verlet_skin_ratio: 0.2,
             density_scaling: 1.0,
             max_overlap_ratio: 0.5,

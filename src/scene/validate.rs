@@ -313,8 +313,12 @@ pub fn validate(scene: &Scene, path: &Path) -> Result<Params> {
     check.positive("numerics.verlet_skin_ratio", n.verlet_skin_ratio)?;
     check.positive("numerics.density_scaling", n.density_scaling)?;
     check.positive("numerics.max_overlap_ratio", n.max_overlap_ratio)?;
+    if let Some(dt) = n.dt_s {
+        check.positive("numerics.dt_s", dt)?;
+    }
     let numerics = NumericsParams {
         dt_safety: n.dt_safety,
+        fixed_dt: n.dt_s,
         skin_ratio: n.verlet_skin_ratio,
         density_scaling: n.density_scaling,
         max_overlap_ratio: n.max_overlap_ratio,
@@ -341,7 +345,8 @@ pub fn validate(scene: &Scene, path: &Path) -> Result<Params> {
     })
 }
 
-/// Reads `x_m,y_m,radius_m` rows; every disc must lie inside the box.
+/// Reads `x_m,y_m,radius_m` rows; every disc must lie inside the box, give or take less than
+/// half its radius of overlap with a wall.
 fn read_particles(file: &Path, width: f64, height: f64) -> Result<Vec<(Vec2, f64)>> {
     let text = std::fs::read_to_string(file).map_err(|e| Error::io(file, e))?;
     let bad = |line: usize, reason: String| Error::ParticleFile {
@@ -378,15 +383,13 @@ fn read_particles(file: &Path, width: f64, height: f64) -> Result<Vec<(Vec2, f64
         if !(r > 0.0 && r.is_finite()) {
             return Err(bad(k + 1, format!("radius_m must be > 0, got {r}")));
         }
-        if !(x - r >= -1e-12
-            && x + r <= width + 1e-12
-            && y - r >= -1e-12
-            && y + r <= height + 1e-12)
-        {
+        // Centres inside; a packing pressed against its walls overlaps them a little.
+        let inside = |c: f64, len: f64| c - 0.5 * r >= 0.0 && c + 0.5 * r <= len;
+        if !(inside(x, width) && inside(y, height)) {
             return Err(bad(
                 k + 1,
                 format!(
-                    "disc ({x}, {y}, r = {r}) is not inside the box [0, {width}] × [0, {height}] m"
+                    "disc ({x}, {y}, r = {r}) is not inside the box [0, {width}] × [0, {height}] m (overlapping a wall by half its radius or more)"
                 ),
             ));
         }

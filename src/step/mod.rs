@@ -28,6 +28,8 @@ pub struct StepParams {
     pub servo: ServoParams,
     /// Time step as a fraction of the critical one.
     pub dt_safety: f64,
+    /// A fixed time step [s] instead, when set.
+    pub fixed_dt: Option<f64>,
     /// Verlet skin [m].
     pub skin: f64,
     /// Overlap / smaller radius that counts as an instability.
@@ -55,7 +57,9 @@ impl StepPipeline {
             slot => slot.insert(BroadPhase::new(world, length_unit)),
         };
         neighbours::refresh(bp, world, &params.law, params.kinds, range.max(params.skin));
-        world.clock.dt = params.dt_safety * critical_dt(world, &params.law);
+        world.clock.dt = params
+            .fixed_dt
+            .unwrap_or_else(|| params.dt_safety * critical_dt(world, &params.law));
     }
 
     /// Advances `world` by one step.
