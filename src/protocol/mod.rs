@@ -254,6 +254,16 @@ fn attach_membrane(
     });
 }
 
+/// One test in progress: its world, step settings and boundary conditions.
+struct Test<'a> {
+    world: World,
+    pipeline: StepPipeline,
+    sp: StepParams,
+    params: &'a Params,
+    confining: f64,
+    lateral: LateralDrive,
+}
+
 /// Runs one test on a copy of the bonded specimen: consolidation to `confining` [Pa], then
 /// shearing to the final strain; `on_record` gets each record as it is made.
 pub fn run_test(
@@ -265,39 +275,30 @@ pub fn run_test(
 ) -> Result<TestRun> {
     let task = format!("σ3 = {} kPa", confining / 1e3);
     let sp = step_params(params, world.discs.mean_grain_radius(), false);
-    let mut pipeline = StepPipeline::new();
     let refreshes0 = world.verlet.refreshes;
     let lateral = set_boundaries(&mut world, confining, params, sp.kinds.grain_friction);
+    let mut test = Test {
+        world,
+        pipeline: StepPipeline::new(),
+        sp,
+        params,
+        confining,
+        lateral,
+    };
     let (consolidation, consolidation_steps) = if params.protocol.test == TestKind::Oedometer {
         (StopReason::Skipped, 0) // the oedometer starts from the generated state
     } else {
-        consolidate(
-            &mut pipeline,
-            &mut world,
-            &sp,
-            confining,
-            lateral,
-            params,
-            &|f| monitor.progress(&task, "consolidation", f),
-        )?
+        test.consolidate(&|f| monitor.progress(&task, "consolidation", f))?
     };
-    let (records, shear_steps) = shear(
-        &mut pipeline,
-        &mut world,
-        &sp,
-        confining,
-        lateral,
-        params,
-        &|f| monitor.progress(&task, "shearing", f),
-        on_record,
-    )?;
+    let (records, shear_steps) =
+        test.shear(&|f| monitor.progress(&task, "shearing", f), on_record)?;
     Ok(TestRun {
         confining,
         records,
         consolidation,
         steps: [consolidation_steps, shear_steps],
-        refreshes: world.verlet.refreshes - refreshes0,
-        dt: world.clock.dt,
+        refreshes: test.world.verlet.refreshes - refreshes0,
+        dt: test.world.clock.dt,
     })
 }
 
@@ -351,80 +352,70 @@ fn set_boundaries(
     lateral
 }
 
-/// Consolidation (SPEC §4 step 3): platen servo and lateral boundary at σ3 until the stresses
-/// and the unbalanced-force ratio are within tolerance.
-fn consolidate(
-    pipeline: &mut StepPipeline,
-    world: &mut World,
-    sp: &StepParams,
-    confining: f64,
-    lateral: LateralDrive,
-    params: &Params,
-    progress: &dyn Fn(f64),
-) -> Result<(StopReason, u64)> {
-    let p = &params.protocol;
-    world.control.platens = PlatenDrive::Servo { target: confining };
-    world.control.lateral = lateral;
-    let floor_stress = confining.max(REFERENCE_STRESS);
-    let floor = REFERENCE_STRESS * 2.0 * world.discs.mean_grain_radius() * THICKNESS;
-    let max = p.max_stage_steps;
-    run_stage(
-        pipeline,
-        world,
-        sp,
-        max,
-        |_, _| Ok(()),
-        |world, k| {
-            progress((k as f64 / max as f64).min(1.0));
-            let err_a = (world.axial_stress() - confining).abs() / floor_stress;
-            let err_l = (world.lateral_stress() - confining).abs() / floor_stress;
-            let ratio = world.unbalanced_ratio(floor);
-            (err_a < p.consolidation_stress_tol
-                && err_l < p.consolidation_stress_tol
-                && ratio < p.consolidation_ratio)
-                .then_some(StopReason::Equilibrium { ratio })
-        },
-    )
-}
+impl Test<'_> {
+    /// Consolidation (SPEC §4 step 3): platen servo and lateral boundary at σ3 until the
+    /// stresses and the unbalanced-force ratio are within tolerance.
+    fn consolidate(&mut self, progress: &dyn Fn(f64)) -> Result<(StopReason, u64)> {
+        let (p, confining) = (&self.params.protocol, self.confining);
+        let world = &mut self.world;
+        world.control.platens = PlatenDrive::Servo { target: confining };
+        world.control.lateral = self.lateral;
+        let floor_stress = confining.max(REFERENCE_STRESS);
+        let floor = REFERENCE_STRESS * 2.0 * world.discs.mean_grain_radius() * THICKNESS;
+        let max = p.max_stage_steps;
+        run_stage(
+            &mut self.pipeline,
+            world,
+            &self.sp,
+            max,
+            |_, _| Ok(()),
+            |world, k| {
+                progress((k as f64 / max as f64).min(1.0));
+                let err_a = (world.axial_stress() - confining).abs() / floor_stress;
+                let err_l = (world.lateral_stress() - confining).abs() / floor_stress;
+                let ratio = world.unbalanced_ratio(floor);
+                (err_a < p.consolidation_stress_tol
+                    && err_l < p.consolidation_stress_tol
+                    && ratio < p.consolidation_ratio)
+                    .then_some(StopReason::Equilibrium { ratio })
+            },
+        )
+    }
 
-/// Shearing (SPEC §4 step 4): platens at the loading rate (the top one only for the
-/// oedometer), lateral boundary as in consolidation, a record every strain interval.
-#[allow(clippy::too_many_arguments)]
-fn shear(
-    pipeline: &mut StepPipeline,
-    world: &mut World,
-    sp: &StepParams,
-    confining: f64,
-    lateral: LateralDrive,
-    params: &Params,
-    progress: &dyn Fn(f64),
-    on_record: &mut dyn FnMut(&Record) -> Result<()>,
-) -> Result<(Vec<Record>, u64)> {
-    let p = &params.protocol;
-    world.control.platens = PlatenDrive::Velocity {
-        speed: p.loading_rate,
-        top_only: p.test == TestKind::Oedometer,
-    };
-    world.control.lateral = lateral;
-    let mut meter = StressMeter::new(world, confining);
-    let mut records = vec![meter.record(world)];
-    on_record(&records[0])?;
-    let mut next = p.record_interval;
-    let mut steps = 0u64;
-    loop {
-        pipeline.step(world, sp)?;
-        steps += 1;
-        meter.accumulate(world);
-        let strain = meter.axial_strain(world);
-        if strain + 1e-12 >= next.min(p.final_strain) {
-            let r = meter.record(world);
-            on_record(&r)?;
-            records.push(r);
-            progress(strain / p.final_strain);
-            if strain + 1e-12 >= p.final_strain {
-                return Ok((records, steps));
+    /// Shearing (SPEC §4 step 4): platens at the loading rate (the top one only for the
+    /// oedometer), lateral boundary as in consolidation, a record every strain interval.
+    fn shear(
+        &mut self,
+        progress: &dyn Fn(f64),
+        on_record: &mut dyn FnMut(&Record) -> Result<()>,
+    ) -> Result<(Vec<Record>, u64)> {
+        let p = &self.params.protocol;
+        let world = &mut self.world;
+        world.control.platens = PlatenDrive::Velocity {
+            speed: p.loading_rate,
+            top_only: p.test == TestKind::Oedometer,
+        };
+        world.control.lateral = self.lateral;
+        let mut meter = StressMeter::new(world, self.confining);
+        let mut records = vec![meter.record(world)];
+        on_record(&records[0])?;
+        let mut next = p.record_interval;
+        let mut steps = 0u64;
+        loop {
+            self.pipeline.step(world, &self.sp)?;
+            steps += 1;
+            meter.accumulate(world);
+            let strain = meter.axial_strain(world);
+            if strain + 1e-12 >= next.min(p.final_strain) {
+                let r = meter.record(world);
+                on_record(&r)?;
+                records.push(r);
+                progress(strain / p.final_strain);
+                if strain + 1e-12 >= p.final_strain {
+                    return Ok((records, steps));
+                }
+                next += p.record_interval;
             }
-            next += p.record_interval;
         }
     }
 }
