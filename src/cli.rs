@@ -75,6 +75,12 @@ pub enum Command {
         #[arg(long, default_value = "out/merged")]
         out: PathBuf,
     },
+    /// Draw the stress–strain, volumetric and Mohr-circle figures (SVG and PNG) of a run's or
+    /// a sweep's output folder.
+    Plot {
+        /// Output folder of `run` (with curves.csv) or of `sweep` (with case folders).
+        dir: PathBuf,
+    },
     /// Validate a scene and print what it derives, without running it.
     Check {
         /// Scene file (RON).
@@ -150,6 +156,11 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Merge { dirs, out } => {
             let report = crate::sweep::merge(&dirs, &out)?;
             print_sweep(&report, &out)
+        }
+        Command::Plot { dir } => {
+            let files = crate::output::plot::plot(&dir)?;
+            println!("{} figures in {}", files.len(), dir.display());
+            Ok(())
         }
         Command::Check { scene, overrides } => {
             let s = load(&scene, &overrides)?;

@@ -1,4 +1,7 @@
-//! Files: curve CSVs written as the run goes, the summary, the resolved scene. Computes nothing.
+//! Files: curve CSVs written as the run goes, the summary, the resolved scene, the figures.
+//! Computes nothing.
+
+pub mod plot;
 
 use crate::error::{Error, Result};
 use crate::records::Record;
