@@ -7,6 +7,7 @@ use crate::output;
 use crate::params::Params;
 use crate::protocol::{self, Monitor, SpecimenReport, StopReason, TestRun};
 use crate::scene::{Scene, validate};
+use crate::world::World;
 use rayon::prelude::*;
 use serde::Serialize;
 use std::path::{Path, PathBuf};
@@ -148,29 +149,18 @@ fn run_in_pool(
     if params.output.specimen {
         output::write_particles(&out.join("specimen.csv"), world.discs.grains())?;
     }
-    let parts_dir = out.join("parts");
-    std::fs::create_dir_all(&parts_dir).map_err(|e| Error::io(&parts_dir, e))?;
     let write_curves = params.output.curves;
+    if write_curves {
+        let parts_dir = out.join("parts");
+        std::fs::create_dir_all(&parts_dir).map_err(|e| Error::io(&parts_dir, e))?;
+    }
     let runs: Vec<(Result<TestRun>, f64)> = params
         .protocol
         .confining
         .par_iter()
         .map(|&s3| {
             let t0 = Instant::now();
-            let run =
-                (|| {
-                    let mut writer = if write_curves {
-                        Some(output::CurveWriter::create(&part_path(out, s3))?)
-                    } else {
-                        None
-                    };
-                    protocol::run_test(world.clone(), s3, params, monitor, &mut |r| {
-                        match &mut writer {
-                            Some(w) => w.write(r),
-                            None => Ok(()),
-                        }
-                    })
-                })();
+            let run = run_one(&world, s3, params, out, write_curves, monitor);
             (run, t0.elapsed().as_secs_f64())
         })
         .collect();
@@ -221,6 +211,31 @@ fn run_in_pool(
         Some(e) => Err(e),
         None => Ok(summary),
     }
+}
+
+/// One test, its records streamed to its part file when curves are asked for.
+fn run_one(
+    world: &World,
+    s3: f64,
+    params: &Params,
+    out: &Path,
+    write_curves: bool,
+    monitor: &dyn Monitor,
+) -> Result<TestRun> {
+    let mut writer = match write_curves {
+        true => Some(output::CurveWriter::create(&part_path(out, s3))?),
+        false => None,
+    };
+    protocol::run_test(
+        world.clone(),
+        s3,
+        params,
+        monitor,
+        &mut |r| match &mut writer {
+            Some(w) => w.write(r),
+            None => Ok(()),
+        },
+    )
 }
 
 fn summarise(run: &TestRun, specimen: &SpecimenReport, params: &Params, secs: f64) -> TestSummary {
