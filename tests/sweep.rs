@@ -69,6 +69,22 @@ fn grid_and_zip_enumerate_cases_in_order() {
     assert_eq!(case.contact.bond.bond_rate, 0.0);
     assert_eq!(case.numerics.dt_safety, 0.8);
     assert!(case.sweep.is_none());
+    // Replicates: a sweep over the seed (an integer field).
+    let mut seeds = common::small_scene();
+    seeds.sweep = Some(Sweep {
+        mode: SweepMode::Grid,
+        parameters: vec![SweepParameter {
+            key: "seed".into(),
+            values: vec![3.0, 4.0],
+        }],
+    });
+    let first = &sweep::cases(&seeds, Path::new("s.ron")).unwrap()[1];
+    assert_eq!(
+        sweep::case_scene(&seeds, first, Path::new("s.ron"))
+            .unwrap()
+            .seed,
+        4
+    );
 }
 
 #[test]
