@@ -10,9 +10,48 @@ use std::path::{Path, PathBuf};
 /// Pixel size of every figure.
 const SIZE: (u32, u32) = (900, 600);
 
+/// Where a TrueType font for the labels is looked for, after `$LOESS_DEM_FONT`.
+const FONTS: [&str; 5] = [
+    "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf",
+    "/usr/share/fonts/TTF/DejaVuSans.ttf",
+    "/usr/share/fonts/dejavu/DejaVuSans.ttf",
+    "/System/Library/Fonts/Supplemental/Arial.ttf",
+    "C:\\Windows\\Fonts\\arial.ttf",
+];
+
+/// Registers the label font once: the first of `$LOESS_DEM_FONT` and [`FONTS`] that loads.
+fn register_font() -> Result<()> {
+    static FONT: std::sync::OnceLock<std::result::Result<(), String>> = std::sync::OnceLock::new();
+    FONT.get_or_init(|| {
+        let candidates = std::env::var("LOESS_DEM_FONT")
+            .into_iter()
+            .chain(FONTS.map(String::from));
+        for path in candidates {
+            if let Ok(bytes) = std::fs::read(&path) {
+                // plotters keeps fonts for the life of the program.
+                let bytes: &'static [u8] = Box::leak(bytes.into_boxed_slice());
+                if plotters::style::register_font("sans-serif", FontStyle::Normal, bytes).is_ok() {
+                    return Ok(());
+                }
+            }
+        }
+        Err(format!(
+            "no TrueType font found for the labels (tried {}); set LOESS_DEM_FONT to a .ttf file",
+            FONTS.join(", ")
+        ))
+    })
+    .clone()
+    .map_err(|reason| Error::Invalid {
+        path: PathBuf::from("LOESS_DEM_FONT"),
+        field: "font".into(),
+        reason,
+    })
+}
+
 /// Draws the figures of the run in `dir` (or of every case of a sweep in `dir`); returns the
 /// files written.
 pub fn plot(dir: &Path) -> Result<Vec<PathBuf>> {
+    register_font()?;
     if dir.join("curves.csv").exists() {
         return plot_run(dir);
     }
