@@ -149,6 +149,11 @@ pub fn refresh(
     let discs = &world.discs;
     let mut disc_pairs: Vec<Contact> = Vec::with_capacity(world.contacts.len() + 16);
     let mut wall_pairs: Vec<Contact> = Vec::with_capacity(world.wall_contacts.len() + 16);
+    // Grain–membrane contacts carry the membrane's normal dashpot.
+    let membrane_law = ContactLaw {
+        viscous_normal: kinds.membrane_damping,
+        ..*law
+    };
     for &(a, b) in &bp.pairs {
         let (a, b) = (a as usize, b as usize);
         if b < bp.discs {
@@ -157,16 +162,12 @@ pub fn refresh(
             }
             let (da, db) = (&discs.discs[a], &discs.discs[b]);
             if (db.pos - da.pos).norm() - da.radius - db.radius < range {
-                let pair = if discs.is_grain(a) && discs.is_grain(b) {
-                    law::disc_pair(law, a as u32, b as u32, da, db, kinds.grain_friction)
+                let (pair_law, mu) = if discs.is_grain(a) && discs.is_grain(b) {
+                    (law, kinds.grain_friction)
                 } else {
-                    let mut c =
-                        law::disc_pair(law, a as u32, b as u32, da, db, kinds.membrane_friction);
-                    let reduced_mass = da.mass * db.mass / (da.mass + db.mass);
-                    c.cn = law::viscous::coefficient(kinds.membrane_damping, reduced_mass, c.kn);
-                    c
+                    (&membrane_law, kinds.membrane_friction)
                 };
-                disc_pairs.push(pair);
+                disc_pairs.push(law::disc_pair(pair_law, a as u32, b as u32, da, db, mu));
             }
         } else if a < bp.discs {
             let wall = &world.walls.walls[b - bp.discs];
