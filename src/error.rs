@@ -35,9 +35,9 @@ pub enum Error {
         /// The underlying I/O error.
         source: std::io::Error,
     },
-    /// A particle CSV file is malformed.
+    /// A CSV input (a particle list, a run's curves) is malformed.
     #[error("{path}:{line}: {reason}")]
-    ParticleFile {
+    CsvFile {
         /// The CSV file.
         path: PathBuf,
         /// 1-based line.
@@ -66,9 +66,6 @@ pub enum Error {
         /// Cases run.
         total: usize,
     },
-    /// The run was interrupted by the user.
-    #[error("interrupted")]
-    Interrupted,
 }
 
 impl Error {

@@ -129,7 +129,7 @@ fn plot_run(dir: &Path) -> Result<Vec<PathBuf>> {
 }
 
 fn read_curves(path: &Path) -> Result<Vec<Record>> {
-    let bad = |line: usize, reason: String| Error::ParticleFile {
+    let bad = |line: usize, reason: String| Error::CsvFile {
         path: path.to_path_buf(),
         line,
         reason,

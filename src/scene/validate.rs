@@ -349,7 +349,7 @@ pub fn validate(scene: &Scene, path: &Path) -> Result<Params> {
 /// half its radius of overlap with a wall.
 fn read_particles(file: &Path, width: f64, height: f64) -> Result<Vec<(Vec2, f64)>> {
     let text = std::fs::read_to_string(file).map_err(|e| Error::io(file, e))?;
-    let bad = |line: usize, reason: String| Error::ParticleFile {
+    let bad = |line: usize, reason: String| Error::CsvFile {
         path: file.to_path_buf(),
         line,
         reason,

@@ -1,11 +1,8 @@
-//! The disc set: grains first, then membrane discs, in flat arrays indexed by [`DiscId`].
+//! The disc set: grains first, then membrane discs, in one flat array indexed by disc number
+//! (discs are never removed mid-run).
 
 use crate::math::Vec2;
 use serde::{Deserialize, Serialize};
-
-/// Handle of a disc: its dense index in the [`DiscSet`] (discs are never removed mid-run).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
-pub struct DiscId(pub u32);
 
 /// State of one disc of unit thickness (SPEC §1).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

@@ -16,10 +16,6 @@ pub enum WallRole {
     Right,
 }
 
-/// Handle of a wall: its index in the [`WallSet`] (the order of [`WallRole`]).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-pub struct WallId(pub u8);
-
 /// A rigid wall: a cuboid whose inner face bounds the specimen.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Wall {
@@ -68,7 +64,7 @@ impl Wall {
 /// The walls, in the order Bottom, Top, Left, Right.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct WallSet {
-    /// The walls, indexed by [`WallId`].
+    /// The walls, indexed by `WallRole as usize`.
     pub walls: Vec<Wall>,
 }
 
