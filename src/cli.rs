@@ -2,16 +2,13 @@
 
 use crate::error::Result;
 use crate::job::{self, JobOptions};
+use crate::output::progress::Bars;
 use crate::params::Params;
-use crate::protocol::Monitor;
 use crate::scene::{Scene, TestKind, overrides, validate};
 use crate::specimen::psd;
 use crate::step::law::linear;
 use clap::{Parser, Subcommand};
-use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
-use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
-use std::sync::Mutex;
 
 /// loess-dem: 2D bonded-disc DEM of compacted loess (linear contact bond model with a bond rate).
 #[derive(Debug, Parser)]
@@ -283,46 +280,4 @@ pub fn describe(p: &Params) -> String {
     );
     line("memory (est.)", format!("{mib:.1} MiB"));
     s
-}
-
-/// Terminal progress bars, one per task; hidden when stderr is not a terminal or `--quiet`.
-struct Bars {
-    multi: Option<MultiProgress>,
-    bars: Mutex<BTreeMap<String, ProgressBar>>,
-}
-
-impl Bars {
-    fn new(quiet: bool) -> Self {
-        Bars {
-            multi: (!quiet).then(MultiProgress::new),
-            bars: Mutex::new(BTreeMap::new()),
-        }
-    }
-
-    fn clear(&self) {
-        if let Some(m) = &self.multi {
-            let _ = m.clear();
-        }
-    }
-}
-
-impl Monitor for Bars {
-    fn progress(&self, task: &str, stage: &str, fraction: f64) {
-        let Some(multi) = &self.multi else { return };
-        let mut bars = self.bars.lock().expect("progress lock is never poisoned");
-        let bar = bars.entry(task.to_string()).or_insert_with(|| {
-            let b = multi.add(ProgressBar::new(1000));
-            b.set_style(
-                ProgressStyle::with_template(
-                    "{prefix:>16} {msg:<13} [{bar:30}] {percent:>3}% {elapsed_precise}",
-                )
-                .expect("the template is valid")
-                .progress_chars("=> "),
-            );
-            b.set_prefix(task.to_string());
-            b
-        });
-        bar.set_message(stage.to_string());
-        bar.set_position((fraction.clamp(0.0, 1.0) * 1000.0) as u64);
-    }
 }

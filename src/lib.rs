@@ -21,6 +21,7 @@ pub mod error;
 pub mod job;
 pub mod math;
 pub mod output;
+pub mod paper;
 pub mod params;
 pub mod protocol;
 pub mod records;

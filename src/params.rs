@@ -178,6 +178,8 @@ pub struct ProtocolParams {
     pub loading_rate: f64,
     /// Final axial strain.
     pub final_strain: f64,
+    /// Shearing stops once `q` falls below this fraction of its peak.
+    pub post_peak_stop: Option<f64>,
     /// Strain between records.
     pub record_interval: f64,
     /// Generation equilibrium ratio.

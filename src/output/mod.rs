@@ -2,6 +2,7 @@
 //! Computes nothing.
 
 pub mod plot;
+pub mod progress;
 
 use crate::error::{Error, Result};
 use crate::records::Record;

@@ -86,49 +86,126 @@ fn plot_run(dir: &Path) -> Result<Vec<PathBuf>> {
             None => tests.push((r.confining_kpa, vec![r])),
         }
     }
-    let mut files = Vec::new();
-    let curves = |pick: fn(&Record) -> f64| -> Vec<(String, Vec<(f64, f64)>)> {
+    let curves = |pick: fn(&Record) -> f64| -> Vec<Series> {
         tests
             .iter()
-            .map(|(s3, rs)| {
-                let points = rs
+            .map(|(s3, rs)| Series {
+                name: format!("σ3 = {s3} kPa"),
+                points: rs
                     .iter()
                     .map(|r| (100.0 * r.axial_strain, pick(r)))
-                    .collect();
-                (format!("σ3 = {s3} kPa"), points)
+                    .collect(),
+                style: Style::Line,
             })
             .collect()
     };
-    let q = curves(|r| r.deviatoric_kpa);
-    let v = curves(|r| 100.0 * r.volumetric_strain);
-    let stress = Lines {
-        title: "Deviatoric stress",
-        y_label: "q [kPa]",
-        series: &q,
-    };
-    let volume = Lines {
-        title: "Volumetric strain (compression +)",
-        y_label: "εv [%]",
-        series: &v,
-    };
-    let envelope = read_envelope(&dir.join("summary.json"))?;
-    for ext in ["svg", "png"] {
-        let mut write = |name: &str, figure: &dyn Fn(&Path) -> Result<()>| -> Result<()> {
-            let file = dir.join(format!("{name}.{ext}"));
-            figure(&file)?;
+    let mut files = stress_strain(
+        &dir.join("stress_strain"),
+        "Deviatoric stress",
+        curves(|r| r.deviatoric_kpa),
+    )?;
+    files.extend(draw_charts(
+        &dir.join("volumetric"),
+        &[Chart {
+            title: "Volumetric strain (compression +)".into(),
+            x_label: STRAIN.into(),
+            y_label: "εv [%]".into(),
+            series: curves(|r| 100.0 * r.volumetric_strain),
+        }],
+    )?);
+    if let Some(env) = read_envelope(&dir.join("summary.json"))? {
+        for ext in ["svg", "png"] {
+            let file = dir.join(format!("mohr.{ext}"));
+            draw(&file, SIZE, &env)?;
             files.push(file);
-            Ok(())
-        };
-        write("stress_strain", &|f| draw(f, &stress))?;
-        write("volumetric", &|f| draw(f, &volume))?;
-        if let Some(env) = &envelope {
-            write("mohr", &|f| draw(f, env))?;
         }
     }
     Ok(files)
 }
 
-fn read_curves(path: &Path) -> Result<Vec<Record>> {
+/// Label of the axial-strain axis.
+const STRAIN: &str = "axial strain [%]";
+
+/// Draws deviatoric stress–strain curves into `stem`.svg and `stem`.png.
+pub fn stress_strain(stem: &Path, title: &str, series: Vec<Series>) -> Result<Vec<PathBuf>> {
+    draw_charts(
+        stem,
+        &[Chart {
+            title: title.into(),
+            x_label: STRAIN.into(),
+            y_label: "q [kPa]".into(),
+            series,
+        }],
+    )
+}
+
+/// How a series is drawn.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Style {
+    /// A line through the points.
+    Line,
+    /// Markers only.
+    Markers,
+    /// A line with a marker at each point.
+    LineMarkers,
+}
+
+/// A named set of points.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Series {
+    /// Legend entry.
+    pub name: String,
+    /// The points, in drawing order.
+    pub points: Vec<(f64, f64)>,
+    /// How to draw them.
+    pub style: Style,
+}
+
+/// One panel: axes, title and series.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Chart {
+    /// Caption.
+    pub title: String,
+    /// Horizontal axis label.
+    pub x_label: String,
+    /// Vertical axis label.
+    pub y_label: String,
+    /// What is drawn.
+    pub series: Vec<Series>,
+}
+
+/// Draws `charts` side by side into `stem`.svg and `stem`.png; returns the two files.
+pub fn draw_charts(stem: &Path, charts: &[Chart]) -> Result<Vec<PathBuf>> {
+    register_font()?;
+    let size = (SIZE.0 * charts.len().max(1) as u32, SIZE.1);
+    ["svg", "png"]
+        .into_iter()
+        .map(|ext| {
+            let file = stem.with_extension(ext);
+            draw(&file, size, &Panels(charts))?;
+            Ok(file)
+        })
+        .collect()
+}
+
+/// Charts laid out in one row.
+struct Panels<'a>(&'a [Chart]);
+
+impl Figure for Panels<'_> {
+    fn paint<DB: DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+    ) -> std::result::Result<(), String> {
+        let areas = area.split_evenly((1, self.0.len().max(1)));
+        self.0
+            .iter()
+            .zip(&areas)
+            .try_for_each(|(chart, area)| lines(area, chart))
+    }
+}
+
+/// Reads the records of a `curves.csv`.
+pub fn read_curves(path: &Path) -> Result<Vec<Record>> {
     let bad = |line: usize, reason: String| Error::CsvFile {
         path: path.to_path_buf(),
         line,
@@ -192,41 +269,19 @@ trait Figure {
 }
 
 /// Renders `figure` into `file` with the backend its extension names.
-fn draw(file: &Path, figure: &impl Figure) -> Result<()> {
+fn draw(file: &Path, size: (u32, u32), figure: &impl Figure) -> Result<()> {
     let failed = |e: String| Error::Io {
         path: file.to_path_buf(),
         source: std::io::Error::other(e),
     };
     if file.extension().is_some_and(|e| e == "svg") {
-        let area = SVGBackend::new(file, SIZE).into_drawing_area();
+        let area = SVGBackend::new(file, size).into_drawing_area();
         figure.paint(&area).map_err(failed)?;
         area.present().map_err(|e| failed(e.to_string()))
     } else {
-        let area = BitMapBackend::new(file, SIZE).into_drawing_area();
+        let area = BitMapBackend::new(file, size).into_drawing_area();
         figure.paint(&area).map_err(failed)?;
         area.present().map_err(|e| failed(e.to_string()))
-    }
-}
-
-/// Curves against axial strain, one per σ3.
-struct Lines<'a> {
-    title: &'a str,
-    y_label: &'a str,
-    series: &'a [(String, Vec<(f64, f64)>)],
-}
-
-impl Figure for Lines<'_> {
-    fn paint<DB: DrawingBackend>(
-        &self,
-        area: &DrawingArea<DB, Shift>,
-    ) -> std::result::Result<(), String> {
-        lines(
-            area,
-            self.title,
-            "axial strain [%]",
-            self.y_label,
-            self.series,
-        )
     }
 }
 
@@ -239,47 +294,50 @@ impl Figure for Envelope {
     }
 }
 
-/// One line per series, with a legend.
+/// One chart: every series with its style, and a legend.
 fn lines<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
-    title: &str,
-    x_label: &str,
-    y_label: &str,
-    series: &[(String, Vec<(f64, f64)>)],
+    chart: &Chart,
 ) -> std::result::Result<(), String> {
     let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
     area.fill(&WHITE).map_err(e)?;
-    let all = series.iter().flat_map(|(_, p)| p.iter());
-    let (x_max, y_min, y_max) = all.fold((0.0f64, 0.0f64, 0.0f64), |(a, b, c), &(x, y)| {
-        (a.max(x), b.min(y), c.max(y))
+    let all = chart.series.iter().flat_map(|s| s.points.iter());
+    let (x_min, x_max, y_min, y_max) = all.fold((0.0f64, 0.0f64, 0.0f64, 0.0f64), |b, &(x, y)| {
+        (b.0.min(x), b.1.max(x), b.2.min(y), b.3.max(y))
     });
-    let pad = 0.05 * (y_max - y_min).max(1e-9);
-    let mut chart = ChartBuilder::on(area)
-        .caption(title, ("sans-serif", 24))
+    let pad = |lo: f64, hi: f64| 0.05 * (hi - lo).max(1e-9);
+    let (px, py) = (pad(x_min, x_max), pad(y_min, y_max));
+    let x_lo = if x_min < 0.0 { x_min - px } else { 0.0 };
+    let mut plot = ChartBuilder::on(area)
+        .caption(&chart.title, ("sans-serif", 24))
         .margin(15)
         .x_label_area_size(45)
         .y_label_area_size(70)
-        .build_cartesian_2d(0.0..x_max.max(1e-9), (y_min - pad)..(y_max + pad))
+        .build_cartesian_2d(x_lo..(x_max + px), (y_min - py)..(y_max + py))
         .map_err(e)?;
-    chart
-        .configure_mesh()
-        .x_desc(x_label)
-        .y_desc(y_label)
+    plot.configure_mesh()
+        .x_desc(&chart.x_label)
+        .y_desc(&chart.y_label)
         .draw()
         .map_err(e)?;
-    for (k, (name, points)) in series.iter().enumerate() {
+    for (k, s) in chart.series.iter().enumerate() {
         let color = Palette99::pick(k).to_rgba();
-        chart
-            .draw_series(LineSeries::new(
-                points.iter().copied(),
-                color.stroke_width(2),
-            ))
+        let points = s.points.iter().copied();
+        let drawn = match s.style {
+            Style::Line => plot.draw_series(LineSeries::new(points, color.stroke_width(2))),
+            Style::Markers => {
+                plot.draw_series(points.map(|p| Cross::new(p, 6, color.stroke_width(2))))
+            }
+            Style::LineMarkers => {
+                plot.draw_series(LineSeries::new(points, color.stroke_width(2)).point_size(4))
+            }
+        };
+        drawn
             .map_err(e)?
-            .label(name.as_str())
+            .label(s.name.as_str())
             .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], color.stroke_width(2)));
     }
-    chart
-        .configure_series_labels()
+    plot.configure_series_labels()
         .background_style(WHITE.mix(0.8))
         .border_style(BLACK)
         .draw()

@@ -401,6 +401,7 @@ impl Test<'_> {
         on_record(&records[0])?;
         let mut next = p.record_interval;
         let mut steps = 0u64;
+        let mut peak = f64::NEG_INFINITY;
         loop {
             self.pipeline.step(world, &self.sp)?;
             steps += 1;
@@ -409,9 +410,13 @@ impl Test<'_> {
             if strain + 1e-12 >= next.min(p.final_strain) {
                 let r = meter.record(world);
                 on_record(&r)?;
+                peak = peak.max(r.deviatoric_kpa);
+                let past_peak = p
+                    .post_peak_stop
+                    .is_some_and(|f| peak > 0.0 && r.deviatoric_kpa < f * peak);
                 records.push(r);
                 progress(strain / p.final_strain);
-                if strain + 1e-12 >= p.final_strain {
+                if past_peak || strain + 1e-12 >= p.final_strain {
                     return Ok((records, steps));
                 }
                 next += p.record_interval;

@@ -365,6 +365,9 @@ pub struct Protocol {
     pub loading_rate_m_s: f64,
     /// Axial strain at which shearing stops.
     pub final_strain: f64,
+    /// Stop shearing early once `q` has fallen below this fraction of its peak (e.g. 0.7 for a
+    /// brittle unconfined test, whose strength is the peak); `None` shears to `final_strain`.
+    pub post_peak_stop: Option<f64>,
     /// Axial strain between two records of the stress–strain curve.
     pub record_strain_interval: f64,
     /// Generation ends when the unbalanced-force ratio falls below this.
@@ -390,6 +393,7 @@ impl Default for Protocol {
             confining_kpa: vec![100.0, 200.0, 300.0, 400.0],
             loading_rate_m_s: 0.02,
             final_strain: 0.15,
+            post_peak_stop: None,
             record_strain_interval: 0.001,
             generation_ratio: 1.0e-4,
             consolidation_stress_tol: 0.01,

@@ -245,6 +245,11 @@ pub fn validate(scene: &Scene, path: &Path) -> Result<Params> {
     check.range_open("protocol.final_strain", p.final_strain, 0.0, 0.9, || {
         format!("must lie in (0, 0.9), got {}", p.final_strain)
     })?;
+    if let Some(f) = p.post_peak_stop {
+        check.range_open("protocol.post_peak_stop", f, 0.0, 1.0, || {
+            format!("must lie in (0, 1) (a fraction of the peak q), got {f}")
+        })?;
+    }
     check.range_open(
         "protocol.record_strain_interval",
         p.record_strain_interval,
@@ -292,6 +297,7 @@ pub fn validate(scene: &Scene, path: &Path) -> Result<Params> {
         confining: p.confining_kpa.iter().map(|s| s * KPA).collect(),
         loading_rate: p.loading_rate_m_s,
         final_strain: p.final_strain,
+        post_peak_stop: p.post_peak_stop,
         record_interval: p.record_strain_interval,
         generation_ratio: p.generation_ratio,
         consolidation_stress_tol: p.consolidation_stress_tol,

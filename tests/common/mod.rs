@@ -58,3 +58,37 @@ pub fn head_on_pair(r: f64, speed: f64) -> loess_dem::world::World {
         rand_chacha::ChaCha8Rng::seed_from_u64(1),
     )
 }
+
+/// Runs the paper study `id` from its scene in `scenes/paper/`, with `overrides` applied, in a
+/// temporary folder, and puts it beside the paper's tables.
+pub fn run_study(id: &str, overrides: &[&str]) -> loess_dem::paper::Comparison {
+    use loess_dem::paper::{self, compare, example, reference};
+    let study = paper::study(id).expect("a study of SPEC §6");
+    let path = example::scene_path(study);
+    let mut scene = Scene::load(&path).expect("paper scenes load");
+    for o in overrides {
+        loess_dem::scene::overrides::apply(&mut scene, o, &path).expect("valid override");
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let report =
+        loess_dem::sweep::run(&scene, &path, dir.path(), None, None, &()).expect("the sweep runs");
+    for c in &report.cases {
+        assert!(
+            c.error.is_none(),
+            "case {} failed: {:?}",
+            c.case.index,
+            c.error
+        );
+    }
+    compare::compare(study, &report, reference::default_dir()).expect("reference tables read")
+}
+
+/// Column `k` (a quantity of the study) of every row: ours, and the paper's.
+pub fn column(c: &loess_dem::paper::Comparison, k: usize) -> (Vec<f64>, Vec<Option<f64>>) {
+    let ours = c
+        .rows
+        .iter()
+        .map(|r| r.ours[k].expect("every case has the value"))
+        .collect();
+    (ours, c.rows.iter().map(|r| r.paper[k]).collect())
+}

@@ -1,0 +1,6 @@
+//! Paper study `sec3_1_1_emod` (SPEC §6): see `loess_dem::paper`.
+//! `cargo run --release --example sec3_1_1_emod [-- --quick]`
+
+fn main() -> std::process::ExitCode {
+    loess_dem::paper::example::main("sec3_1_1_emod")
+}

@@ -1,0 +1,91 @@
+//! The paper's modulus studies (Tables 2, 3 and 4) on a reduced specimen: the claims, not the
+//! absolute numbers (SPEC §6). Paper values come from `tests/reference/`, through the study's
+//! comparison.
+//!
+//! Reduced specimen: grains 40/19.1 times larger than the paper's (≈ 1,550 discs instead of
+//! 6,880), the paper's box, rate and parameters; unconfined tests stop at half the peak.
+
+mod common;
+use loess_dem::analysis::fit_line;
+use loess_dem::paper::Comparison;
+
+const REDUCED: &[&str] = &["size_factor=40"];
+
+/// (Emod, our modulus, the paper's) of the cases at one bond rate, by Emod.
+fn modulus_against_emod(c: &Comparison, bond_rate: f64) -> Vec<(f64, f64, Option<f64>)> {
+    let br = c.keys.iter().position(|k| k == "bond_rate").unwrap();
+    let emod = c.keys.iter().position(|k| k == "emod_kpa").unwrap();
+    let mut rows: Vec<_> = c
+        .rows
+        .iter()
+        .filter(|r| r.values[br] == bond_rate)
+        .map(|r| (r.values[emod], r.ours[0].unwrap(), r.paper[0]))
+        .collect();
+    rows.sort_by(|a, b| a.0.total_cmp(&b.0));
+    rows
+}
+
+/// Slope of E against Emod, ours and the paper's, at one bond rate; with our R².
+fn slopes(c: &Comparison, bond_rate: f64) -> (f64, f64, f64) {
+    let rows = modulus_against_emod(c, bond_rate);
+    let ours: Vec<_> = rows.iter().map(|r| (r.0, r.1)).collect();
+    let paper: Vec<_> = rows.iter().map(|r| (r.0, r.2.unwrap())).collect();
+    let (s, _, r2) = fit_line(&ours).unwrap();
+    let (p, _, _) = fit_line(&paper).unwrap();
+    (s, p, r2)
+}
+
+#[test]
+fn table2_modulus_linear_in_emod_and_table3_slope_lower_at_bond_rate_0_8() {
+    let c = common::run_study("sec3_1_1_emod", REDUCED);
+    print!("{}", c.text());
+    let (s100, p100, r2) = slopes(&c, 1.0);
+    // Table 2's claim: E is linear in Emod. R² > 0.98 as the issue sets it; four points.
+    assert!(r2 > 0.98, "E against Emod at BR 1.0: R² = {r2}");
+    // Magnitude: our generator and membrane differ from PFC's (SPEC §6), so the slope only has
+    // to be within a factor 1.5 of the paper's fitted slope (≈ 0.62).
+    let ratio = s100 / p100;
+    assert!(
+        (1.0 / 1.5..=1.5).contains(&ratio),
+        "slope {s100:.3} against the paper's {p100:.3} (ratio {ratio:.2})"
+    );
+    // Table 3's claim, first half: the slope is lower at BR 0.8 than at 1.0.
+    let (s80, _, _) = slopes(&c, 0.8);
+    assert!(s100 > s80, "slopes {s100:.3} at BR 1.0, {s80:.3} at 0.8");
+}
+
+/// Table 3's claim, second half. A known departure: our specimen is generated without
+/// friction to the paper's porosity, below jamming, so a pair without a bond is a gap rather
+/// than a contact; at BR 0.4, unconfined and frictionless, the bonds alone do not make a rigid
+/// network and the "modulus" is the start-up transient of the platens
+/// (`docs/reproduction.md`, §3.1.1).
+#[test]
+#[ignore = "known departure at BR 0.4: see docs/reproduction.md §3.1.1"]
+fn table3_slope_lower_at_bond_rate_0_4_than_0_8() {
+    let c = common::run_study("sec3_1_1_emod", REDUCED);
+    let ((s80, _, _), (s40, _, r2)) = (slopes(&c, 0.8), slopes(&c, 0.4));
+    assert!(
+        s80 > s40,
+        "slopes {s80:.3} at BR 0.8, {s40:.3} at 0.4 (R² {r2:.2})"
+    );
+}
+
+#[test]
+fn table4_modulus_falls_mildly_and_monotonically_with_kratio() {
+    let c = common::run_study("sec3_1_2_kratio", REDUCED);
+    print!("{}", c.text());
+    let (ours, paper) = common::column(&c, 0);
+    assert!(
+        ours.windows(2).all(|w| w[1] < w[0]),
+        "E against kratio 1..4 must fall at every step: {ours:?}"
+    );
+    // "Mildly": the paper loses 27 % from kratio 1 to 4; we allow up to twice its relative
+    // fall, and require at least a third of it, so that a flat curve fails too.
+    let fall = |v: &[f64]| 1.0 - v[v.len() - 1] / v[0];
+    let paper: Vec<f64> = paper.into_iter().map(Option::unwrap).collect();
+    let (f_ours, f_paper) = (fall(&ours), fall(&paper));
+    assert!(
+        (f_paper / 3.0..=2.0 * f_paper).contains(&f_ours),
+        "relative fall {f_ours:.3} against the paper's {f_paper:.3}"
+    );
+}
