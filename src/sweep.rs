@@ -289,17 +289,23 @@ pub fn table(report: &SweepReport) -> String {
     text
 }
 
+/// Reads the `sweep.json` a sweep (or a shard of one) wrote into `dir`.
+pub fn read(dir: &Path) -> Result<SweepReport> {
+    let file = dir.join("sweep.json");
+    let text = std::fs::read_to_string(&file).map_err(|e| Error::io(&file, e))?;
+    serde_json::from_str(&text).map_err(|e| Error::Invalid {
+        path: file.clone(),
+        field: "sweep.json".into(),
+        reason: e.to_string(),
+    })
+}
+
 /// Joins the `sweep.json` of several shard folders into one report written to `out`.
 pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<SweepReport> {
     let mut merged: Option<SweepReport> = None;
     for dir in dirs {
+        let part = read(dir)?;
         let file = dir.join("sweep.json");
-        let text = std::fs::read_to_string(&file).map_err(|e| Error::io(&file, e))?;
-        let part: SweepReport = serde_json::from_str(&text).map_err(|e| Error::Invalid {
-            path: file.clone(),
-            field: "sweep.json".into(),
-            reason: e.to_string(),
-        })?;
         match &mut merged {
             None => merged = Some(part),
             Some(m) => {

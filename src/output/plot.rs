@@ -89,13 +89,15 @@ fn plot_run(dir: &Path) -> Result<Vec<PathBuf>> {
     let curves = |pick: fn(&Record) -> f64| -> Vec<Series> {
         tests
             .iter()
-            .map(|(s3, rs)| Series {
+            .enumerate()
+            .map(|(k, (s3, rs))| Series {
                 name: format!("σ3 = {s3} kPa"),
                 points: rs
                     .iter()
                     .map(|r| (100.0 * r.axial_strain, pick(r)))
                     .collect(),
                 style: Style::Line,
+                colour: k,
             })
             .collect()
     };
@@ -144,8 +146,10 @@ pub fn stress_strain(stem: &Path, title: &str, series: Vec<Series>) -> Result<Ve
 pub enum Style {
     /// A line through the points.
     Line,
-    /// Markers only.
+    /// Crosses only.
     Markers,
+    /// Circles only.
+    Points,
     /// A line with a marker at each point.
     LineMarkers,
 }
@@ -159,6 +163,8 @@ pub struct Series {
     pub points: Vec<(f64, f64)>,
     /// How to draw them.
     pub style: Style,
+    /// Index in the colour palette (ours and the paper's of one case share a colour).
+    pub colour: usize,
 }
 
 /// One panel: axes, title and series.
@@ -320,22 +326,34 @@ fn lines<DB: DrawingBackend>(
         .y_desc(&chart.y_label)
         .draw()
         .map_err(e)?;
-    for (k, s) in chart.series.iter().enumerate() {
-        let color = Palette99::pick(k).to_rgba();
+    for s in &chart.series {
+        let color = Palette99::pick(s.colour).to_rgba();
         let points = s.points.iter().copied();
         let drawn = match s.style {
             Style::Line => plot.draw_series(LineSeries::new(points, color.stroke_width(2))),
             Style::Markers => {
                 plot.draw_series(points.map(|p| Cross::new(p, 6, color.stroke_width(2))))
             }
+            Style::Points => {
+                plot.draw_series(points.map(|p| Circle::new(p, 4, color.stroke_width(2))))
+            }
             Style::LineMarkers => {
                 plot.draw_series(LineSeries::new(points, color.stroke_width(2)).point_size(4))
             }
         };
-        drawn
-            .map_err(e)?
-            .label(s.name.as_str())
-            .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], color.stroke_width(2)));
+        let style = s.style;
+        drawn.map_err(e)?.label(s.name.as_str()).legend(
+            move |(x, y)| -> DynElement<'static, DB, (i32, i32)> {
+                let stroke = color.stroke_width(2);
+                match style {
+                    Style::Markers => Cross::new((x + 10, y), 5, stroke).into_dyn(),
+                    Style::Points => Circle::new((x + 10, y), 4, stroke).into_dyn(),
+                    Style::Line | Style::LineMarkers => {
+                        PathElement::new([(x, y), (x + 20, y)], stroke).into_dyn()
+                    }
+                }
+            },
+        );
     }
     plot.configure_series_labels()
         .background_style(WHITE.mix(0.8))

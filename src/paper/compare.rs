@@ -220,18 +220,33 @@ impl Comparison {
     pub fn charts(&self) -> Vec<Chart> {
         (0..self.study.quantities.len())
             .map(|k| {
+                let fitted = self.study.linear_fit && k == 0;
                 let mut series = Vec::new();
-                for (name, ours, paper) in self.series(k) {
-                    series.push(Series {
-                        name: label(&name, "ours"),
-                        points: ours,
-                        style: Style::LineMarkers,
-                    });
-                    if !paper.is_empty() {
+                for (colour, (name, ours, paper)) in self.series(k).into_iter().enumerate() {
+                    let style = if fitted {
+                        Style::Points
+                    } else {
+                        Style::LineMarkers
+                    };
+                    for (who, points, style) in
+                        [("ours", ours, style), ("paper", paper, Style::Markers)]
+                    {
+                        if points.is_empty() {
+                            continue;
+                        }
+                        if fitted && let Some(line) = fitted_line(&points) {
+                            series.push(Series {
+                                name: label(&name, &format!("{who}, fit")),
+                                points: line,
+                                style: Style::Line,
+                                colour,
+                            });
+                        }
                         series.push(Series {
-                            name: label(&name, "paper"),
-                            points: paper,
-                            style: Style::Markers,
+                            name: label(&name, who),
+                            points,
+                            style,
+                            colour,
                         });
                     }
                 }
@@ -244,6 +259,17 @@ impl Comparison {
             })
             .collect()
     }
+}
+
+/// The least-squares line through `points`, drawn across their range.
+fn fitted_line(points: &[(f64, f64)]) -> Option<Vec<(f64, f64)>> {
+    let (slope, intercept, _) = fit_line(points)?;
+    let (lo, hi) = points
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
+            (a.min(p.0), b.max(p.0))
+        });
+    Some([lo, hi].map(|x| (x, slope * x + intercept)).to_vec())
 }
 
 /// "BR 0.8, ours", or just "ours" for a study with one series.

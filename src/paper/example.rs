@@ -30,6 +30,10 @@ pub struct Args {
     /// No progress bars.
     #[arg(long)]
     pub quiet: bool,
+    /// Do not run: compare the sweep already in the output folder (its `sweep.json`, from an
+    /// earlier run, `loess-dem sweep` or `loess-dem merge`).
+    #[arg(long)]
+    pub compare_only: bool,
 }
 
 /// What `--quick` changes: grains 40/19.1 ≈ 2.1 times larger, so about 4.4 times fewer of them
@@ -77,16 +81,21 @@ pub fn run(study: &'static Study, args: &Args) -> Result<()> {
         .out
         .clone()
         .unwrap_or_else(|| Path::new("out/paper").join(format!("{}{suffix}", study.id)));
-    let bars = Bars::new(args.quiet);
     let start = std::time::Instant::now();
-    let result = sweep::run(&scene, &path, &out, args.threads, None, &bars);
-    bars.clear();
-    let report = result?;
+    let report = if args.compare_only {
+        sweep::read(&out)?
+    } else {
+        let bars = Bars::new(args.quiet);
+        let result = sweep::run(&scene, &path, &out, args.threads, None, &bars);
+        bars.clear();
+        result?
+    };
     let comparison = compare::compare(study, &report, reference::default_dir())?;
     print!("{}", comparison.text());
     write(&comparison, &report, &out)?;
+    let verb = if args.compare_only { "compared" } else { "ran" };
     println!(
-        "{} cases in {:.1} min; outputs in {}",
+        "{verb} {} cases in {:.1} min; outputs in {}",
         report.cases.len(),
         start.elapsed().as_secs_f64() / 60.0,
         out.display()
@@ -126,6 +135,7 @@ pub fn write(comparison: &Comparison, report: &SweepReport, out: &Path) -> Resul
                 name,
                 points,
                 style: Style::Line,
+                colour: curves.len(),
             });
         }
     }

@@ -62,6 +62,15 @@ pub fn head_on_pair(r: f64, speed: f64) -> loess_dem::world::World {
 /// Runs the paper study `id` from its scene in `scenes/paper/`, with `overrides` applied, in a
 /// temporary folder, and puts it beside the paper's tables.
 pub fn run_study(id: &str, overrides: &[&str]) -> loess_dem::paper::Comparison {
+    run_study_with(id, overrides, |_| ())
+}
+
+/// [`run_study`] with the scene also changed by `edit` (a subset of the swept values).
+pub fn run_study_with(
+    id: &str,
+    overrides: &[&str],
+    edit: impl FnOnce(&mut Scene),
+) -> loess_dem::paper::Comparison {
     use loess_dem::paper::{self, compare, example, reference};
     let study = paper::study(id).expect("a study of SPEC §6");
     let path = example::scene_path(study);
@@ -69,6 +78,7 @@ pub fn run_study(id: &str, overrides: &[&str]) -> loess_dem::paper::Comparison {
     for o in overrides {
         loess_dem::scene::overrides::apply(&mut scene, o, &path).expect("valid override");
     }
+    edit(&mut scene);
     let dir = tempfile::tempdir().unwrap();
     let report =
         loess_dem::sweep::run(&scene, &path, dir.path(), None, None, &()).expect("the sweep runs");
