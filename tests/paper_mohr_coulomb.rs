@@ -86,7 +86,7 @@ fn table7_cohesion_rises_with_bond_rate() {
 #[test]
 #[ignore = "known departure: φ is not flat across the bond rate, see docs/reproduction.md §3.4"]
 fn table7_friction_angle_flat_across_bond_rate() {
-    let c = common::run_study("sec3_4_bond_rate", REDUCED);
+    let c = common::run_study_with("sec3_4_bond_rate", QUICK_3, only(&[1.0, 0.6, 0.4]));
     let rows = cohesion_and_phi(&c);
     let (lo, hi) = rows.iter().fold((f64::INFINITY, 0.0f64), |(a, b), r| {
         (a.min(r.2), b.max(r.2))
