@@ -1,0 +1,280 @@
+//! Run time against error: one biaxial series (four confining pressures) at a ladder of
+//! numerical settings, each rung changing one setting of the base scene, against a converged
+//! reference (the base at a 4 times slower loading rate and half the time step).
+//!
+//! `cargo run --release --example time_vs_error -- [SCENE.ron] [--quick] [--out DIR] [--threads N]`
+//! (default scene: `scenes/reference_rho17.ron`; `--quick`: grains 40/19.1 times larger).
+//! Writes `time_vs_error.csv` (one row per rung: wall time, relative errors in strength,
+//! modulus, c and φ, and the RMS difference of the q–ε curves) and `time_vs_error.{svg,png}`
+//! (strength error against wall time, with the Pareto front), and prints the cheapest rung
+//! within 2 % strength error.
+//!
+//! Every run stops once q is down to 70 % of its peak (`post_peak_stop`), as the paper
+//! scenes do, so the curves are compared over the strain both runs reached.
+
+use loess_dem::Result;
+use loess_dem::output::plot::{self, Chart, Series, Style};
+use loess_dem::records::Record;
+use loess_dem::scene::{Scene, Sweep, SweepMode, SweepParameter, overrides};
+use loess_dem::sweep::{self, CaseResult};
+use std::path::{Path, PathBuf};
+
+/// The ladder: a setting and the values tried, coarsest first.
+const LADDER: [(&str, &[f64]); 6] = [
+    ("loading_rate_m_s", &[0.1, 0.05, 0.02, 0.01]),
+    ("dt_safety", &[1.0, 0.8, 0.6, 0.4]),
+    ("density_scaling", &[1000.0, 100.0, 10.0]),
+    ("contact.damping.local", &[0.9, 0.5, 0.3]),
+    ("verlet_skin_ratio", &[0.8, 0.4, 0.1]),
+    ("size_factor", &[60.0, 30.0]),
+];
+
+/// The converged reference: the base scene with these.
+const REFERENCE: [&str; 2] = ["loading_rate_m_s=0.005", "dt_safety=0.4"];
+
+/// Settings common to every run.
+const COMMON: [&str; 1] = ["post_peak_stop=Some(0.7)"];
+
+/// One rung's errors against the reference.
+struct Rung {
+    setting: String,
+    value: f64,
+    wall_s: f64,
+    strength: f64,
+    modulus: f64,
+    cohesion: f64,
+    phi: f64,
+    rms_q: f64,
+}
+
+fn main() -> std::process::ExitCode {
+    match run() {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            std::process::ExitCode::FAILURE
+        }
+    }
+}
+
+fn run() -> Result<()> {
+    let mut args = std::env::args().skip(1);
+    let (mut path, mut quick, mut out, mut threads) = (
+        PathBuf::from("scenes/reference_rho17.ron"),
+        false,
+        PathBuf::from("out/time_vs_error"),
+        None,
+    );
+    while let Some(a) = args.next() {
+        match a.as_str() {
+            "--quick" => quick = true,
+            "--out" => out = args.next().map(PathBuf::from).unwrap_or(out),
+            "--threads" => threads = args.next().and_then(|t| t.parse().ok()),
+            _ => path = PathBuf::from(a),
+        }
+    }
+    let mut base = Scene::load(&path)?;
+    let quick_set: &[&str] = if quick { &["size_factor=40"] } else { &[] };
+    for a in COMMON.iter().chain(quick_set) {
+        overrides::apply(&mut base, a, &path)?;
+    }
+    let mut reference = base.clone();
+    for a in REFERENCE {
+        overrides::apply(&mut reference, a, &path)?;
+    }
+    let reference = one_case(&reference, &path, &out.join("reference"), threads)?;
+    let ref_curves = curves(&out.join("reference").join(&reference.folder))?;
+    let mut rungs = Vec::new();
+    for (key, values) in LADDER {
+        let mut scene = base.clone();
+        scene.sweep = Some(Sweep {
+            mode: SweepMode::Grid,
+            parameters: vec![SweepParameter {
+                key: key.into(),
+                values: values.to_vec(),
+            }],
+        });
+        let dir = out.join(key.replace('.', "_"));
+        let report = sweep::run(&scene, &path, &dir, threads, None, &())?;
+        for c in &report.cases {
+            if let Some(e) = &c.error {
+                println!("{key} = {}: failed: {e}", c.case.values[0]);
+                continue;
+            }
+            let q = curves(&dir.join(&c.folder))?;
+            rungs.push(errors(key, c, &reference, &q, &ref_curves));
+        }
+    }
+    write(&rungs, &out)?;
+    Ok(())
+}
+
+/// Runs `scene` alone (its sweep, if any, ignored) into `dir`; its result as a sweep row.
+fn one_case(scene: &Scene, path: &Path, dir: &Path, threads: Option<usize>) -> Result<CaseResult> {
+    let start = std::time::Instant::now();
+    let pool = loess_dem::job::thread_pool(threads, path)?;
+    let s = pool.install(|| loess_dem::job::run_here(scene, path, dir, &()))?;
+    Ok(CaseResult {
+        case: sweep::Case {
+            index: 0,
+            values: Vec::new(),
+        },
+        folder: String::new(),
+        confining_kpa: s.tests.iter().map(|t| t.confining_kpa).collect(),
+        strength_kpa: s.tests.iter().map(|t| t.strength_kpa).collect(),
+        modulus_kpa: s.tests.first().and_then(|t| t.modulus_kpa),
+        cohesion_kpa: s.mohr_coulomb.map(|m| m.cohesion_kpa),
+        friction_angle_deg: s.mohr_coulomb.map(|m| m.friction_angle_deg),
+        r2: s.mohr_coulomb.map(|m| m.r2),
+        wall_seconds: start.elapsed().as_secs_f64(),
+        error: None,
+    })
+}
+
+/// The q–ε curve (strain, q [kPa]) of each test of a run, with its σ3.
+type Curves = Vec<(f64, Vec<(f64, f64)>)>;
+
+/// The curves of a run folder.
+fn curves(dir: &Path) -> Result<Curves> {
+    let records: Vec<Record> = plot::read_curves(&dir.join("curves.csv"))?;
+    let mut out: Curves = Vec::new();
+    for r in records {
+        let point = (r.axial_strain, r.deviatoric_kpa);
+        match out.iter_mut().find(|(s3, _)| *s3 == r.confining_kpa) {
+            Some((_, c)) => c.push(point),
+            None => out.push((r.confining_kpa, vec![point])),
+        }
+    }
+    Ok(out)
+}
+
+/// q at strain `e` on a curve, by linear interpolation.
+fn at(curve: &[(f64, f64)], e: f64) -> f64 {
+    let k = curve.partition_point(|p| p.0 < e).clamp(1, curve.len() - 1);
+    let ((e0, q0), (e1, q1)) = (curve[k - 1], curve[k]);
+    q0 + (q1 - q0) * (e - e0) / (e1 - e0).max(1e-15)
+}
+
+/// RMS difference of two curves over the strain both reached, relative to the reference peak.
+fn rms(curve: &[(f64, f64)], reference: &[(f64, f64)]) -> f64 {
+    let end = curve
+        .last()
+        .map_or(0.0, |p| p.0)
+        .min(reference.last().map_or(0.0, |p| p.0));
+    let n = 200;
+    let sum: f64 = (1..=n)
+        .map(|k| {
+            let e = end * k as f64 / n as f64;
+            (at(curve, e) - at(reference, e)).powi(2)
+        })
+        .sum();
+    let peak = reference.iter().map(|p| p.1).fold(0.0, f64::max);
+    (sum / n as f64).sqrt() / peak
+}
+
+fn errors(key: &str, c: &CaseResult, reference: &CaseResult, q: &Curves, ref_q: &Curves) -> Rung {
+    let rel = |a: Option<f64>, b: Option<f64>| {
+        a.zip(b).map_or(f64::NAN, |(a, b)| (a - b).abs() / b.abs())
+    };
+    let strength = c
+        .strength_kpa
+        .iter()
+        .zip(&reference.strength_kpa)
+        .map(|(&s, &r)| (s - r).abs() / r)
+        .fold(0.0, f64::max);
+    let rms_q = q
+        .iter()
+        .filter_map(|(s3, curve)| {
+            let r = ref_q.iter().find(|(r3, _)| r3 == s3)?;
+            Some(rms(curve, &r.1))
+        })
+        .fold(0.0, f64::max);
+    Rung {
+        setting: key.into(),
+        value: c.case.values[0],
+        wall_s: c.wall_seconds,
+        strength,
+        modulus: rel(c.modulus_kpa, reference.modulus_kpa),
+        cohesion: rel(c.cohesion_kpa, reference.cohesion_kpa),
+        phi: rel(c.friction_angle_deg, reference.friction_angle_deg),
+        rms_q,
+    }
+}
+
+/// The CSV, the figure, and the cheapest rung within 2 % strength error.
+fn write(rungs: &[Rung], out: &Path) -> Result<()> {
+    let mut csv = String::from(
+        "setting,value,wall_s,strength_err,modulus_err,cohesion_err,phi_err,rms_q_err\n",
+    );
+    for r in rungs {
+        csv += &format!(
+            "{},{},{:.1},{:.4},{:.4},{:.4},{:.4},{:.4}\n",
+            r.setting, r.value, r.wall_s, r.strength, r.modulus, r.cohesion, r.phi, r.rms_q
+        );
+    }
+    loess_dem::output::write_text(&out.join("time_vs_error.csv"), &csv)?;
+    print!("{csv}");
+    let mut series: Vec<Series> = LADDER
+        .iter()
+        .enumerate()
+        .map(|(k, (key, _))| Series {
+            name: key.to_string(),
+            points: rungs
+                .iter()
+                .filter(|r| r.setting == *key)
+                .map(|r| (r.wall_s, 100.0 * r.strength))
+                .collect(),
+            style: Style::Points,
+            colour: k,
+        })
+        .collect();
+    let front = pareto(rungs);
+    series.push(Series {
+        name: "Pareto front".into(),
+        points: front
+            .iter()
+            .map(|r| (r.wall_s, 100.0 * r.strength))
+            .collect(),
+        style: Style::Line,
+        colour: LADDER.len(),
+    });
+    plot::draw_charts(
+        &out.join("time_vs_error"),
+        &[Chart {
+            title: "strength error against wall time".into(),
+            x_label: "wall time of the 4-σ3 series [s]".into(),
+            y_label: "largest strength error over σ3 [%]".into(),
+            series,
+        }],
+    )?;
+    match rungs
+        .iter()
+        .filter(|r| r.strength <= 0.02)
+        .min_by(|a, b| a.wall_s.total_cmp(&b.wall_s))
+    {
+        Some(r) => println!(
+            "cheapest within 2 % strength error: {} = {} ({:.0} s, {:.2} %)",
+            r.setting,
+            r.value,
+            r.wall_s,
+            100.0 * r.strength
+        ),
+        None => println!("no rung is within 2 % strength error"),
+    }
+    Ok(())
+}
+
+/// The rungs no other rung beats on both wall time and strength error, by wall time.
+fn pareto(rungs: &[Rung]) -> Vec<&Rung> {
+    let mut sorted: Vec<&Rung> = rungs.iter().filter(|r| r.strength.is_finite()).collect();
+    sorted.sort_by(|a, b| a.wall_s.total_cmp(&b.wall_s));
+    let mut best = f64::INFINITY;
+    sorted
+        .into_iter()
+        .filter(|r| {
+            let keep = r.strength < best;
+            best = best.min(r.strength);
+            keep
+        })
+        .collect()
+}
