@@ -19,8 +19,8 @@ lammps() { # ranks
     nc=$(awk '/CONTACTS_START/ {print $2}' "$log")
     awk -v t="$t" -v nc="$nc" -v s="$steps" 'BEGIN {printf "%.1f %d %.2f\n", t*1e9/s/nc, nc, t}'
 }
-ours() { # scene -> ns per contact-step
-    ./target/release/examples/step_cost "$1" "$steps" static | sed -E 's/.* ([0-9.]+) ns\/contact-step.*/\1/'
+ours() { # scene -> ns per contact-step (column 8 of step_cost's table row)
+    ./target/release/examples/step_cost "$1" --steps "$steps" --static | awk -F'|' 'END {gsub(/ /, "", $8); print $8}'
 }
 
 bonded=$(mktemp --suffix .ron -p bench)

@@ -1,53 +1,99 @@
-//! Cost of one time step on a bonded specimen: prints ns per disc-step and per contact-step.
+//! Cost of one time step on bonded specimens of several sizes: ns per disc-step and per
+//! contact-step, the share of each stage, and neighbour refreshes per 1,000 steps.
 //!
-//! `cargo run --release --example step_cost -- [SCENE.ron] [STEPS] [static]` (default: the
-//! quickstart, 5,000 steps). The specimen is generated and bonded, then stepped in its box with
-//! the platens moving at the loading rate (or at rest with `static`); generation is not timed.
+//! `cargo run --release --example step_cost -- [SCENE.ron] [--steps N] [--sizes F,F,...]
+//! [--static] [--set KEY=VALUE ...]` (default: the quickstart scene at its own size, 5,000
+//! steps). Each size factor F rebuilds the specimen (`size_factor=F`), which is generated and
+//! bonded untimed, then stepped in its box with the platens moving at the loading rate (at rest
+//! with `--static`). The force pass of one test is serial; tests and cases run in parallel.
 
 use loess_dem::protocol::{self, step_params};
-use loess_dem::scene::{Scene, validate};
+use loess_dem::scene::{Scene, overrides, validate};
 use loess_dem::step::StepPipeline;
 use loess_dem::world::PlatenDrive;
 use std::path::PathBuf;
 use std::time::Instant;
 
-fn main() -> loess_dem::Result<()> {
+fn main() -> std::process::ExitCode {
+    match run() {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            std::process::ExitCode::FAILURE
+        }
+    }
+}
+
+fn run() -> loess_dem::Result<()> {
     let mut args = std::env::args().skip(1);
-    let path = PathBuf::from(args.next().unwrap_or("scenes/quickstart.ron".into()));
-    let steps: u64 = args.next().and_then(|s| s.parse().ok()).unwrap_or(5000);
-    let moving = args.next().is_none_or(|a| a != "static");
-    let scene = Scene::load(&path)?;
-    let params = validate::validate(&scene, &path)?;
-    let (mut world, _) = protocol::prepare(&params, &())?;
-    if moving {
-        world.control.platens = PlatenDrive::Velocity {
-            speed: params.protocol.loading_rate,
-            top_only: false,
-        };
+    let mut path = PathBuf::from("scenes/quickstart.ron");
+    let (mut steps, mut sizes, mut moving, mut sets) = (5000u64, Vec::new(), true, Vec::new());
+    while let Some(a) = args.next() {
+        match a.as_str() {
+            "--steps" => steps = args.next().and_then(|s| s.parse().ok()).unwrap_or(steps),
+            "--sizes" => {
+                sizes = args
+                    .next()
+                    .unwrap_or_default()
+                    .split(',')
+                    .filter_map(|f| f.trim().parse::<f64>().ok())
+                    .collect()
+            }
+            "--static" => moving = false,
+            "--set" => sets.extend(args.next()),
+            _ => path = PathBuf::from(a),
+        }
     }
-    let sp = step_params(&params, world.discs.mean_grain_radius(), false);
-    let mut pipeline = StepPipeline::new();
-    pipeline.step(&mut world, &sp)?;
-    let refreshes = world.verlet.refreshes;
-    let start = Instant::now();
-    for _ in 0..steps {
-        pipeline.step(&mut world, &sp)?;
+    let mut scene = Scene::load(&path)?;
+    for s in &sets {
+        overrides::apply(&mut scene, s, &path)?;
     }
-    let ns = start.elapsed().as_secs_f64() * 1e9 / steps as f64;
-    let discs = world.discs.len() as f64;
-    let pairs = (world.contacts.len() + world.wall_contacts.len()) as f64;
-    let active = world.grain_contacts() as f64;
+    if sizes.is_empty() {
+        sizes.push(scene.material.size_factor);
+    }
     println!(
-        "{}: {} discs, {} pairs listed, {} in contact; {:.1} µs/step, {:.1} ns/disc-step, {:.1} ns/pair-step, {:.1} ns/contact-step, {} refreshes",
-        scene.name,
-        discs,
-        pairs,
-        active,
-        ns / 1e3,
-        ns / discs,
-        ns / pairs,
-        ns / active,
-        world.verlet.refreshes - refreshes
+        "| size factor | discs | pairs listed | in contact | µs/step | ns/disc-step | ns/contact-step | neighbours | disc contacts | walls | boundaries | integration | refreshes/1000 steps |"
     );
+    println!("|{}", " --- |".repeat(13));
+    for f in sizes {
+        let mut scene = scene.clone();
+        scene.material.size_factor = f;
+        let params = validate::validate(&scene, &path)?;
+        let (mut world, _) = protocol::prepare(&params, &())?;
+        if moving {
+            world.control.platens = PlatenDrive::Velocity {
+                speed: params.protocol.loading_rate,
+                top_only: false,
+            };
+        }
+        let sp = step_params(&params, world.discs.mean_grain_radius(), false);
+        let mut pipeline = StepPipeline::new();
+        pipeline.step(&mut world, &sp)?;
+        pipeline.time_stages();
+        let refreshes = world.verlet.refreshes;
+        let start = Instant::now();
+        for _ in 0..steps {
+            pipeline.step(&mut world, &sp)?;
+        }
+        let total = start.elapsed().as_secs_f64();
+        let ns = total * 1e9 / steps as f64;
+        let t = pipeline.stage_times().expect("timing was switched on");
+        let share = |s: f64| format!("{:.0} %", 100.0 * s / total);
+        println!(
+            "| {f} | {} | {} | {} | {:.1} | {:.1} | {:.1} | {} | {} | {} | {} | {} | {:.1} |",
+            world.discs.len(),
+            world.contacts.len() + world.wall_contacts.len(),
+            world.grain_contacts(),
+            ns / 1e3,
+            ns / world.discs.len() as f64,
+            ns / world.grain_contacts().max(1) as f64,
+            share(t.neighbours),
+            share(t.disc_contacts),
+            share(t.wall_contacts),
+            share(t.boundaries),
+            share(t.integration),
+            1000.0 * (world.verlet.refreshes - refreshes) as f64 / steps as f64,
+        );
+    }
     Ok(())
 }

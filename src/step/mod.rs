@@ -40,12 +40,47 @@ pub struct StepParams {
 #[derive(Default)]
 pub struct StepPipeline {
     broad_phase: Option<BroadPhase>,
+    timings: Option<StageTimes>,
+}
+
+/// Wall time spent in each stage of the step, summed over the steps timed [s].
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct StageTimes {
+    /// Neighbour refreshes (Rapier's broad phase and the table merge) and the new time step.
+    pub neighbours: f64,
+    /// Disc–disc contacts: geometry and contact law.
+    pub disc_contacts: f64,
+    /// Wall–disc contacts.
+    pub wall_contacts: f64,
+    /// Membrane pressure and servos.
+    pub boundaries: f64,
+    /// Integration of grains, walls and membrane.
+    pub integration: f64,
+}
+
+/// Adds the time since `*mark` to `slot` and moves the mark, when timing is on.
+fn lap(slot: Option<&mut f64>, mark: &mut Option<std::time::Instant>) {
+    if let (Some(slot), Some(m)) = (slot, mark.as_mut()) {
+        let now = std::time::Instant::now();
+        *slot += (now - *m).as_secs_f64();
+        *m = now;
+    }
 }
 
 impl StepPipeline {
     /// A pipeline with empty scratch.
     pub fn new() -> Self {
         Self::default()
+    }
+
+    /// Starts timing each stage of every step from now on (off by default: benchmarks only).
+    pub fn time_stages(&mut self) {
+        self.timings = Some(StageTimes::default());
+    }
+
+    /// The stage times summed since [`Self::time_stages`], if it was called.
+    pub fn stage_times(&self) -> Option<StageTimes> {
+        self.timings
     }
 
     /// Refreshes the neighbour lists now, searching `range` [m] (at least the skin), and
@@ -64,13 +99,19 @@ impl StepPipeline {
 
     /// Advances `world` by one step.
     pub fn step(&mut self, world: &mut World, params: &StepParams) -> Result<()> {
+        let mut mark = self.timings.map(|_| std::time::Instant::now());
         if neighbours::needs_refresh(world, params.skin) {
             self.refresh(world, params, params.skin);
         }
+        lap(self.timings.as_mut().map(|t| &mut t.neighbours), &mut mark);
         let (dt, step) = (world.clock.dt, world.clock.step);
         world.forces.clear();
         world.forces.resize(world.discs.len(), Wrench::default());
         let overlap = disc_pass(world, dt, step, params.max_overlap_ratio);
+        lap(
+            self.timings.as_mut().map(|t| &mut t.disc_contacts),
+            &mut mark,
+        );
         wall_pass(
             &world.discs,
             &mut world.walls,
@@ -79,10 +120,15 @@ impl StepPipeline {
             dt,
             step,
         );
+        lap(
+            self.timings.as_mut().map(|t| &mut t.wall_contacts),
+            &mut mark,
+        );
         if let Some(m) = &mut world.membrane {
             membrane_pressure::apply(&world.discs.discs, m, &mut world.forces);
         }
         servo::drive(world, &params.servo, dt);
+        lap(self.timings.as_mut().map(|t| &mut t.boundaries), &mut mark);
         let alpha = params.law.local_damping;
         let grains = world.discs.grains;
         let bad = integrate::grains(
@@ -106,6 +152,7 @@ impl StepPipeline {
                 &mut world.verlet,
             );
         }
+        lap(self.timings.as_mut().map(|t| &mut t.integration), &mut mark);
         world.clock.step += 1;
         world.clock.time += dt;
         if let Some((i, j, ratio)) = overlap {
