@@ -70,11 +70,11 @@ pub struct Study {
     pub id: &'static str,
     /// Caption: paper section, what is varied, the tables.
     pub title: &'static str,
-    /// Quantities compared, in table order; the first is drawn against the parameter.
+    /// Quantities compared, in table order; each gets a panel of the figure.
     pub quantities: &'static [Quantity],
     /// The paper's tables.
     pub references: &'static [Reference],
-    /// Horizontal axis of the figure: label, and a case's (series name, x) from its values.
+    /// Label of the figure's horizontal axis.
     pub x_label: &'static str,
     /// Series name and abscissa of a case, from its swept values.
     pub layout: fn(&[f64]) -> (String, f64),
