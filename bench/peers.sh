@@ -19,7 +19,7 @@ lammps() { # ranks
     nc=$(awk '/CONTACTS_START/ {print $2}' "$log")
     awk -v t="$t" -v nc="$nc" -v s="$steps" 'BEGIN {printf "%.1f %d %.2f\n", t*1e9/s/nc, nc, t}'
 }
-ours() { # scene -> ns per contact-step (column 8 of step_cost's table row)
+ours() { # scene -> ns per contact-step (the 7th column of step_cost's table row)
     ./target/release/examples/step_cost "$1" --steps "$steps" --static | awk -F'|' 'END {gsub(/ /, "", $8); print $8}'
 }
 

@@ -5,8 +5,9 @@
 //! [--static] [--set KEY=VALUE ...]` (default: the quickstart scene at its own size, 5,000
 //! steps). Each size factor F rebuilds the specimen (`size_factor=F`), which is generated and
 //! bonded untimed, then stepped in its box with the platens moving at the loading rate (at rest
-//! with `--static`). The force pass of one test is serial; tests and cases run in parallel.
+//! with `--static`), on one thread: the force pass of one test is serial.
 
+use clap::Parser;
 use loess_dem::protocol::{self, step_params};
 use loess_dem::scene::{Scene, overrides, validate};
 use loess_dem::step::StepPipeline;
@@ -24,26 +25,35 @@ fn main() -> std::process::ExitCode {
     }
 }
 
+/// Options.
+#[derive(Parser)]
+struct Args {
+    /// Scene file.
+    #[arg(default_value = "scenes/quickstart.ron")]
+    scene: PathBuf,
+    /// Steps timed per specimen.
+    #[arg(long, default_value_t = 5000, value_parser = clap::value_parser!(u64).range(1..))]
+    steps: u64,
+    /// Size factors to build the specimen at [default: the scene's].
+    #[arg(long, value_delimiter = ',')]
+    sizes: Vec<f64>,
+    /// Platens at rest instead of moving at the loading rate.
+    #[arg(long = "static")]
+    at_rest: bool,
+    /// Scene overrides, as for `loess-dem run`.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    sets: Vec<String>,
+}
+
 fn run() -> loess_dem::Result<()> {
-    let mut args = std::env::args().skip(1);
-    let mut path = PathBuf::from("scenes/quickstart.ron");
-    let (mut steps, mut sizes, mut moving, mut sets) = (5000u64, Vec::new(), true, Vec::new());
-    while let Some(a) = args.next() {
-        match a.as_str() {
-            "--steps" => steps = args.next().and_then(|s| s.parse().ok()).unwrap_or(steps),
-            "--sizes" => {
-                sizes = args
-                    .next()
-                    .unwrap_or_default()
-                    .split(',')
-                    .filter_map(|f| f.trim().parse::<f64>().ok())
-                    .collect()
-            }
-            "--static" => moving = false,
-            "--set" => sets.extend(args.next()),
-            _ => path = PathBuf::from(a),
-        }
-    }
+    let Args {
+        scene: path,
+        steps,
+        mut sizes,
+        at_rest,
+        sets,
+    } = Args::parse();
+    let moving = !at_rest;
     let mut scene = Scene::load(&path)?;
     for s in &sets {
         overrides::apply(&mut scene, s, &path)?;

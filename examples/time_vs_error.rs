@@ -1,6 +1,8 @@
-//! Run time against error: one biaxial series (four confining pressures) at a ladder of
+//! Run time against error: one biaxial series (the scene's confining pressures) at a ladder of
 //! numerical settings, each rung changing one setting of the base scene, against a converged
-//! reference (the base at a 4 times slower loading rate and half the time step).
+//! reference (the base at a 4 times slower loading rate and half its time-step factor). Rungs
+//! run one after another, each with the whole pool for its pressures, so their wall times
+//! compare.
 //!
 //! `cargo run --release --example time_vs_error -- [SCENE.ron] [--quick] [--out DIR] [--threads N]`
 //! (default scene: `scenes/reference_rho17.ron`; `--quick`: grains 40/19.1 times larger).
@@ -12,11 +14,11 @@
 //! Every run stops once q is down to 70 % of its peak (`post_peak_stop`), as the paper
 //! scenes do, so the curves are compared over the strain both runs reached.
 
+use clap::Parser;
 use loess_dem::Result;
 use loess_dem::output::plot::{self, Chart, Series, Style};
-use loess_dem::records::Record;
-use loess_dem::scene::{Scene, Sweep, SweepMode, SweepParameter, overrides};
-use loess_dem::sweep::{self, CaseResult};
+use loess_dem::scene::{Scene, overrides};
+use loess_dem::sweep::{Case, CaseResult};
 use std::path::{Path, PathBuf};
 
 /// The ladder: a setting and the values tried, coarsest first.
@@ -28,9 +30,6 @@ const LADDER: [(&str, &[f64]); 6] = [
     ("verlet_skin_ratio", &[0.8, 0.4, 0.1]),
     ("size_factor", &[60.0, 30.0]),
 ];
-
-/// The converged reference: the base scene with these.
-const REFERENCE: [&str; 2] = ["loading_rate_m_s=0.005", "dt_safety=0.4"];
 
 /// Settings common to every run.
 const COMMON: [&str; 1] = ["post_peak_stop=Some(0.7)"];
@@ -57,78 +56,74 @@ fn main() -> std::process::ExitCode {
     }
 }
 
+/// Options.
+#[derive(Parser)]
+struct Args {
+    /// Base scene.
+    #[arg(default_value = "scenes/reference_rho17.ron")]
+    scene: PathBuf,
+    /// Grains 40/19.1 times larger (the paper examples' `--quick`).
+    #[arg(long)]
+    quick: bool,
+    /// Output folder.
+    #[arg(long, default_value = "out/time_vs_error")]
+    out: PathBuf,
+    /// Worker threads for the pressures of one rung [default: all cores].
+    #[arg(long)]
+    threads: Option<usize>,
+}
+
 fn run() -> Result<()> {
-    let mut args = std::env::args().skip(1);
-    let (mut path, mut quick, mut out, mut threads) = (
-        PathBuf::from("scenes/reference_rho17.ron"),
-        false,
-        PathBuf::from("out/time_vs_error"),
-        None,
-    );
-    while let Some(a) = args.next() {
-        match a.as_str() {
-            "--quick" => quick = true,
-            "--out" => out = args.next().map(PathBuf::from).unwrap_or(out),
-            "--threads" => threads = args.next().and_then(|t| t.parse().ok()),
-            _ => path = PathBuf::from(a),
-        }
-    }
-    let mut base = Scene::load(&path)?;
-    let quick_set: &[&str] = if quick { &["size_factor=40"] } else { &[] };
-    for a in COMMON.iter().chain(quick_set) {
-        overrides::apply(&mut base, a, &path)?;
+    let args = Args::parse();
+    let path = &args.scene;
+    let mut base = Scene::load(path)?;
+    let quick: &[&str] = if args.quick {
+        loess_dem::paper::example::QUICK
+    } else {
+        &[]
+    };
+    for a in COMMON.iter().chain(quick) {
+        overrides::apply(&mut base, a, path)?;
     }
     let mut reference = base.clone();
-    for a in REFERENCE {
-        overrides::apply(&mut reference, a, &path)?;
-    }
-    let reference = one_case(&reference, &path, &out.join("reference"), threads)?;
-    let ref_curves = curves(&out.join("reference").join(&reference.folder))?;
+    reference.protocol.loading_rate_m_s /= 4.0;
+    reference.numerics.dt_safety /= 2.0;
+    let ref_dir = args.out.join("reference");
+    let reference = one_case(&reference, path, &ref_dir, args.threads)?;
+    let ref_curves = curves(&ref_dir)?;
     let mut rungs = Vec::new();
     for (key, values) in LADDER {
-        let mut scene = base.clone();
-        scene.sweep = Some(Sweep {
-            mode: SweepMode::Grid,
-            parameters: vec![SweepParameter {
-                key: key.into(),
-                values: values.to_vec(),
-            }],
-        });
-        let dir = out.join(key.replace('.', "_"));
-        let report = sweep::run(&scene, &path, &dir, threads, None, &())?;
-        for c in &report.cases {
-            if let Some(e) = &c.error {
-                println!("{key} = {}: failed: {e}", c.case.values[0]);
-                continue;
+        for &value in values {
+            let mut scene = base.clone();
+            overrides::apply(&mut scene, &format!("{key}={value}"), path)?;
+            let dir = args.out.join(format!("{}_{value}", key.replace('.', "_")));
+            match one_case(&scene, path, &dir, args.threads) {
+                Ok(c) => rungs.push(errors(
+                    key,
+                    value,
+                    &c,
+                    &reference,
+                    &curves(&dir)?,
+                    &ref_curves,
+                )),
+                Err(e) => println!("{key} = {value}: failed: {e}"),
             }
-            let q = curves(&dir.join(&c.folder))?;
-            rungs.push(errors(key, c, &reference, &q, &ref_curves));
         }
     }
-    write(&rungs, &out)?;
-    Ok(())
+    write(&rungs, &args.out)
 }
 
 /// Runs `scene` alone (its sweep, if any, ignored) into `dir`; its result as a sweep row.
 fn one_case(scene: &Scene, path: &Path, dir: &Path, threads: Option<usize>) -> Result<CaseResult> {
     let start = std::time::Instant::now();
     let pool = loess_dem::job::thread_pool(threads, path)?;
-    let s = pool.install(|| loess_dem::job::run_here(scene, path, dir, &()))?;
-    Ok(CaseResult {
-        case: sweep::Case {
-            index: 0,
-            values: Vec::new(),
-        },
-        folder: String::new(),
-        confining_kpa: s.tests.iter().map(|t| t.confining_kpa).collect(),
-        strength_kpa: s.tests.iter().map(|t| t.strength_kpa).collect(),
-        modulus_kpa: s.tests.first().and_then(|t| t.modulus_kpa),
-        cohesion_kpa: s.mohr_coulomb.map(|m| m.cohesion_kpa),
-        friction_angle_deg: s.mohr_coulomb.map(|m| m.friction_angle_deg),
-        r2: s.mohr_coulomb.map(|m| m.r2),
-        wall_seconds: start.elapsed().as_secs_f64(),
-        error: None,
-    })
+    let summary = pool.install(|| loess_dem::job::run_here(scene, path, dir, &()))?;
+    let case = Case {
+        index: 0,
+        values: Vec::new(),
+    };
+    let secs = start.elapsed().as_secs_f64();
+    Ok(CaseResult::from_run(case, String::new(), Ok(summary), secs))
 }
 
 /// The q–ε curve (strain, q [kPa]) of each test of a run, with its σ3.
@@ -136,27 +131,32 @@ type Curves = Vec<(f64, Vec<(f64, f64)>)>;
 
 /// The curves of a run folder.
 fn curves(dir: &Path) -> Result<Curves> {
-    let records: Vec<Record> = plot::read_curves(&dir.join("curves.csv"))?;
-    let mut out: Curves = Vec::new();
-    for r in records {
-        let point = (r.axial_strain, r.deviatoric_kpa);
-        match out.iter_mut().find(|(s3, _)| *s3 == r.confining_kpa) {
-            Some((_, c)) => c.push(point),
-            None => out.push((r.confining_kpa, vec![point])),
-        }
-    }
-    Ok(out)
+    let records = plot::read_curves(&dir.join("curves.csv"))?;
+    Ok(plot::by_test(&records)
+        .into_iter()
+        .map(|(s3, rs)| {
+            let points = rs
+                .iter()
+                .map(|r| (r.axial_strain, r.deviatoric_kpa))
+                .collect();
+            (s3, points)
+        })
+        .collect())
 }
 
-/// q at strain `e` on a curve, by linear interpolation.
+/// q at strain `e` on a curve of at least two points, by linear interpolation.
 fn at(curve: &[(f64, f64)], e: f64) -> f64 {
     let k = curve.partition_point(|p| p.0 < e).clamp(1, curve.len() - 1);
     let ((e0, q0), (e1, q1)) = (curve[k - 1], curve[k]);
     q0 + (q1 - q0) * (e - e0) / (e1 - e0).max(1e-15)
 }
 
-/// RMS difference of two curves over the strain both reached, relative to the reference peak.
+/// RMS difference of two curves over the strain both reached, relative to the reference peak
+/// (NaN when either curve has fewer than two records).
 fn rms(curve: &[(f64, f64)], reference: &[(f64, f64)]) -> f64 {
+    if curve.len() < 2 || reference.len() < 2 {
+        return f64::NAN;
+    }
     let end = curve
         .last()
         .map_or(0.0, |p| p.0)
@@ -172,15 +172,26 @@ fn rms(curve: &[(f64, f64)], reference: &[(f64, f64)]) -> f64 {
     (sum / n as f64).sqrt() / peak
 }
 
-fn errors(key: &str, c: &CaseResult, reference: &CaseResult, q: &Curves, ref_q: &Curves) -> Rung {
+/// A rung's errors against the reference; strengths and curves paired by σ3.
+fn errors(
+    key: &str,
+    value: f64,
+    c: &CaseResult,
+    reference: &CaseResult,
+    q: &Curves,
+    ref_q: &Curves,
+) -> Rung {
     let rel = |a: Option<f64>, b: Option<f64>| {
         a.zip(b).map_or(f64::NAN, |(a, b)| (a - b).abs() / b.abs())
     };
     let strength = c
-        .strength_kpa
+        .confining_kpa
         .iter()
-        .zip(&reference.strength_kpa)
-        .map(|(&s, &r)| (s - r).abs() / r)
+        .zip(&c.strength_kpa)
+        .filter_map(|(s3, &s)| {
+            let k = reference.confining_kpa.iter().position(|r| r == s3)?;
+            Some((s - reference.strength_kpa[k]).abs() / reference.strength_kpa[k])
+        })
         .fold(0.0, f64::max);
     let rms_q = q
         .iter()
@@ -191,7 +202,7 @@ fn errors(key: &str, c: &CaseResult, reference: &CaseResult, q: &Curves, ref_q: 
         .fold(0.0, f64::max);
     Rung {
         setting: key.into(),
-        value: c.case.values[0],
+        value,
         wall_s: c.wall_seconds,
         strength,
         modulus: rel(c.modulus_kpa, reference.modulus_kpa),

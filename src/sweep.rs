@@ -192,7 +192,7 @@ pub fn run(
                 let folder = format!("case_{:03}", case.index);
                 let start = std::time::Instant::now();
                 let result = job::run_here(s, path, &out.join(&folder), monitor);
-                row(case.clone(), folder, result, start.elapsed().as_secs_f64())
+                CaseResult::from_run(case.clone(), folder, result, start.elapsed().as_secs_f64())
             })
             .collect()
     });
@@ -206,32 +206,35 @@ pub fn run(
     Ok(report)
 }
 
-fn row(case: Case, folder: String, result: Result<job::Summary>, secs: f64) -> CaseResult {
-    match result {
-        Ok(s) => CaseResult {
-            case,
-            folder,
-            confining_kpa: s.tests.iter().map(|t| t.confining_kpa).collect(),
-            strength_kpa: s.tests.iter().map(|t| t.strength_kpa).collect(),
-            modulus_kpa: s.tests.first().and_then(|t| t.modulus_kpa),
-            cohesion_kpa: s.mohr_coulomb.map(|m| m.cohesion_kpa),
-            friction_angle_deg: s.mohr_coulomb.map(|m| m.friction_angle_deg),
-            r2: s.mohr_coulomb.map(|m| m.r2),
-            wall_seconds: secs,
-            error: None,
-        },
-        Err(e) => CaseResult {
-            case,
-            folder,
-            confining_kpa: Vec::new(),
-            strength_kpa: Vec::new(),
-            modulus_kpa: None,
-            cohesion_kpa: None,
-            friction_angle_deg: None,
-            r2: None,
-            wall_seconds: secs,
-            error: Some(e.to_string()),
-        },
+impl CaseResult {
+    /// The row of `case`, run into `folder` in `secs`, from the run's summary or its error.
+    pub fn from_run(case: Case, folder: String, result: Result<job::Summary>, secs: f64) -> Self {
+        match result {
+            Ok(s) => CaseResult {
+                case,
+                folder,
+                confining_kpa: s.tests.iter().map(|t| t.confining_kpa).collect(),
+                strength_kpa: s.tests.iter().map(|t| t.strength_kpa).collect(),
+                modulus_kpa: s.tests.first().and_then(|t| t.modulus_kpa),
+                cohesion_kpa: s.mohr_coulomb.map(|m| m.cohesion_kpa),
+                friction_angle_deg: s.mohr_coulomb.map(|m| m.friction_angle_deg),
+                r2: s.mohr_coulomb.map(|m| m.r2),
+                wall_seconds: secs,
+                error: None,
+            },
+            Err(e) => CaseResult {
+                case,
+                folder,
+                confining_kpa: Vec::new(),
+                strength_kpa: Vec::new(),
+                modulus_kpa: None,
+                cohesion_kpa: None,
+                friction_angle_deg: None,
+                r2: None,
+                wall_seconds: secs,
+                error: Some(e.to_string()),
+            },
+        }
     }
 }
 

@@ -9,7 +9,7 @@ mod common;
 use loess_dem::analysis::fit_line;
 use loess_dem::paper::Comparison;
 
-const REDUCED: &[&str] = &["size_factor=40"];
+use loess_dem::paper::example::QUICK as REDUCED;
 
 /// (Emod, our modulus, the paper's) of the cases at one bond rate, by Emod.
 fn modulus_against_emod(c: &Comparison, bond_rate: f64) -> Vec<(f64, f64, Option<f64>)> {
@@ -43,7 +43,8 @@ fn table2_modulus_linear_in_emod_and_table3_slope_lower_at_bond_rate_0_8() {
     // Table 2's claim: E is linear in Emod. R² > 0.98 as the issue sets it; four points.
     assert!(r2 > 0.98, "E against Emod at BR 1.0: R² = {r2}");
     // Magnitude: our generator and membrane differ from PFC's (SPEC §6), so the slope only has
-    // to be within a factor 1.5 of the paper's fitted slope (≈ 0.62).
+    // to be within a factor 1.5 of the paper's fitted slope (≈ 0.62). This specimen gives
+    // 0.71 ×, close to the bound; the full-size one gives 0.53 × (docs/reproduction.md §3.1.1).
     let ratio = s100 / p100;
     assert!(
         (1.0 / 1.5..=1.5).contains(&ratio),

@@ -1,27 +1,34 @@
-//! The paper's Mohr–Coulomb studies (Tables 6, 7 and 9) on a reduced specimen: the claims,
+//! The paper's Mohr–Coulomb studies (Tables 6, 7 and 9) on reduced specimens: the claims,
 //! with their tolerances. Paper values come from `tests/reference/` through the comparison.
 //!
-//! Reduced specimen: the paper's box halved (19.55 × 40 mm) and grains 40/19.1 times larger,
-//! about 390 discs; the paper's parameters, rates and four confining pressures.
+//! Tables 6 and 7: the `--quick` specimen (1,553 discs) at three confining pressures. Table 9:
+//! the paper's box halved as well (about 390 discs) at its four pressures, since it runs five
+//! loading rates down to 0.005 m/s.
 
 mod common;
 
-const REDUCED: &[&str] = &["size_factor=40", "width_mm=19.55", "height_mm=40"];
+use loess_dem::paper::{Comparison, Quantity, example::QUICK};
 
-/// Index of quantity `name` in the study's comparison.
-fn quantity(c: &loess_dem::paper::Comparison, name: &str) -> usize {
-    c.study
-        .quantities
-        .iter()
-        .position(|q| q.name() == name)
-        .unwrap()
+/// The halved box for Table 9.
+const HALVED: &[&str] = &["width_mm=19.55", "height_mm=40"];
+
+/// Index of quantity `q` in the study's comparison.
+fn quantity(c: &Comparison, q: Quantity) -> usize {
+    c.study.quantities.iter().position(|&x| x == q).unwrap()
+}
+
+/// Smallest and largest of `values`.
+fn span(values: impl Iterator<Item = f64>) -> (f64, f64) {
+    values.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+        (a.min(v), b.max(v))
+    })
 }
 
 /// Our c and φ of every case, ordered by the swept value.
-fn cohesion_and_phi(c: &loess_dem::paper::Comparison) -> Vec<(f64, f64, f64)> {
+fn cohesion_and_phi(c: &Comparison) -> Vec<(f64, f64, f64)> {
     let (kc, kp) = (
-        quantity(c, "cohesion_kpa"),
-        quantity(c, "friction_angle_deg"),
+        quantity(c, Quantity::Cohesion),
+        quantity(c, Quantity::FrictionAngle),
     );
     let mut rows: Vec<_> = c
         .rows
@@ -34,13 +41,12 @@ fn cohesion_and_phi(c: &loess_dem::paper::Comparison) -> Vec<(f64, f64, f64)> {
 
 #[test]
 fn table6_cohesion_stays_across_fric() {
-    let c = common::run_study("sec3_3_friction", QUICK_3);
+    let c = common::run_study("sec3_3_friction", &quick_3());
     print!("{}", c.text());
     let rows = cohesion_and_phi(&c);
     // Table 6: c stays within 167-177 kPa (6 %) over fric 0.2-0.8; the issue allows 25 %.
-    let (lo, hi) = rows.iter().fold((f64::INFINITY, 0.0f64), |(a, b), r| {
-        (a.min(r.1), b.max(r.1))
-    });
+    let (lo, hi) = span(rows.iter().map(|r| r.1));
+    assert!(lo > 0.0, "c must be positive: {rows:?}");
     assert!(hi / lo < 1.25, "c spans {lo:.1}-{hi:.1} kPa across fric");
 }
 
@@ -50,7 +56,7 @@ fn table6_cohesion_stays_across_fric() {
 #[test]
 #[ignore = "known departure: φ does not rise at every step of fric, see docs/reproduction.md §3.3"]
 fn table6_friction_angle_rises_with_fric() {
-    let c = common::run_study("sec3_3_friction", QUICK_3);
+    let c = common::run_study("sec3_3_friction", &quick_3());
     let rows = cohesion_and_phi(&c);
     assert!(
         rows.windows(2).all(|w| w[1].2 > w[0].2),
@@ -64,14 +70,15 @@ fn only(values: &[f64]) -> impl FnOnce(&mut loess_dem::scene::Scene) {
     move |s| s.sweep.as_mut().unwrap().parameters[0].values = values
 }
 
-/// The paper's box with grains 40/19.1 times larger (about 1,550 discs, as `--quick`), at
-/// three confining pressures: on the halved box of [`REDUCED`] the scatter of the brittle
-/// peaks hides the trend of c.
-const QUICK_3: &[&str] = &["size_factor=40", "confining_kpa=[100, 250, 400]"];
+/// The `--quick` specimen at three confining pressures: on the halved box the scatter of the
+/// brittle peaks hides the trends of c and φ.
+fn quick_3() -> Vec<&'static str> {
+    [QUICK, &["confining_kpa=[100, 250, 400]"]].concat()
+}
 
 #[test]
 fn table7_cohesion_rises_with_bond_rate() {
-    let c = common::run_study_with("sec3_4_bond_rate", QUICK_3, only(&[1.0, 0.6, 0.4]));
+    let c = common::run_study_with("sec3_4_bond_rate", &quick_3(), only(&[1.0, 0.6, 0.4]));
     print!("{}", c.text());
     let rows = cohesion_and_phi(&c);
     assert!(
@@ -86,11 +93,9 @@ fn table7_cohesion_rises_with_bond_rate() {
 #[test]
 #[ignore = "known departure: φ is not flat across the bond rate, see docs/reproduction.md §3.4"]
 fn table7_friction_angle_flat_across_bond_rate() {
-    let c = common::run_study_with("sec3_4_bond_rate", QUICK_3, only(&[1.0, 0.6, 0.4]));
+    let c = common::run_study_with("sec3_4_bond_rate", &quick_3(), only(&[1.0, 0.6, 0.4]));
     let rows = cohesion_and_phi(&c);
-    let (lo, hi) = rows.iter().fold((f64::INFINITY, 0.0f64), |(a, b), r| {
-        (a.min(r.2), b.max(r.2))
-    });
+    let (lo, hi) = span(rows.iter().map(|r| r.2));
     assert!(
         hi - lo < 3.0,
         "φ spans {lo:.1}-{hi:.1}° across the bond rate"
@@ -99,7 +104,7 @@ fn table7_friction_angle_flat_across_bond_rate() {
 
 #[test]
 fn table9_results_converge_as_the_loading_rate_falls() {
-    let c = common::run_study("sec3_5_loading_rate", REDUCED);
+    let c = common::run_study("sec3_5_loading_rate", &[QUICK, HALVED].concat());
     print!("{}", c.text());
     let rows = cohesion_and_phi(&c); // by rate, slowest first
     let n = rows.len();

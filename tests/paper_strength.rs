@@ -4,7 +4,7 @@
 mod common;
 use loess_dem::analysis::fit_line;
 
-const REDUCED: &[&str] = &["size_factor=40"];
+use loess_dem::paper::example::QUICK as REDUCED;
 
 #[test]
 fn table5_peak_strength_linear_in_proportional_bond_strength() {

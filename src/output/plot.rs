@@ -79,13 +79,7 @@ pub fn plot(dir: &Path) -> Result<Vec<PathBuf>> {
 /// The figures of one run folder.
 fn plot_run(dir: &Path) -> Result<Vec<PathBuf>> {
     let records = read_curves(&dir.join("curves.csv"))?;
-    let mut tests: Vec<(f64, Vec<&Record>)> = Vec::new();
-    for r in &records {
-        match tests.iter_mut().find(|(s3, _)| *s3 == r.confining_kpa) {
-            Some((_, rs)) => rs.push(r),
-            None => tests.push((r.confining_kpa, vec![r])),
-        }
-    }
+    let tests = by_test(&records);
     let curves = |pick: fn(&Record) -> f64| -> Vec<Series> {
         tests
             .iter()
@@ -123,6 +117,18 @@ fn plot_run(dir: &Path) -> Result<Vec<PathBuf>> {
         }
     }
     Ok(files)
+}
+
+/// The records of each test (σ3) of a run, in the order the tests first appear.
+pub fn by_test(records: &[Record]) -> Vec<(f64, Vec<&Record>)> {
+    let mut tests: Vec<(f64, Vec<&Record>)> = Vec::new();
+    for r in records {
+        match tests.iter_mut().find(|(s3, _)| *s3 == r.confining_kpa) {
+            Some((_, rs)) => rs.push(r),
+            None => tests.push((r.confining_kpa, vec![r])),
+        }
+    }
+    tests
 }
 
 /// Label of the axial-strain axis.

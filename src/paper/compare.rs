@@ -2,7 +2,7 @@
 
 use super::{Quantity, Study, reference};
 use crate::analysis::fit_line;
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::output::plot::{Chart, Series, Style};
 use crate::sweep::{CaseResult, SweepReport};
 use std::path::Path;
@@ -67,6 +67,16 @@ pub fn compare(
     report: &SweepReport,
     reference_dir: &Path,
 ) -> Result<Comparison> {
+    if report.keys != study.keys {
+        return Err(Error::Invalid {
+            path: "sweep.json".into(),
+            field: "keys".into(),
+            reason: format!(
+                "study {} sweeps {:?}, in that order; this sweep has {:?}",
+                study.id, study.keys, report.keys
+            ),
+        });
+    }
     let rows = report
         .cases
         .iter()
@@ -172,19 +182,20 @@ impl Comparison {
     fn series(&self, k: usize) -> Vec<Pair> {
         let mut out: Vec<Pair> = Vec::new();
         for r in &self.rows {
-            let (name, x) = (self.study.layout)(&r.values);
-            let at = match out.iter().position(|s| s.0 == name) {
-                Some(at) => at,
-                None => {
-                    out.push((name, Vec::new(), Vec::new()));
-                    out.len() - 1
+            for (name, x) in (self.study.layout)(&r.values) {
+                let at = match out.iter().position(|s| s.0 == name) {
+                    Some(at) => at,
+                    None => {
+                        out.push((name, Vec::new(), Vec::new()));
+                        out.len() - 1
+                    }
+                };
+                if let Some(y) = r.ours[k] {
+                    out[at].1.push((x, y));
                 }
-            };
-            if let Some(y) = r.ours[k] {
-                out[at].1.push((x, y));
-            }
-            if let Some(y) = r.paper[k] {
-                out[at].2.push((x, y));
+                if let Some(y) = r.paper[k] {
+                    out[at].2.push((x, y));
+                }
             }
         }
         for s in &mut out {
@@ -251,7 +262,7 @@ impl Comparison {
                     }
                 }
                 Chart {
-                    title: self.study.quantities[k].label().into(),
+                    title: "ours: circles, the paper's: crosses".into(),
                     x_label: self.study.x_label.into(),
                     y_label: self.study.quantities[k].label().into(),
                     series,
@@ -274,8 +285,9 @@ fn fitted_line(points: &[(f64, f64)]) -> Option<Vec<(f64, f64)>> {
 
 /// "BR 0.8, ours", or just "ours" for a study with one series.
 fn label(series: &str, who: &str) -> String {
-    match series.is_empty() {
-        true => who.to_string(),
-        false => format!("{series}, {who}"),
+    if series.is_empty() {
+        who.to_string()
+    } else {
+        format!("{series}, {who}")
     }
 }

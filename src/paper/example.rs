@@ -15,7 +15,7 @@ use std::process::ExitCode;
 /// Options of a paper example.
 #[derive(Debug, Parser)]
 pub struct Args {
-    /// Reduced specimen for a fast look (see [`QUICK`]).
+    /// Reduced specimen for a fast look: grains 2.1 times larger, about 1,550 discs.
     #[arg(long)]
     pub quick: bool,
     /// Output folder [default: out/paper/<study>, with `_quick` for --quick].
@@ -37,7 +37,7 @@ pub struct Args {
 }
 
 /// What `--quick` changes: grains 40/19.1 ≈ 2.1 times larger, so about 4.4 times fewer of them
-/// (≈ 1,550 instead of 6,880) and a 2.1 times longer time step.
+/// (1,553 instead of 6,811) and a 2.1 times longer time step.
 pub const QUICK: &[&str] = &["size_factor=40"];
 
 /// The scene file of `study` in this source tree.
@@ -117,6 +117,11 @@ pub fn write(comparison: &Comparison, report: &SweepReport, out: &Path) -> Resul
     let mut curves = Vec::new();
     for c in report.cases.iter().filter(|c| c.error.is_none()) {
         let dir = out.join(&c.folder);
+        if !dir.join("curves.csv").exists() {
+            // A merged sweep keeps its case folders in the shards' folders.
+            println!("{}: no curves here, no figures for it", dir.display());
+            continue;
+        }
         plot::plot(&dir)?;
         let records = plot::read_curves(&dir.join("curves.csv"))?;
         if c.confining_kpa.len() == 1 {

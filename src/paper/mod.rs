@@ -11,7 +11,7 @@ pub mod reference;
 
 pub use compare::Comparison;
 
-/// A quantity a study compares, as named in `sweep.csv` and in the reference columns.
+/// A quantity a study compares; its name is the stem of the `paper_table.csv` columns.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Quantity {
     /// Macroscopic modulus of the first test [kPa].
@@ -68,6 +68,8 @@ pub struct Reference {
 pub struct Study {
     /// Name of the study, of its example and of its scene `scenes/paper/<id>.ron`.
     pub id: &'static str,
+    /// The keys its sweep varies, in order ([`Study::layout`] reads the values by position).
+    pub keys: &'static [&'static str],
     /// Caption: paper section, what is varied, the tables.
     pub title: &'static str,
     /// Quantities compared, in table order; each gets a panel of the figure.
@@ -76,15 +78,30 @@ pub struct Study {
     pub references: &'static [Reference],
     /// Label of the figure's horizontal axis.
     pub x_label: &'static str,
-    /// Series name and abscissa of a case, from its swept values.
-    pub layout: fn(&[f64]) -> (String, f64),
+    /// The series a case belongs to and its abscissa there, from its swept values (a
+    /// baseline case may belong to several series).
+    pub layout: fn(&[f64]) -> Vec<(String, f64)>,
     /// Whether the paper reports a fitted straight line of the first quantity (Tables 2, 5).
     pub linear_fit: bool,
 }
 
 /// A case drawn against its only swept value, in one series.
-fn single(v: &[f64]) -> (String, f64) {
-    (String::new(), v[0])
+fn single(v: &[f64]) -> Vec<(String, f64)> {
+    vec![(String::new(), v[0])]
+}
+
+/// §3.2.2: a case lowers cb_tens (`v[0]`) or cb_shears (`v[1]`) from 500 kPa; the case with
+/// both at 500 kPa starts both series.
+fn lowered(v: &[f64]) -> Vec<(String, f64)> {
+    let tens = ("lower cb_tens".to_string(), v[0]);
+    let shears = ("lower cb_shears".to_string(), v[1]);
+    if v[0] < v[1] {
+        vec![tens]
+    } else if v[1] < v[0] {
+        vec![shears]
+    } else {
+        vec![tens, shears]
+    }
 }
 
 /// 1e5 kPa, the unit of the paper's moduli.
@@ -94,6 +111,7 @@ const E5: f64 = 1e5;
 pub const STUDIES: [Study; 7] = [
     Study {
         id: "sec3_1_1_emod",
+        keys: &["bond_rate", "emod_kpa"],
         title: "§3.1.1 modulus against Emod at bond rates 1.0, 0.8, 0.4 (Tables 2, 3)",
         quantities: &[Quantity::Modulus, Quantity::Strength],
         references: &[
@@ -117,11 +135,12 @@ pub const STUDIES: [Study; 7] = [
             },
         ],
         x_label: "Emod [kPa]",
-        layout: |v| (format!("BR {}", v[0]), v[1]),
+        layout: |v| vec![(format!("BR {}", v[0]), v[1])],
         linear_fit: true,
     },
     Study {
         id: "sec3_1_2_kratio",
+        keys: &["kratio"],
         title: "§3.1.2 modulus against kratio (Table 4)",
         quantities: &[Quantity::Modulus, Quantity::Strength],
         references: &[Reference {
@@ -136,6 +155,7 @@ pub const STUDIES: [Study; 7] = [
     },
     Study {
         id: "sec3_2_1_proportional_strength",
+        keys: &["cb_tens_kpa", "cb_shears_kpa"],
         title: "§3.2.1 peak strength against the bond strengths cb_tens = cb_shears (Table 5)",
         quantities: &[Quantity::Strength, Quantity::Modulus],
         references: &[Reference {
@@ -153,18 +173,17 @@ pub const STUDIES: [Study; 7] = [
     },
     Study {
         id: "sec3_2_2_relative_strength",
+        keys: &["cb_tens_kpa", "cb_shears_kpa"],
         title: "§3.2.2 peak strength when one bond strength is lowered (Figure 10)",
         quantities: &[Quantity::Strength, Quantity::Modulus],
         references: &[],
         x_label: "the lowered bond strength [kPa]",
-        layout: |v| match v[0] < v[1] {
-            true => ("lower cb_tens".into(), v[0]),
-            false => ("lower cb_shears".into(), v[1]),
-        },
+        layout: lowered,
         linear_fit: false,
     },
     Study {
         id: "sec3_3_friction",
+        keys: &["fric"],
         title: "§3.3 Mohr–Coulomb parameters against the friction coefficient (Table 6)",
         quantities: &[Quantity::Cohesion, Quantity::FrictionAngle],
         references: &[Reference {
@@ -182,6 +201,7 @@ pub const STUDIES: [Study; 7] = [
     },
     Study {
         id: "sec3_4_bond_rate",
+        keys: &["bond_rate"],
         title: "§3.4 Mohr–Coulomb parameters against the bond rate (Table 7)",
         quantities: &[Quantity::Cohesion, Quantity::FrictionAngle],
         references: &[Reference {
@@ -199,6 +219,7 @@ pub const STUDIES: [Study; 7] = [
     },
     Study {
         id: "sec3_5_loading_rate",
+        keys: &["loading_rate_m_s"],
         title: "§3.5 Mohr–Coulomb parameters and cost against the loading rate (Table 9)",
         quantities: &[
             Quantity::Cohesion,

@@ -91,9 +91,8 @@ pub fn lookup(
         let wanted = table.column(column, &path)?;
         let mut matches = vec![true; table.rows.len()];
         for &(key, col, key_scale) in r.keys {
-            let Some(x) = value_of(key) else {
-                return Ok(None);
-            };
+            // A key the sweep does not vary matches no row of this table.
+            let x = value_of(key).unwrap_or(f64::NAN);
             for (m, v) in matches.iter_mut().zip(table.column(col, &path)?) {
                 *m &= same(v * key_scale, x);
             }

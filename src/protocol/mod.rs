@@ -415,10 +415,11 @@ impl Test<'_> {
                     .post_peak_stop
                     .is_some_and(|f| peak > 0.0 && r.deviatoric_kpa < f * peak);
                 records.push(r);
-                progress(strain / p.final_strain);
                 if past_peak || strain + 1e-12 >= p.final_strain {
+                    progress(1.0);
                     return Ok((records, steps));
                 }
+                progress(strain / p.final_strain);
                 next += p.record_interval;
             }
         }

@@ -365,8 +365,9 @@ pub struct Protocol {
     pub loading_rate_m_s: f64,
     /// Axial strain at which shearing stops.
     pub final_strain: f64,
-    /// Stop shearing early once `q` has fallen below this fraction of its peak (e.g. 0.7 for a
-    /// brittle unconfined test, whose strength is the peak); `None` shears to `final_strain`.
+    /// Stop shearing early once `q` has fallen below this fraction of its peak so far (the
+    /// strength is then the peak; the paper scenes use 0.5 unconfined, 0.7 confined); `None`
+    /// shears to `final_strain`.
     pub post_peak_stop: Option<f64>,
     /// Axial strain between two records of the stress–strain curve.
     pub record_strain_interval: f64,

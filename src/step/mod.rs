@@ -58,12 +58,27 @@ pub struct StageTimes {
     pub integration: f64,
 }
 
-/// Adds the time since `*mark` to `slot` and moves the mark, when timing is on.
-fn lap(slot: Option<&mut f64>, mark: &mut Option<std::time::Instant>) {
-    if let (Some(slot), Some(m)) = (slot, mark.as_mut()) {
-        let now = std::time::Instant::now();
-        *slot += (now - *m).as_secs_f64();
-        *m = now;
+/// Splits the wall time of one step between the stages, when timing is on.
+struct Stopwatch<'a> {
+    times: Option<&'a mut StageTimes>,
+    mark: std::time::Instant,
+}
+
+impl<'a> Stopwatch<'a> {
+    fn start(times: Option<&'a mut StageTimes>) -> Self {
+        Stopwatch {
+            times,
+            mark: std::time::Instant::now(),
+        }
+    }
+
+    /// Adds the time since the last lap to the stage `slot` picks.
+    fn lap(&mut self, slot: fn(&mut StageTimes) -> &mut f64) {
+        if let Some(t) = self.times.as_deref_mut() {
+            let now = std::time::Instant::now();
+            *slot(t) += (now - self.mark).as_secs_f64();
+            self.mark = now;
+        }
     }
 }
 
@@ -99,19 +114,17 @@ impl StepPipeline {
 
     /// Advances `world` by one step.
     pub fn step(&mut self, world: &mut World, params: &StepParams) -> Result<()> {
-        let mut mark = self.timings.map(|_| std::time::Instant::now());
+        let mut times = self.timings.take();
+        let mut watch = Stopwatch::start(times.as_mut());
         if neighbours::needs_refresh(world, params.skin) {
             self.refresh(world, params, params.skin);
         }
-        lap(self.timings.as_mut().map(|t| &mut t.neighbours), &mut mark);
+        watch.lap(|t| &mut t.neighbours);
         let (dt, step) = (world.clock.dt, world.clock.step);
         world.forces.clear();
         world.forces.resize(world.discs.len(), Wrench::default());
         let overlap = disc_pass(world, dt, step, params.max_overlap_ratio);
-        lap(
-            self.timings.as_mut().map(|t| &mut t.disc_contacts),
-            &mut mark,
-        );
+        watch.lap(|t| &mut t.disc_contacts);
         wall_pass(
             &world.discs,
             &mut world.walls,
@@ -120,15 +133,12 @@ impl StepPipeline {
             dt,
             step,
         );
-        lap(
-            self.timings.as_mut().map(|t| &mut t.wall_contacts),
-            &mut mark,
-        );
+        watch.lap(|t| &mut t.wall_contacts);
         if let Some(m) = &mut world.membrane {
             membrane_pressure::apply(&world.discs.discs, m, &mut world.forces);
         }
         servo::drive(world, &params.servo, dt);
-        lap(self.timings.as_mut().map(|t| &mut t.boundaries), &mut mark);
+        watch.lap(|t| &mut t.boundaries);
         let alpha = params.law.local_damping;
         let grains = world.discs.grains;
         let bad = integrate::grains(
@@ -152,7 +162,8 @@ impl StepPipeline {
                 &mut world.verlet,
             );
         }
-        lap(self.timings.as_mut().map(|t| &mut t.integration), &mut mark);
+        watch.lap(|t| &mut t.integration);
+        self.timings = times;
         world.clock.step += 1;
         world.clock.time += dt;
         if let Some((i, j, ratio)) = overlap {

@@ -28,18 +28,10 @@ pub fn params(scene: &Scene) -> Params {
 
 /// Reads a reference CSV of the paper (`tests/reference/`) as rows of numbers.
 pub fn reference(name: &str) -> Vec<Vec<f64>> {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("tests/reference")
-        .join(name);
-    let text = std::fs::read_to_string(&path).expect("reference tables are shipped");
-    text.lines()
-        .skip(1)
-        .map(|l| {
-            l.split(',')
-                .map(|v| v.trim().parse().expect("numeric table"))
-                .collect()
-        })
-        .collect()
+    let path = loess_dem::paper::reference::default_dir().join(name);
+    loess_dem::paper::reference::Table::read(&path)
+        .expect("reference tables are shipped")
+        .rows
 }
 
 /// Two equal discs of radius `r` [m], 1 µm apart along x in the middle of a 10 × 20 mm box,
