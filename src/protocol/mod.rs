@@ -24,9 +24,16 @@ pub use stop::StopReason;
 /// counted in steps would, at a small factor, push discs together faster than they can part.
 pub const GROWTH_CRITICAL_STEPS: f64 = 3200.0;
 
-/// Steps of radius growth at a time-step safety factor.
-pub fn growth_steps(dt_safety: f64) -> u64 {
-    (GROWTH_CRITICAL_STEPS / dt_safety).ceil() as u64
+/// Specimens up to this many mean diameters across grow in [`GROWTH_CRITICAL_STEPS`]; larger
+/// ones grow proportionally longer, since the grains must move proportionally further to make
+/// room (the paper's specimen is 116 across).
+pub const GROWTH_DIAMETERS_ACROSS: f64 = 120.0;
+
+/// Steps of radius growth at a time-step safety factor, for a specimen `across` mean
+/// diameters along its longer side.
+pub fn growth_steps(dt_safety: f64, across: f64) -> u64 {
+    let size = (across / GROWTH_DIAMETERS_ACROSS).max(1.0);
+    (GROWTH_CRITICAL_STEPS * size / dt_safety).ceil() as u64
 }
 /// Steps between two equilibrium checks.
 const CHECK_EVERY: u64 = 100;
@@ -138,7 +145,8 @@ pub fn prepare(params: &Params, monitor: &dyn Monitor) -> Result<(World, Specime
     let sp = step_params(params, mean_radius, true);
     let mut pipeline = StepPipeline::new();
     let grow = params.specimen.particles.is_none();
-    let growth = growth_steps(params.numerics.dt_safety);
+    let across = params.specimen.width.max(params.specimen.height) / (2.0 * mean_radius);
+    let growth = growth_steps(params.numerics.dt_safety, across);
     let floor = REFERENCE_STRESS * 2.0 * mean_radius * THICKNESS;
     let tol = params.protocol.generation_ratio;
     let max = params
