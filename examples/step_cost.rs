@@ -16,13 +16,7 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 fn main() -> std::process::ExitCode {
-    match run() {
-        Ok(()) => std::process::ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("error: {e}");
-            std::process::ExitCode::FAILURE
-        }
-    }
+    loess_dem::cli::exit_code(run())
 }
 
 /// Options.

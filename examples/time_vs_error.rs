@@ -47,13 +47,7 @@ struct Rung {
 }
 
 fn main() -> std::process::ExitCode {
-    match run() {
-        Ok(()) => std::process::ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("error: {e}");
-            std::process::ExitCode::FAILURE
-        }
-    }
+    loess_dem::cli::exit_code(run())
 }
 
 /// Options.

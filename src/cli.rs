@@ -168,6 +168,17 @@ pub fn run(cli: Cli) -> Result<()> {
     }
 }
 
+/// The exit status of a program's result; an error is printed on stderr first.
+pub fn exit_code(result: Result<()>) -> std::process::ExitCode {
+    match result {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            std::process::ExitCode::FAILURE
+        }
+    }
+}
+
 /// Reads a scene and applies the `--set` overrides.
 fn load(path: &Path, assignments: &[String]) -> Result<Scene> {
     let mut scene = Scene::load(path)?;

@@ -54,13 +54,7 @@ pub fn main(id: &str) -> ExitCode {
         eprintln!("error: no study named {id}");
         return ExitCode::FAILURE;
     };
-    match run(study, &args) {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("error: {e}");
-            ExitCode::FAILURE
-        }
-    }
+    crate::cli::exit_code(run(study, &args))
 }
 
 /// Runs `study` as `args` ask and writes its outputs: the sweep (`sweep.csv`, a folder per
