@@ -1,17 +1,22 @@
 //! Cost of one time step on bonded specimens of several sizes: ns per disc-step and per
-//! contact-step, the share of each stage, and neighbour refreshes per 1,000 steps.
+//! contact-step, the share of each stage, and neighbour refreshes per 1,000 steps, at one or
+//! more thread counts.
 //!
 //! `cargo run --release --example step_cost -- [SCENE.ron] [--steps N] [--sizes F,F,...]
-//! [--static] [--set KEY=VALUE ...]` (default: the quickstart scene at its own size, 5,000
-//! steps). Each size factor F rebuilds the specimen (`size_factor=F`), which is generated and
-//! bonded untimed, then stepped in its box with the platens moving at the loading rate (at rest
-//! with `--static`), on one thread: the force pass of one test is serial.
+//! [--threads N,N,...] [--static] [--set KEY=VALUE ...]` (default: the quickstart scene at its
+//! own size, 5,000 steps, 1 thread). Each size factor F rebuilds the specimen
+//! (`size_factor=F`), which is generated and bonded untimed, then stepped in its box with the
+//! platens moving at the loading rate (at rest with `--static`), once per thread count from the
+//! same start. The last column checks that every thread count ends in the same state, bit for
+//! bit.
 
 use clap::Parser;
 use loess_dem::protocol::{self, step_params};
 use loess_dem::scene::{Scene, overrides, validate};
-use loess_dem::step::StepPipeline;
+use loess_dem::step::{StageTimes, StepParams, StepPipeline};
 use loess_dem::world::PlatenDrive;
+use loess_dem::world::World;
+use loess_dem::world::discs::Disc;
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -34,6 +39,9 @@ struct Args {
     /// Platens at rest instead of moving at the loading rate.
     #[arg(long = "static")]
     at_rest: bool,
+    /// Thread counts to time each specimen with (each on its own rayon pool).
+    #[arg(long, value_delimiter = ',', default_value = "1")]
+    threads: Vec<usize>,
     /// Scene overrides, as for `loess-dem run`.
     #[arg(long = "set", value_name = "KEY=VALUE")]
     sets: Vec<String>,
@@ -45,6 +53,7 @@ fn run() -> loess_dem::Result<()> {
         steps,
         mut sizes,
         at_rest,
+        threads,
         sets,
     } = Args::parse();
     let moving = !at_rest;
@@ -56,48 +65,68 @@ fn run() -> loess_dem::Result<()> {
         sizes.push(scene.material.size_factor);
     }
     println!(
-        "| size factor | discs | pairs listed | in contact | µs/step | ns/disc-step | ns/contact-step | neighbours | disc contacts | walls | boundaries | integration | refreshes/1000 steps |"
+        "| size factor | discs | pairs listed | in contact | threads | µs/step | ns/disc-step | ns/contact-step | neighbours | disc contacts | walls | boundaries | integration | refreshes/1000 steps | same state as first |"
     );
-    println!("|{}", " --- |".repeat(13));
+    println!("|{}", " --- |".repeat(15));
     for f in sizes {
         let mut scene = scene.clone();
         scene.material.size_factor = f;
         let params = validate::validate(&scene, &path)?;
-        let (mut world, _) = protocol::prepare(&params, &())?;
+        let (mut start_world, _) = protocol::prepare(&params, &())?;
         if moving {
-            world.control.platens = PlatenDrive::Velocity {
+            start_world.control.platens = PlatenDrive::Velocity {
                 speed: params.protocol.loading_rate,
                 top_only: false,
             };
         }
-        let sp = step_params(&params, world.discs.mean_grain_radius(), false);
-        let mut pipeline = StepPipeline::new();
-        pipeline.step(&mut world, &sp)?;
-        pipeline.time_stages();
-        let refreshes = world.verlet.refreshes;
-        let start = Instant::now();
-        for _ in 0..steps {
-            pipeline.step(&mut world, &sp)?;
+        let sp = step_params(&params, start_world.discs.mean_grain_radius(), false);
+        let mut first: Option<Vec<Disc>> = None;
+        for &n in &threads {
+            let pool = loess_dem::job::thread_pool(Some(n), &path)?;
+            let mut world = start_world.clone();
+            let mut pipeline = StepPipeline::new();
+            let (total, times, refreshes) =
+                pool.install(|| time_steps(&mut pipeline, &mut world, &sp, steps))?;
+            let same = first.get_or_insert_with(|| world.discs.discs.clone()) == &world.discs.discs;
+            let ns = total * 1e9 / steps as f64;
+            let share = |s: f64| format!("{:.0} %", 100.0 * s / total);
+            println!(
+                "| {f} | {} | {} | {} | {n} | {:.1} | {:.1} | {:.1} | {} | {} | {} | {} | {} | {:.1} | {} |",
+                world.discs.len(),
+                world.contacts.len() + world.wall_contacts.len(),
+                world.grain_contacts(),
+                ns / 1e3,
+                ns / world.discs.len() as f64,
+                ns / world.grain_contacts().max(1) as f64,
+                share(times.neighbours),
+                share(times.disc_contacts),
+                share(times.wall_contacts),
+                share(times.boundaries),
+                share(times.integration),
+                1000.0 * refreshes as f64 / steps as f64,
+                if same { "yes" } else { "NO" },
+            );
         }
-        let total = start.elapsed().as_secs_f64();
-        let ns = total * 1e9 / steps as f64;
-        let t = pipeline.stage_times().expect("timing was switched on");
-        let share = |s: f64| format!("{:.0} %", 100.0 * s / total);
-        println!(
-            "| {f} | {} | {} | {} | {:.1} | {:.1} | {:.1} | {} | {} | {} | {} | {} | {:.1} |",
-            world.discs.len(),
-            world.contacts.len() + world.wall_contacts.len(),
-            world.grain_contacts(),
-            ns / 1e3,
-            ns / world.discs.len() as f64,
-            ns / world.grain_contacts().max(1) as f64,
-            share(t.neighbours),
-            share(t.disc_contacts),
-            share(t.wall_contacts),
-            share(t.boundaries),
-            share(t.integration),
-            1000.0 * (world.verlet.refreshes - refreshes) as f64 / steps as f64,
-        );
     }
     Ok(())
+}
+
+/// Takes one untimed step (the first refresh), then times `steps` steps: wall seconds and
+/// the stage split and the neighbour refreshes.
+fn time_steps(
+    pipeline: &mut StepPipeline,
+    world: &mut World,
+    sp: &StepParams,
+    steps: u64,
+) -> loess_dem::Result<(f64, StageTimes, u64)> {
+    pipeline.step(world, sp)?;
+    pipeline.time_stages();
+    let refreshes = world.verlet.refreshes;
+    let start = Instant::now();
+    for _ in 0..steps {
+        pipeline.step(world, sp)?;
+    }
+    let total = start.elapsed().as_secs_f64();
+    let times = pipeline.stage_times().expect("timing was switched on");
+    Ok((total, times, world.verlet.refreshes - refreshes))
 }

@@ -1,10 +1,12 @@
 //! Explicit central-difference integration with PFC local damping (SPEC §5).
 
+use super::{CHUNK, worth_splitting};
 use crate::math::Vec2;
 use crate::world::discs::Disc;
 use crate::world::membrane::Membrane;
 use crate::world::walls::{WallRole, WallSet};
 use crate::world::{VerletState, Wrench};
+use rayon::prelude::*;
 
 /// Local damping force of one degree of freedom: `F − α |F| sign(v)`, `sign(0) = 0` (SPEC §2).
 #[inline(always)]
@@ -18,7 +20,8 @@ pub const MAX_STEP_MOVE: f64 = 0.25;
 
 /// Advances the grains by `dt` and updates the Verlet displacement record. Returns the first
 /// disc whose state became non-finite or that moved more than [`MAX_STEP_MOVE`] of its radius
-/// in the step, if any (checked once per step on running values).
+/// in the step, if any (checked once per step on running values). Chunks of discs run in
+/// parallel as the contact chunks do; each disc's update depends only on itself.
 pub fn grains(
     discs: &mut [Disc],
     forces: &[Wrench],
@@ -26,10 +29,62 @@ pub fn grains(
     dt: f64,
     verlet: &mut VerletState,
 ) -> Option<usize> {
+    let chunk =
+        |((ds, ws), refs): ((&mut [Disc], &[Wrench]), &[Vec2])| advance(ds, ws, refs, alpha, dt);
+    let refs = &verlet.disc_ref[..discs.len()];
+    let moved = if worth_splitting(discs.len()) {
+        discs
+            .par_chunks_mut(CHUNK)
+            .zip(forces.par_chunks(CHUNK))
+            .zip(refs.par_chunks(CHUNK))
+            .map(chunk)
+            .reduce(Motion::default, Motion::merge)
+    } else {
+        chunk(((discs, forces), refs))
+    };
+    verlet.max_disc_move = verlet.max_disc_move.max(moved.max_move2.sqrt());
+    if moved.sane {
+        None
+    } else {
+        discs.iter().position(|d| {
+            !(d.pos.x.is_finite() && d.pos.y.is_finite() && d.omega.is_finite())
+                || (d.vel * dt).norm() > MAX_STEP_MOVE * d.radius
+        })
+    }
+}
+
+/// What a chunk of grains did in the step: the largest squared move since the last refresh,
+/// and whether every state stayed finite and every step short.
+#[derive(Debug, Clone, Copy)]
+struct Motion {
+    max_move2: f64,
+    sane: bool,
+}
+
+impl Default for Motion {
+    fn default() -> Self {
+        Motion {
+            max_move2: 0.0,
+            sane: true,
+        }
+    }
+}
+
+impl Motion {
+    fn merge(self, other: Motion) -> Motion {
+        Motion {
+            max_move2: self.max_move2.max(other.max_move2),
+            sane: self.sane && other.sane,
+        }
+    }
+}
+
+/// Central-difference update of one chunk of grains (SPEC §5).
+fn advance(discs: &mut [Disc], forces: &[Wrench], refs: &[Vec2], alpha: f64, dt: f64) -> Motion {
     let mut max_move2: f64 = 0.0;
     let mut check = 0.0;
     let mut too_fast = false;
-    for ((d, w), reference) in discs.iter_mut().zip(forces).zip(&verlet.disc_ref) {
+    for ((d, w), reference) in discs.iter_mut().zip(forces).zip(refs) {
         let f = Vec2::new(
             damped(w.force.x, d.vel.x, alpha),
             damped(w.force.y, d.vel.y, alpha),
@@ -44,14 +99,9 @@ pub fn grains(
         max_move2 = max_move2.max(moved);
         check += moved + d.omega;
     }
-    verlet.max_disc_move = verlet.max_disc_move.max(max_move2.sqrt());
-    if check.is_finite() && !too_fast {
-        None
-    } else {
-        discs.iter().position(|d| {
-            !(d.pos.x.is_finite() && d.pos.y.is_finite() && d.omega.is_finite())
-                || (d.vel * dt).norm() > MAX_STEP_MOVE * d.radius
-        })
+    Motion {
+        max_move2,
+        sane: check.is_finite() && !too_fast,
     }
 }
 

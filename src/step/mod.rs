@@ -2,6 +2,7 @@
 //! integration. [`StepPipeline::step`] is the only sequencer; it holds only scratch (Rapier's
 //! mirror of the bodies), so a fresh pipeline continues a world exactly.
 
+pub mod forces;
 pub mod geometry;
 pub mod integrate;
 pub mod law;
@@ -11,11 +12,17 @@ pub mod servo;
 
 use crate::error::{Error, Result};
 use crate::params::{ContactLaw, ServoParams};
-use crate::world::contacts::Contact;
-use crate::world::discs::DiscSet;
-use crate::world::walls::WallSet;
 use crate::world::{World, Wrench};
 use neighbours::{BroadPhase, PairKinds};
+
+/// Contacts or discs per parallel task: a few microseconds of work, well above rayon's cost per task.
+pub const CHUNK: usize = 512;
+
+/// Whether `len` items are worth splitting into chunks on the current rayon pool: more than
+/// one chunk, and more than one thread.
+fn worth_splitting(len: usize) -> bool {
+    len > CHUNK && rayon::current_num_threads() > 1
+}
 
 /// Settings of the step loop, fixed during a stage.
 #[derive(Debug, Clone, Copy)]
@@ -40,6 +47,7 @@ pub struct StepParams {
 #[derive(Default)]
 pub struct StepPipeline {
     broad_phase: Option<BroadPhase>,
+    disc_pass: forces::DiscPass,
     timings: Option<StageTimes>,
 }
 
@@ -121,12 +129,20 @@ impl StepPipeline {
         }
         watch.lap(|t| &mut t.neighbours);
         let (dt, step) = (world.clock.dt, world.clock.step);
-        world.forces.clear();
         world.forces.resize(world.discs.len(), Wrench::default());
-        let overlap = disc_pass(world, dt, step, params.max_overlap_ratio);
+        let overlap = self.disc_pass.run(
+            &world.discs.discs,
+            &mut world.contacts,
+            world.verlet.refreshes,
+            &mut world.forces,
+            &mut world.bonds,
+            dt,
+            step,
+            params.max_overlap_ratio,
+        );
         watch.lap(|t| &mut t.disc_contacts);
-        wall_pass(
-            &world.discs,
+        forces::wall_pass(
+            &world.discs.discs,
             &mut world.walls,
             &mut world.wall_contacts,
             &mut world.forces,
@@ -187,71 +203,6 @@ impl StepPipeline {
             });
         }
         Ok(())
-    }
-}
-
-/// Disc–disc contacts: geometry, law, and the forces summed onto both discs in table order
-/// (deterministic). Returns the first overlap beyond `max_overlap` of the smaller radius.
-fn disc_pass(world: &mut World, dt: f64, step: u64, max_overlap: f64) -> Option<(u32, u32, f64)> {
-    let discs = &world.discs;
-    let forces = &mut world.forces;
-    let mut violation = None;
-    for c in world.contacts.iter_mut() {
-        let (i, j) = (c.i as usize, c.j as usize);
-        let (a, b) = (&discs.discs[i], &discs.discs[j]);
-        let g = geometry::disc_disc(a, b);
-        let r_min = a.radius.min(b.radius);
-        if g.overlap > max_overlap * r_min && violation.is_none() {
-            violation = Some((c.i, c.j, g.overlap / r_min));
-        }
-        let f = law::evaluate(c, &g, dt, step);
-        if let Some(mode) = f.broke {
-            world.bonds.record(mode);
-        }
-        if f.normal == 0.0 && f.shear == 0.0 {
-            continue;
-        }
-        let t = crate::math::perp(g.normal);
-        let force = g.normal * f.normal + t * f.shear;
-        forces[j].force += force;
-        forces[j].torque -= g.arm_b * f.shear;
-        forces[i].force -= force;
-        forces[i].torque -= g.arm_a * f.shear;
-    }
-    violation
-}
-
-/// Wall–disc contacts through parry's query; reactions accumulate on the walls.
-fn wall_pass(
-    discs: &DiscSet,
-    walls: &mut WallSet,
-    contacts: &mut [Contact],
-    forces: &mut [Wrench],
-    dt: f64,
-    step: u64,
-) {
-    for w in &mut walls.walls {
-        w.force = crate::math::Vec2::zeros();
-        w.stiffness = 0.0;
-    }
-    for c in contacts.iter_mut() {
-        let wall = &mut walls.walls[c.i as usize];
-        let disc = &discs.discs[c.j as usize];
-        let Some(g) = geometry::wall_disc(wall, disc) else {
-            c.force_n = 0.0;
-            c.force_s = 0.0;
-            continue;
-        };
-        let f = law::evaluate(c, &g, dt, step);
-        if f.normal == 0.0 && f.shear == 0.0 {
-            continue;
-        }
-        let force = g.normal * f.normal + crate::math::perp(g.normal) * f.shear;
-        let j = c.j as usize;
-        forces[j].force += force;
-        forces[j].torque -= g.arm_b * f.shear;
-        wall.force -= force;
-        wall.stiffness += c.kn;
     }
 }
 
