@@ -19,8 +19,8 @@ lammps() { # ranks
     nc=$(awk '/CONTACTS_START/ {print $2}' "$log")
     awk -v t="$t" -v nc="$nc" -v s="$steps" 'BEGIN {printf "%.1f %d %.2f\n", t*1e9/s/nc, nc, t}'
 }
-ours() { # scene -> ns per contact-step (the 7th column of step_cost's table row)
-    ./target/release/examples/step_cost "$1" --steps "$steps" --static | awk -F'|' 'END {gsub(/ /, "", $8); print $8}'
+ours() { # scene threads -> ns per contact-step (the ns/contact-step column of step_cost's row)
+    ./target/release/examples/step_cost "$1" --steps "$steps" --static --threads "$2" | awk -F'|' 'END {gsub(/ /, "", $9); print $9}'
 }
 
 bonded=$(mktemp --suffix .ron -p bench)
@@ -29,12 +29,17 @@ sed 's/bond_rate: 0.0/bond_rate: 1.0/' bench/peers_7000.ron > "$bonded"
 
 read -r l1 nc t1 <<<"$(lammps 1)"
 read -r l2 _ t2 <<<"$(lammps 2)"
-o1=$(ours bench/peers_7000.ron)
-ob=$(ours "$bonded")
+u1=$(ours bench/peers_7000.ron 1)
+u2=$(ours bench/peers_7000.ron 2)
+b1=$(ours "$bonded" 1)
+b2=$(ours "$bonded" 2)
+ratio() { awk -v a="$1" -v b="$2" 'BEGIN{printf "%.2f", a/b}'; }
 echo "peer case: 7000 discs, $nc contacts (LAMMPS count), $steps steps, dt 1e-6 s"
-printf "%-40s %10s %8s\n" "run" "ns/c-step" "ratio"
-printf "%-40s %10.1f %8s\n" "LAMMPS gran/hooke/history, 1 rank" "$l1" "1.00"
-printf "%-40s %10.1f %8s\n" "LAMMPS gran/hooke/history, 2 ranks" "$l2" "$(awk -v a="$l2" -v b="$l1" 'BEGIN{printf "%.2f", a/b}')"
-printf "%-40s %10.1f %8s\n" "loess-dem unbonded, 1 thread" "$o1" "$(awk -v a="$o1" -v b="$l1" 'BEGIN{printf "%.2f", a/b}')"
-printf "%-40s %10.1f %8s\n" "loess-dem bonded (all contacts), 1 thread" "$ob" "$(awk -v a="$ob" -v b="$l1" 'BEGIN{printf "%.2f", a/b}')"
-echo "(one test runs on one thread; the 2-thread figure of loess-dem is the same until the force pass is parallel)"
+printf "%-44s %10s %14s %14s\n" "run" "ns/c-step" "/ LAMMPS 1 rank" "/ LAMMPS same count"
+printf "%-44s %10.1f %14s %14s\n" "LAMMPS gran/hooke/history, 1 rank" "$l1" "1.00" "1.00"
+printf "%-44s %10.1f %14s %14s\n" "LAMMPS gran/hooke/history, 2 ranks" "$l2" "$(ratio "$l2" "$l1")" "1.00"
+printf "%-44s %10.1f %14s %14s\n" "loess-dem unbonded, 1 thread" "$u1" "$(ratio "$u1" "$l1")" "$(ratio "$u1" "$l1")"
+printf "%-44s %10.1f %14s %14s\n" "loess-dem unbonded, 2 threads" "$u2" "$(ratio "$u2" "$l1")" "$(ratio "$u2" "$l2")"
+printf "%-44s %10.1f %14s %14s\n" "loess-dem bonded (all contacts), 1 thread" "$b1" "$(ratio "$b1" "$l1")" "$(ratio "$b1" "$l1")"
+printf "%-44s %10.1f %14s %14s\n" "loess-dem bonded (all contacts), 2 threads" "$b2" "$(ratio "$b2" "$l1")" "$(ratio "$b2" "$l2")"
+echo "(ns per contact-step of wall time: the same work shared by more threads counts less time)"

@@ -9,7 +9,9 @@
 //! Writes `time_vs_error.csv` (one row per rung: wall time, relative errors in strength,
 //! modulus, c and φ, and the RMS difference of the q–ε curves) and `time_vs_error.{svg,png}`
 //! (strength error against wall time, with the Pareto front), and prints the cheapest rung
-//! within 2 % strength error.
+//! within 2 % strength error. Two more rows measure the noise floor: the base against itself
+//! with a 1 % shorter and a 1 % longer time step, which carry no bias, so their error is the
+//! chaotic scatter of a brittle peak; errors below it do not rank the settings.
 //!
 //! Every run stops once q is down to 70 % of its peak (`post_peak_stop`), as the paper
 //! scenes do, so the curves are compared over the strain both runs reached.
@@ -30,6 +32,12 @@ const LADDER: [(&str, &[f64]); 6] = [
     ("verlet_skin_ratio", &[0.8, 0.4, 0.1]),
     ("size_factor", &[60.0, 30.0]),
 ];
+
+/// The setting name of the noise-floor rows: the base's dt_safety times these, against the base.
+const NOISE: &str = "noise_dt_safety_x";
+
+/// The time-step factors of the noise-floor rows.
+const NOISE_FACTORS: [f64; 2] = [0.99, 1.01];
 
 /// Settings common to every run.
 const COMMON: [&str; 1] = ["post_peak_stop=Some(0.7)"];
@@ -85,7 +93,7 @@ fn run() -> Result<()> {
     let ref_dir = args.out.join("reference");
     let reference = one_case(&reference, path, &ref_dir, args.threads)?;
     let ref_curves = curves(&ref_dir)?;
-    let mut rungs = Vec::new();
+    let mut rungs = noise_floor(&base, path, &args)?;
     for (key, values) in LADDER {
         for &value in values {
             let mut scene = base.clone();
@@ -105,6 +113,31 @@ fn run() -> Result<()> {
         }
     }
     write(&rungs, &args.out)
+}
+
+/// The rows that measure the scatter itself: the base scene against itself with its time step
+/// 1 % shorter and 1 % longer. A brittle peak is chaotic: so small a change carries no bias, so
+/// its error is the floor below which the ladder's errors say nothing.
+fn noise_floor(base: &Scene, path: &Path, args: &Args) -> Result<Vec<Rung>> {
+    let base_dir = args.out.join("base");
+    let result = one_case(base, path, &base_dir, args.threads)?;
+    let base_curves = curves(&base_dir)?;
+    let mut rows = Vec::new();
+    for factor in NOISE_FACTORS {
+        let mut scene = base.clone();
+        scene.numerics.dt_safety *= factor;
+        let dir = args.out.join(format!("noise_dt_x{factor}"));
+        let c = one_case(&scene, path, &dir, args.threads)?;
+        rows.push(errors(
+            NOISE,
+            factor,
+            &c,
+            &result,
+            &curves(&dir)?,
+            &base_curves,
+        ));
+    }
+    Ok(rows)
 }
 
 /// Runs `scene` alone (its sweep, if any, ignored) into `dir`; its result as a sweep row.
@@ -201,7 +234,11 @@ fn errors(
         strength,
         modulus: rel(c.modulus_kpa, reference.modulus_kpa),
         cohesion: rel(c.cohesion_kpa, reference.cohesion_kpa),
-        phi: rel(c.friction_angle_deg, reference.friction_angle_deg),
+        // φ can sit near zero: its error is a difference in degrees.
+        phi: c
+            .friction_angle_deg
+            .zip(reference.friction_angle_deg)
+            .map_or(f64::NAN, |(a, b)| (a - b).abs()),
         rms_q,
     }
 }
@@ -209,7 +246,7 @@ fn errors(
 /// The CSV, the figure, and the cheapest rung within 2 % strength error.
 fn write(rungs: &[Rung], out: &Path) -> Result<()> {
     let mut csv = String::from(
-        "setting,value,wall_s,strength_err,modulus_err,cohesion_err,phi_err,rms_q_err\n",
+        "setting,value,wall_s,strength_err,modulus_err,cohesion_err,phi_err_deg,rms_q_err\n",
     );
     for r in rungs {
         csv += &format!(
@@ -233,7 +270,9 @@ fn write(rungs: &[Rung], out: &Path) -> Result<()> {
             colour: k,
         })
         .collect();
-    let front = pareto(rungs);
+    let (ladder, noise): (Vec<&Rung>, Vec<&Rung>) = rungs.iter().partition(|r| r.setting != NOISE);
+    let floor = noise.iter().map(|r| r.strength).fold(0.0, f64::max);
+    let front = pareto(&ladder);
     series.push(Series {
         name: "Pareto front".into(),
         points: front
@@ -242,6 +281,16 @@ fn write(rungs: &[Rung], out: &Path) -> Result<()> {
             .collect(),
         style: Style::Line,
         colour: LADDER.len(),
+    });
+    let wall = ladder.iter().map(|r| r.wall_s);
+    series.push(Series {
+        name: "noise floor".into(),
+        points: vec![
+            (wall.clone().fold(f64::INFINITY, f64::min), 100.0 * floor),
+            (wall.fold(0.0, f64::max), 100.0 * floor),
+        ],
+        style: Style::Line,
+        colour: LADDER.len() + 1,
     });
     plot::draw_charts(
         &out.join("time_vs_error"),
@@ -252,7 +301,11 @@ fn write(rungs: &[Rung], out: &Path) -> Result<()> {
             series,
         }],
     )?;
-    match rungs
+    println!(
+        "noise floor: {:.1} % strength error from a 1 % change of the time step",
+        100.0 * floor
+    );
+    match ladder
         .iter()
         .filter(|r| r.strength <= 0.02)
         .min_by(|a, b| a.wall_s.total_cmp(&b.wall_s))
@@ -270,8 +323,12 @@ fn write(rungs: &[Rung], out: &Path) -> Result<()> {
 }
 
 /// The rungs no other rung beats on both wall time and strength error, by wall time.
-fn pareto(rungs: &[Rung]) -> Vec<&Rung> {
-    let mut sorted: Vec<&Rung> = rungs.iter().filter(|r| r.strength.is_finite()).collect();
+fn pareto<'a>(rungs: &[&'a Rung]) -> Vec<&'a Rung> {
+    let mut sorted: Vec<&Rung> = rungs
+        .iter()
+        .copied()
+        .filter(|r| r.strength.is_finite())
+        .collect();
     sorted.sort_by(|a, b| a.wall_s.total_cmp(&b.wall_s));
     let mut best = f64::INFINITY;
     sorted

@@ -76,8 +76,17 @@ fn the_step_is_bitwise_the_same_on_one_two_and_three_threads() {
     assert!(one.discs.discs != start.discs.discs, "the discs moved");
     for threads in [2, 3] {
         let other = run(threads);
-        assert!(one.discs == other.discs, "discs differ on {threads} threads");
-        assert!(one.contacts == other.contacts, "contacts differ on {threads} threads");
-        assert!(one.forces == other.forces, "forces differ on {threads} threads");
+        assert!(
+            one.discs == other.discs,
+            "discs differ on {threads} threads"
+        );
+        assert!(
+            one.contacts == other.contacts,
+            "contacts differ on {threads} threads"
+        );
+        assert!(
+            one.forces == other.forces,
+            "forces differ on {threads} threads"
+        );
     }
 }

@@ -83,7 +83,11 @@ impl DiscPass {
             let found = contacts
                 .par_chunks_mut(CHUNK)
                 .zip(scratch.par_chunks_mut(CHUNK))
-                .map(|(cs, out)| evaluate(discs, cs, dt, step, max_overlap, |k, _, p| out[k] = p))
+                .map(|(cs, out)| {
+                    evaluate(discs, cs, dt, step, max_overlap, |k, _, p| {
+                        out[k] = p.unwrap_or_default()
+                    })
+                })
                 .reduce(Findings::default, Findings::then);
             forces
                 .par_chunks_mut(CHUNK)
@@ -94,6 +98,7 @@ impl DiscPass {
             // One thread: the same sums in the same order, added as each contact is done.
             forces.fill(Wrench::default());
             evaluate(discs, contacts, dt, step, max_overlap, |_, c, p| {
+                let Some(p) = p else { return };
                 let (i, j) = (c.i as usize, c.j as usize);
                 forces[j].force += p.force;
                 forces[j].torque -= p.torque_b;
@@ -160,7 +165,7 @@ impl DiscPass {
 }
 
 /// The first phase on one run of contacts: each contact's geometry and law, handed to `emit`
-/// with its index in the run.
+/// with its index in the run (`None`: no force).
 #[inline(always)]
 fn evaluate(
     discs: &[Disc],
@@ -168,7 +173,7 @@ fn evaluate(
     dt: f64,
     step: u64,
     max_overlap: f64,
-    mut emit: impl FnMut(usize, &Contact, PairForce),
+    mut emit: impl FnMut(usize, &Contact, Option<PairForce>),
 ) -> Findings {
     let mut found = Findings::default();
     for (k, c) in contacts.iter_mut().enumerate() {
@@ -188,11 +193,12 @@ fn evaluate(
             Some(BreakMode::Shear) => found.shear += 1,
             None => {}
         }
-        let pair = PairForce {
+        // A gap, or a contact carrying nothing, adds nothing.
+        let pair = (f.normal != 0.0 || f.shear != 0.0).then(|| PairForce {
             force: g.normal * f.normal + perp(g.normal) * f.shear,
             torque_a: g.arm_a * f.shear,
             torque_b: g.arm_b * f.shear,
-        };
+        });
         emit(k, c, pair);
     }
     found

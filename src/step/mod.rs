@@ -1,6 +1,8 @@
 //! One time step, in order: neighbours → contact law → membrane pressure and servos →
 //! integration. [`StepPipeline::step`] is the only sequencer; it holds only scratch (Rapier's
-//! mirror of the bodies), so a fresh pipeline continues a world exactly.
+//! mirror of the bodies, the disc pass's buffers), so a fresh pipeline continues a world
+//! exactly. The disc pass and the integration run in chunks on the current rayon pool, with
+//! results bitwise the same for any thread count ([`forces`]).
 
 pub mod forces;
 pub mod geometry;
@@ -14,14 +16,39 @@ use crate::error::{Error, Result};
 use crate::params::{ContactLaw, ServoParams};
 use crate::world::{World, Wrench};
 use neighbours::{BroadPhase, PairKinds};
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// Contacts or discs per parallel task: a few microseconds of work, well above rayon's cost per task.
 pub const CHUNK: usize = 512;
 
+/// Step pipelines alive in this process: each steps its world on one thread at a time.
+static PIPELINES: AtomicUsize = AtomicUsize::new(0);
+
+/// Counts its pipeline in [`PIPELINES`] for as long as the pipeline lives, so that pipelines
+/// stepping side by side split their work only onto threads left over.
+#[derive(Debug)]
+struct Counted;
+
+impl Default for Counted {
+    fn default() -> Self {
+        PIPELINES.fetch_add(1, Ordering::Relaxed);
+        Counted
+    }
+}
+
+impl Drop for Counted {
+    fn drop(&mut self) {
+        PIPELINES.fetch_sub(1, Ordering::Relaxed);
+    }
+}
+
 /// Whether `len` items are worth splitting into chunks on the current rayon pool: more than
-/// one chunk, and more than one thread.
+/// one chunk, more than one thread, and a thread that no pipeline keeps busy. (The pressures
+/// of a series, run side by side, fill every thread until the last ones; then the split is
+/// what speeds them.) Which way a step goes never changes its result.
 fn worth_splitting(len: usize) -> bool {
-    len > CHUNK && rayon::current_num_threads() > 1
+    let threads = rayon::current_num_threads();
+    len > CHUNK && threads > 1 && PIPELINES.load(Ordering::Relaxed) < threads
 }
 
 /// Settings of the step loop, fixed during a stage.
@@ -49,6 +76,7 @@ pub struct StepPipeline {
     broad_phase: Option<BroadPhase>,
     disc_pass: forces::DiscPass,
     timings: Option<StageTimes>,
+    _counted: Counted,
 }
 
 /// Wall time spent in each stage of the step, summed over the steps timed [s].
