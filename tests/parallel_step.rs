@@ -1,0 +1,54 @@
+//! The parallel step: bitwise the same state on one, two and three threads. A test binary of
+//! its own, so that no other test's pipeline keeps the pool's threads counted as busy and the
+//! step really splits.
+
+mod common;
+use loess_dem::job;
+use std::path::Path;
+
+#[test]
+fn the_step_is_bitwise_the_same_on_one_two_and_three_threads() {
+    use loess_dem::scene::Scene;
+    use loess_dem::step::{CHUNK, StepPipeline};
+    use loess_dem::world::PlatenDrive;
+    let path = Path::new("scenes/quickstart.ron");
+    let mut scene = Scene::load(path).unwrap();
+    scene.material.size_factor = 60.0;
+    let params = common::params(&scene);
+    let (mut start, _) = loess_dem::protocol::prepare(&params, &()).unwrap();
+    // Both phases of the disc pass, and the integration, split into several chunks.
+    assert!(start.contacts.len() > 2 * CHUNK && start.discs.grains > CHUNK);
+    start.control.platens = PlatenDrive::Velocity {
+        speed: 0.5,
+        top_only: false,
+    };
+    let sp = loess_dem::protocol::step_params(&params, start.discs.mean_grain_radius(), false);
+    let run = |threads: usize| {
+        let pool = job::thread_pool(Some(threads), path).unwrap();
+        let mut world = start.clone();
+        let mut pipeline = StepPipeline::new();
+        pool.install(|| {
+            for _ in 0..300 {
+                pipeline.step(&mut world, &sp).unwrap();
+            }
+        });
+        world
+    };
+    let one = run(1);
+    assert!(one.discs.discs != start.discs.discs, "the discs moved");
+    for threads in [2, 3] {
+        let other = run(threads);
+        assert!(
+            one.discs == other.discs,
+            "discs differ on {threads} threads"
+        );
+        assert!(
+            one.contacts == other.contacts,
+            "contacts differ on {threads} threads"
+        );
+        assert!(
+            one.forces == other.forces,
+            "forces differ on {threads} threads"
+        );
+    }
+}
