@@ -18,7 +18,8 @@ use crate::world::{World, Wrench};
 use neighbours::{BroadPhase, PairKinds};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-/// Contacts or discs per parallel task: a few microseconds of work, well above rayon's cost per task.
+/// Contacts or discs per parallel task: a few microseconds of work, well above rayon's cost
+/// per task (256 and 512 measured the same, 2,048 slower: docs/performance.md).
 pub const CHUNK: usize = 512;
 
 /// Step pipelines alive in this process: each steps its world on one thread at a time.
