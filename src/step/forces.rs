@@ -4,10 +4,12 @@
 //! the order of a serial pass over the table, so the forces are bitwise the same for any thread
 //! count. The few wall contacts run serially.
 
-use super::{CHUNK, geometry, law, worth_splitting};
+use super::geometry::{self, ContactGeometry};
+use super::law::{self, ContactForce};
+use super::{CHUNK, worth_splitting};
 use crate::math::{Vec2, perp};
 use crate::world::Wrench;
-use crate::world::contacts::{BondCounts, BreakMode, Contact};
+use crate::world::contacts::{BondCounts, Contact};
 use crate::world::discs::Disc;
 use crate::world::walls::WallSet;
 use rayon::prelude::*;
@@ -27,18 +29,16 @@ pub type Violation = Option<(u32, u32, f64)>;
 #[derive(Debug, Clone, Copy, Default)]
 struct Findings {
     violation: Violation,
-    tension: usize,
-    shear: usize,
+    /// Only the break counts are used.
+    breaks: BondCounts,
 }
 
 impl Findings {
     /// `self` covers contacts before `later`'s: the first violation is kept.
-    fn then(self, later: Findings) -> Findings {
-        Findings {
-            violation: self.violation.or(later.violation),
-            tension: self.tension + later.tension,
-            shear: self.shear + later.shear,
-        }
+    fn then(mut self, later: Findings) -> Findings {
+        self.violation = self.violation.or(later.violation);
+        self.breaks.add_breaks(&later.breaks);
+        self
     }
 }
 
@@ -106,8 +106,7 @@ impl DiscPass {
                 forces[i].torque -= p.torque_a;
             })
         };
-        bonds.broken_tension += found.tension;
-        bonds.broken_shear += found.shear;
+        bonds.add_breaks(&found.breaks);
         found.violation
     }
 
@@ -188,20 +187,23 @@ fn evaluate(
             found.violation = Some((c.i, c.j, g.overlap / r_min));
         }
         let f = law::evaluate(c, &g, dt, step);
-        match f.broke {
-            Some(BreakMode::Tension) => found.tension += 1,
-            Some(BreakMode::Shear) => found.shear += 1,
-            None => {}
+        if let Some(mode) = f.broke {
+            found.breaks.record(mode);
         }
-        // A gap, or a contact carrying nothing, adds nothing.
-        let pair = (f.normal != 0.0 || f.shear != 0.0).then(|| PairForce {
-            force: g.normal * f.normal + perp(g.normal) * f.shear,
-            torque_a: g.arm_a * f.shear,
-            torque_b: g.arm_b * f.shear,
-        });
-        emit(k, c, pair);
+        emit(k, c, pair_force(&g, &f));
     }
     found
+}
+
+/// What a contact's forces put on its two bodies, or `None` for a gap or a contact carrying
+/// nothing, which adds nothing.
+#[inline(always)]
+fn pair_force(g: &ContactGeometry, f: &ContactForce) -> Option<PairForce> {
+    (f.normal != 0.0 || f.shear != 0.0).then(|| PairForce {
+        force: g.normal * f.normal + perp(g.normal) * f.shear,
+        torque_a: g.arm_a * f.shear,
+        torque_b: g.arm_b * f.shear,
+    })
 }
 
 /// Wall–disc contacts through parry's query; reactions accumulate on the walls.
@@ -225,15 +227,13 @@ pub fn wall_pass(
             c.force_s = 0.0;
             continue;
         };
-        let f = law::evaluate(c, &g, dt, step);
-        if f.normal == 0.0 && f.shear == 0.0 {
+        let Some(p) = pair_force(&g, &law::evaluate(c, &g, dt, step)) else {
             continue;
-        }
-        let force = g.normal * f.normal + perp(g.normal) * f.shear;
+        };
         let j = c.j as usize;
-        forces[j].force += force;
-        forces[j].torque -= g.arm_b * f.shear;
-        wall.force -= force;
+        forces[j].force += p.force;
+        forces[j].torque -= p.torque_b;
+        wall.force -= p.force;
         wall.stiffness += c.kn;
     }
 }

@@ -102,4 +102,10 @@ impl BondCounts {
             BreakMode::Shear => self.broken_shear += 1,
         }
     }
+
+    /// Adds the breaks counted in `other` (counted apart, e.g. by one chunk of contacts).
+    pub fn add_breaks(&mut self, other: &BondCounts) {
+        self.broken_tension += other.broken_tension;
+        self.broken_shear += other.broken_shear;
+    }
 }
