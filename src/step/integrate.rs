@@ -27,10 +27,12 @@ pub fn grains(
     forces: &[Wrench],
     alpha: f64,
     dt: f64,
+    rotation: bool,
     verlet: &mut VerletState,
 ) -> Option<usize> {
-    let chunk =
-        |((ds, ws), refs): ((&mut [Disc], &[Wrench]), &[Vec2])| advance(ds, ws, refs, alpha, dt);
+    let chunk = |((ds, ws), refs): ((&mut [Disc], &[Wrench]), &[Vec2])| {
+        advance(ds, ws, refs, alpha, dt, rotation)
+    };
     let refs = &verlet.disc_ref[..discs.len()];
     let moved = if worth_splitting(discs.len()) {
         discs
@@ -79,8 +81,16 @@ impl Motion {
     }
 }
 
-/// Central-difference update of one chunk of grains (SPEC §5).
-fn advance(discs: &mut [Disc], forces: &[Wrench], refs: &[Vec2], alpha: f64, dt: f64) -> Motion {
+/// Central-difference update of one chunk of grains (SPEC §5); without `rotation` the grains
+/// keep their angle (genesis may fix it).
+fn advance(
+    discs: &mut [Disc],
+    forces: &[Wrench],
+    refs: &[Vec2],
+    alpha: f64,
+    dt: f64,
+    rotation: bool,
+) -> Motion {
     let mut max_move2: f64 = 0.0;
     let mut check = 0.0;
     let mut too_fast = false;
@@ -93,8 +103,10 @@ fn advance(discs: &mut [Disc], forces: &[Wrench], refs: &[Vec2], alpha: f64, dt:
         let step = d.vel * dt;
         too_fast |= step.norm_squared() > (MAX_STEP_MOVE * d.radius).powi(2);
         d.pos += step;
-        d.omega += damped(w.torque, d.omega, alpha) * (dt / d.inertia);
-        d.angle += d.omega * dt;
+        if rotation {
+            d.omega += damped(w.torque, d.omega, alpha) * (dt / d.inertia);
+            d.angle += d.omega * dt;
+        }
         let moved = (d.pos - reference).norm_squared();
         max_move2 = max_move2.max(moved);
         check += moved + d.omega;

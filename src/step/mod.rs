@@ -69,6 +69,8 @@ pub struct StepParams {
     pub skin: f64,
     /// Overlap / smaller radius that counts as an instability.
     pub max_overlap_ratio: f64,
+    /// Whether the grains rotate (genesis may fix their rotation).
+    pub rotation: bool,
 }
 
 /// The step sequencer; holds only scratch.
@@ -135,8 +137,7 @@ impl StepPipeline {
         self.timings
     }
 
-    /// Refreshes the neighbour lists now, searching `range` [m] (at least the skin), and
-    /// sets the time step from the new lists.
+    /// Refreshes the neighbour lists now, searching `range` [m] (at least the skin).
     pub fn refresh(&mut self, world: &mut World, params: &StepParams, range: f64) {
         let length_unit = 2.0 * world.discs.mean_grain_radius();
         let bp = match &mut self.broad_phase {
@@ -144,9 +145,6 @@ impl StepPipeline {
             slot => slot.insert(BroadPhase::new(world, length_unit)),
         };
         neighbours::refresh(bp, world, &params.law, params.kinds, range.max(params.skin));
-        world.clock.dt = params
-            .fixed_dt
-            .unwrap_or_else(|| params.dt_safety * critical_dt(world, &params.law));
     }
 
     /// Advances `world` by one step.
@@ -155,6 +153,11 @@ impl StepPipeline {
         let mut watch = Stopwatch::start(times.as_mut());
         if neighbours::needs_refresh(world, params.skin) {
             self.refresh(world, params, params.skin);
+        }
+        if world.clock.dt == 0.0 || world.clock.step.is_multiple_of(DT_EVERY) {
+            world.clock.dt = params
+                .fixed_dt
+                .unwrap_or_else(|| params.dt_safety * critical_dt(world, &params.law));
         }
         watch.lap(|t| &mut t.neighbours);
         let (dt, step) = (world.clock.dt, world.clock.step);
@@ -191,6 +194,7 @@ impl StepPipeline {
             &world.forces[..grains],
             alpha,
             dt,
+            params.rotation,
             &mut world.verlet,
         );
         integrate::walls(&mut world.walls, dt);
@@ -235,22 +239,31 @@ impl StepPipeline {
     }
 }
 
+/// Steps between two settings of the time step from the current contacts, counted on the
+/// world's clock (so a fresh pipeline continues a world exactly); a world whose `dt` is 0
+/// gets one at its next step.
+pub const DT_EVERY: u64 = 100;
+
 /// Critical time step (SPEC §5): the smallest `sqrt(m / Σk)` and `sqrt(I / Σ ks R²)` over
 /// discs, with `k = max(kn, ks)` (the stiffer direction; ks exceeds kn when kratio < 1),
-/// summing over every pair in the Verlet lists (a superset of the contacts that can form
-/// before the next refresh). A disc with no neighbour counts one contact with its twin.
+/// summing over the disc's current contacts (force-carrying or bonded), as PFC does, so that
+/// the step does not depend on the Verlet skin; the safety factor covers the contacts that
+/// form before the next setting. A disc with no contact counts one contact with its twin.
 pub fn critical_dt(world: &World, law: &ContactLaw) -> f64 {
     let discs = &world.discs.discs;
     let mut k = vec![0.0f64; discs.len()];
     let mut k_rot = vec![0.0f64; discs.len()];
-    for c in &world.contacts {
+    let touching = |c: &&crate::world::contacts::Contact| {
+        c.force_n != 0.0 || c.force_s != 0.0 || c.is_bonded()
+    };
+    for c in world.contacts.iter().filter(touching) {
         let (i, j) = (c.i as usize, c.j as usize);
         k[i] += c.kn.max(c.ks);
         k[j] += c.kn.max(c.ks);
         k_rot[i] += c.ks * discs[i].radius.powi(2);
         k_rot[j] += c.ks * discs[j].radius.powi(2);
     }
-    for c in &world.wall_contacts {
+    for c in world.wall_contacts.iter().filter(touching) {
         let j = c.j as usize;
         k[j] += c.kn.max(c.ks);
         k_rot[j] += c.ks * discs[j].radius.powi(2);
