@@ -79,7 +79,7 @@ fn run() -> loess_dem::Result<()> {
                 top_only: false,
             };
         }
-        let sp = step_params(&params, start_world.discs.mean_grain_radius(), false);
+        let sp = step_params(&params, start_world.discs.mean_grain_radius());
         let mut first: Option<Vec<Disc>> = None;
         for &n in &threads {
             let pool = loess_dem::job::thread_pool(Some(n), &path)?;

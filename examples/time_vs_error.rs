@@ -144,7 +144,7 @@ fn noise_floor(base: &Scene, path: &Path, args: &Args) -> Result<Vec<Rung>> {
 fn one_case(scene: &Scene, path: &Path, dir: &Path, threads: Option<usize>) -> Result<CaseResult> {
     let start = std::time::Instant::now();
     let pool = loess_dem::job::thread_pool(threads, path)?;
-    let summary = pool.install(|| loess_dem::job::run_here(scene, path, dir, &()))?;
+    let summary = pool.install(|| loess_dem::job::run_here(scene, path, dir, &(), None))?;
     let case = Case {
         index: 0,
         values: Vec::new(),

@@ -5,7 +5,7 @@ use crate::analysis::{curves, mohr_coulomb};
 use crate::error::{Error, Result};
 use crate::output;
 use crate::params::Params;
-use crate::protocol::{self, Monitor, SpecimenReport, StopReason, TestRun};
+use crate::protocol::{self, Monitor, Packings, SpecimenReport, StopReason, TestRun};
 use crate::scene::{Scene, validate};
 use crate::world::World;
 use rayon::prelude::*;
@@ -105,7 +105,7 @@ pub fn run(
     monitor: &dyn Monitor,
 ) -> Result<Summary> {
     let pool = thread_pool(options.threads, scene_path)?;
-    pool.install(|| run_here(scene, scene_path, &options.out_dir, monitor))
+    pool.install(|| run_here(scene, scene_path, &options.out_dir, monitor, None))
 }
 
 /// A rayon pool of `threads` workers (`None`: one per core).
@@ -120,18 +120,20 @@ pub fn thread_pool(threads: Option<usize>, scene_path: &Path) -> Result<rayon::T
         })
 }
 
-/// [`run`] on the current rayon pool (a sweep runs its cases this way, side by side).
+/// [`run`] on the current rayon pool (a sweep runs its cases this way, side by side, sharing
+/// their packings through `shared`).
 pub fn run_here(
     scene: &Scene,
     scene_path: &Path,
     out: &Path,
     monitor: &dyn Monitor,
+    shared: Option<&Packings>,
 ) -> Result<Summary> {
     let start = Instant::now();
     let params = validate::validate(scene, scene_path)?;
     std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
     output::write_text(&out.join("scene.resolved.ron"), &scene.to_ron())?;
-    run_in_pool(&params, out, monitor, start)
+    run_in_pool(&params, out, monitor, start, shared)
 }
 
 fn part_path(out: &Path, confining: f64) -> PathBuf {
@@ -144,8 +146,9 @@ fn run_in_pool(
     out: &Path,
     monitor: &dyn Monitor,
     start: Instant,
+    shared: Option<&Packings>,
 ) -> Result<Summary> {
-    let (world, specimen) = protocol::prepare(params, monitor)?;
+    let (world, specimen) = protocol::prepare_shared(params, monitor, shared)?;
     if params.output.specimen {
         output::write_particles(&out.join("specimen.csv"), world.discs.grains())?;
     }

@@ -15,6 +15,8 @@ pub struct Params {
     pub material: MaterialParams,
     /// Specimen box and particle source.
     pub specimen: SpecimenParams,
+    /// Material genesis.
+    pub generation: GenerationParams,
     /// Contact law between grains.
     pub law: ContactLaw,
     /// Bond installation.
@@ -85,6 +87,29 @@ pub struct SpecimenParams {
     pub height: f64,
     /// Explicit particles `(centre, radius)` [m], or `None` to generate.
     pub particles: Option<Vec<(Vec2, f64)>>,
+}
+
+/// Material genesis in SI (SPEC §1).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GenerationParams {
+    /// Isotropic stress p0 held by the radius servo [Pa].
+    pub stress: f64,
+    /// Relative error of the mean stress that counts as p0.
+    pub stress_tolerance: f64,
+    /// Grain friction at the start of growth.
+    pub friction_start: f64,
+    /// Factor by which the friction is lowered while the packing is too loose.
+    pub friction_factor: f64,
+    /// Below this friction the next reduction is to 0.
+    pub friction_min: f64,
+    /// Absolute porosity tolerance.
+    pub porosity_tolerance: f64,
+    /// Equilibrium unbalanced-force ratio.
+    pub equilibrium_ratio: f64,
+    /// Largest floater fraction left.
+    pub floater_limit: f64,
+    /// Whether the grains' rotation is fixed during genesis.
+    pub fixed_rotation: bool,
 }
 
 /// Out-of-plane thickness of every disc [m] (PFC 2D convention, SPEC §1).
@@ -176,19 +201,19 @@ pub struct ProtocolParams {
     pub confining: Vec<f64>,
     /// Platen speed [m/s].
     pub loading_rate: f64,
+    /// Platen ramp-up as elastic wave transits of the specimen height.
+    pub loading_ramp_transits: f64,
     /// Final axial strain.
     pub final_strain: f64,
     /// Shearing stops once `q` falls below this fraction of its peak.
     pub post_peak_stop: Option<f64>,
     /// Strain between records.
     pub record_interval: f64,
-    /// Generation equilibrium ratio.
-    pub generation_ratio: f64,
     /// Consolidation relative stress tolerance.
     pub consolidation_stress_tol: f64,
     /// Consolidation equilibrium ratio.
     pub consolidation_ratio: f64,
-    /// Step limit of a generation or consolidation stage.
+    /// Step limit of one equilibrium of generation, or of consolidation.
     pub max_stage_steps: u64,
     /// Servo settings.
     pub servo: ServoParams,

@@ -8,7 +8,7 @@
 use crate::error::{Error, Result};
 use crate::job;
 use crate::output;
-use crate::protocol::Monitor;
+use crate::protocol::{Monitor, Packings};
 use crate::scene::{Scene, SweepMode, overrides};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -185,13 +185,14 @@ pub fn run(
         .collect::<Result<_>>()?;
     std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
     let pool = job::thread_pool(threads, path)?;
+    let packings = Packings::default();
     let cases: Vec<CaseResult> = pool.install(|| {
         mine.par_iter()
             .zip(&scenes)
             .map(|(case, s)| {
                 let folder = format!("case_{:03}", case.index);
                 let start = std::time::Instant::now();
-                let result = job::run_here(s, path, &out.join(&folder), monitor);
+                let result = job::run_here(s, path, &out.join(&folder), monitor, Some(&packings));
                 CaseResult::from_run(case.clone(), folder, result, start.elapsed().as_secs_f64())
             })
             .collect()

@@ -79,7 +79,7 @@ fn a_snapshot_continues_bit_for_bit_with_a_fresh_pipeline() {
         speed: 0.05,
         top_only: false,
     };
-    let sp = step_params(&params, world.discs.mean_grain_radius(), false);
+    let sp = step_params(&params, world.discs.mean_grain_radius());
     let mut pipeline = StepPipeline::new();
     for _ in 0..500 {
         pipeline.step(&mut world, &sp).unwrap();

@@ -49,7 +49,7 @@ fn lattice(local_damping: f64) -> (World, StepPipeline, loess_dem::step::StepPar
         WallSet::rigid_box(40e-3, 40e-3, 2e-3),
         rand_chacha::ChaCha8Rng::seed_from_u64(1),
     );
-    let sp = step_params(&params, r, false);
+    let sp = step_params(&params, r);
     let mut pipeline = StepPipeline::new();
     pipeline.refresh(&mut world, &sp, 1e-9);
     for c in &mut world.contacts {

@@ -13,7 +13,7 @@ fn collide(speed: f64, dt_safety: f64) -> Result<(), Error> {
     let params = common::params(&scene);
     let r = 0.5e-3;
     let mut world = common::head_on_pair(r, speed);
-    let sp = step_params(&params, r, false);
+    let sp = step_params(&params, r);
     let mut pipeline = StepPipeline::new();
     for _ in 0..20_000 {
         pipeline.step(&mut world, &sp)?;

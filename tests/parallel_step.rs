@@ -22,7 +22,7 @@ fn the_step_is_bitwise_the_same_on_one_two_and_three_threads() {
         speed: 0.5,
         top_only: false,
     };
-    let sp = loess_dem::protocol::step_params(&params, start.discs.mean_grain_radius(), false);
+    let sp = loess_dem::protocol::step_params(&params, start.discs.mean_grain_radius());
     let run = |threads: usize| {
         let pool = job::thread_pool(Some(threads), path).unwrap();
         let mut world = start.clone();

@@ -16,7 +16,7 @@ fn undamped_head_on_collision_matches_the_closed_form() {
     let (r, v) = (0.5e-3, 0.05);
     let mut world = common::head_on_pair(r, v);
     let a = world.discs.discs[0];
-    let sp = step_params(&params, r, false);
+    let sp = step_params(&params, r);
     let mut pipeline = StepPipeline::new();
     let kn = match params.law.stiffness {
         loess_dem::params::StiffnessModel::Deformability { emod, .. } => emod, // equal discs: Emod·t
@@ -70,7 +70,7 @@ fn normal_dashpot_gives_the_linear_restitution_coefficient() {
     let params = common::params(&scene);
     let (r, v) = (0.5e-3, 0.05);
     let mut world = common::head_on_pair(r, v);
-    let sp = step_params(&params, r, false);
+    let sp = step_params(&params, r);
     let mut pipeline = StepPipeline::new();
     let mut touched = false;
     for _ in 0..200_000 {

@@ -1,14 +1,15 @@
 //! The test stages (SPEC §4): generate → bond → membrane → consolidate → shear. Each stage runs
 //! the step pipeline under [`run_stage`] and ends with a [`StopReason`].
 
+pub mod genesis;
 pub mod stop;
 
 use crate::error::Result;
 use crate::math::Vec2;
-use crate::params::{LateralParams, Params, THICKNESS};
+use crate::params::{LateralParams, Params, StiffnessModel, THICKNESS};
 use crate::records::{Record, StressMeter};
 use crate::scene::TestKind;
-use crate::specimen::{self, GROWTH_START, bonds};
+use crate::specimen::{self, bonds};
 use crate::step::law::viscous;
 use crate::step::neighbours::PairKinds;
 use crate::step::{StepParams, StepPipeline};
@@ -18,25 +19,12 @@ use crate::world::membrane::{Chain, Membrane};
 use crate::world::walls::WallRole;
 use crate::world::{LateralDrive, PlatenDrive, World};
 use serde::Serialize;
+use std::collections::HashMap;
+use std::sync::{Arc, Mutex};
 pub use stop::StopReason;
 
-/// Radius growth lasts this many critical time steps, whatever the safety factor: a growth
-/// counted in steps would, at a small factor, push discs together faster than they can part.
-pub const GROWTH_CRITICAL_STEPS: f64 = 3200.0;
-
-/// Specimens up to this many mean diameters across grow in [`GROWTH_CRITICAL_STEPS`]; larger
-/// ones grow proportionally longer, since the grains must move proportionally further to make
-/// room (the paper's specimen is 116 across).
-pub const GROWTH_DIAMETERS_ACROSS: f64 = 120.0;
-
-/// Steps of radius growth at a time-step safety factor, for a specimen `across` mean
-/// diameters along its longer side.
-pub fn growth_steps(dt_safety: f64, across: f64) -> u64 {
-    let size = (across / GROWTH_DIAMETERS_ACROSS).max(1.0);
-    (GROWTH_CRITICAL_STEPS * size / dt_safety).ceil() as u64
-}
 /// Steps between two equilibrium checks.
-const CHECK_EVERY: u64 = 100;
+pub const CHECK_EVERY: u64 = 100;
 /// Stress scale [Pa] that floors the mean contact force in the unbalanced-force ratio, so that
 /// a loose, force-free packing reads as balanced (SPEC §1 note).
 const REFERENCE_STRESS: f64 = 1.0e3;
@@ -51,26 +39,32 @@ impl Monitor for () {
     fn progress(&self, _: &str, _: &str, _: f64) {}
 }
 
-/// What generation and bonding produced (SPEC §1: porosity, coordination, stress).
+/// What generation and bonding produced (SPEC §1–2: porosity, coordination, stress, bonds).
 #[derive(Debug, Clone, Serialize)]
 pub struct SpecimenReport {
     /// Grains.
     pub particles: usize,
     /// Smallest and largest grain radius [m].
     pub radius_range_m: [f64; 2],
-    /// Porosity in the box after generation.
+    /// Porosity in the box when the bonds were installed.
     pub porosity: f64,
-    /// Coordination number (force-carrying contacts) after generation.
+    /// Mechanical coordination when the bonds were installed (force-carrying contacts per
+    /// grain, floaters excluded).
     pub coordination: f64,
-    /// Mean boundary stress after generation [kPa].
+    /// Mean stress when the bonds were installed [kPa] (Love's formula over the contacts).
     pub stress_kpa: f64,
     /// Steps of the generation stage.
     pub steps: u64,
-    /// Why generation stopped.
+    /// Wall time of the generation stage [s].
+    pub seconds: f64,
+    /// How the generation stage's last equilibrium ended.
     pub stop: StopReason,
-    /// Bonds installed.
+    /// Material genesis, for a generated specimen (`None` for an imported particle list).
+    pub genesis: Option<genesis::GenesisReport>,
+    /// Bonds installed (their count, and how many span a gap).
     pub bonds: BondCounts,
-    /// Coordination counting pairs within the bonding gap.
+    /// Grain pairs within the bonding gap per grain (the bond candidates `N_c`, twice over
+    /// the grains).
     pub coordination_at_bonding: f64,
 }
 
@@ -91,8 +85,8 @@ pub struct TestRun {
     pub dt: f64,
 }
 
-/// Builds the step settings of `params`; `frictionless` for generation.
-pub fn step_params(params: &Params, mean_radius: f64, frictionless: bool) -> StepParams {
+/// Builds the step settings of `params` for a test (generation sets its own grain friction).
+pub fn step_params(params: &Params, mean_radius: f64) -> StepParams {
     let (membrane_friction, membrane_damping) = match params.boundary.lateral {
         LateralParams::Membrane {
             friction, damping, ..
@@ -102,7 +96,7 @@ pub fn step_params(params: &Params, mean_radius: f64, frictionless: bool) -> Ste
     StepParams {
         law: params.law,
         kinds: PairKinds {
-            grain_friction: if frictionless { 0.0 } else { params.law.fric },
+            grain_friction: params.law.fric,
             membrane_friction,
             membrane_damping,
         },
@@ -111,6 +105,7 @@ pub fn step_params(params: &Params, mean_radius: f64, frictionless: bool) -> Ste
         fixed_dt: params.numerics.fixed_dt,
         skin: params.numerics.skin_ratio * mean_radius,
         max_overlap_ratio: params.numerics.max_overlap_ratio,
+        rotation: true,
     }
 }
 
@@ -137,47 +132,26 @@ fn run_stage(
 
 /// Generates the specimen in its rigid box and installs the bonds (SPEC §1–2).
 pub fn prepare(params: &Params, monitor: &dyn Monitor) -> Result<(World, SpecimenReport)> {
-    let specimen::Specimen {
-        mut world,
-        target_radii,
-    } = specimen::build(params)?;
-    let mean_radius = target_radii.iter().sum::<f64>() / target_radii.len() as f64;
-    let sp = step_params(params, mean_radius, true);
-    let mut pipeline = StepPipeline::new();
-    let grow = params.specimen.particles.is_none();
-    let across = params.specimen.width.max(params.specimen.height) / (2.0 * mean_radius);
-    let growth = growth_steps(params.numerics.dt_safety, across);
-    let floor = REFERENCE_STRESS * 2.0 * mean_radius * THICKNESS;
-    let tol = params.protocol.generation_ratio;
-    let max = params
-        .protocol
-        .max_stage_steps
-        .saturating_add(if grow { growth } else { 0 });
-    let (stop, steps) = run_stage(
-        &mut pipeline,
-        &mut world,
-        &sp,
-        max,
-        |world, k| {
-            if grow && k <= growth {
-                grow_radii(world, &target_radii, k as f64 / growth as f64);
-            }
-            Ok(())
-        },
-        |world, k| {
-            monitor.progress("specimen", "generation", (k as f64 / max as f64).min(1.0));
-            let ratio = world.unbalanced_ratio(floor);
-            let grown = !grow || k > growth;
-            (grown && ratio < tol).then_some(StopReason::Equilibrium { ratio })
-        },
-    )?;
-    let (porosity, coordination) = (world.porosity(), world.coordination());
-    let stress_kpa = 0.5 * (world.axial_stress() + world.lateral_stress()) / 1e3;
-    // Generation was frictionless, so no history is lost by renumbering for locality here.
-    specimen::sort_spatially(&mut world, 4.0 * mean_radius);
-    let mut pipeline = StepPipeline::new();
+    prepare_shared(params, monitor, None)
+}
+
+/// [`prepare`], taking the packing from `shared` when an earlier case made it.
+pub fn prepare_shared(
+    params: &Params,
+    monitor: &dyn Monitor,
+    shared: Option<&Packings>,
+) -> Result<(World, SpecimenReport)> {
+    let start = std::time::Instant::now();
+    let packed = match shared {
+        Some(cache) => cache.get(params, monitor)?,
+        None => Arc::new(pack(params, monitor)?),
+    };
+    let mut world = packed.world.clone();
+    let (porosity, coordination) = (world.porosity(), genesis::mechanical_coordination(&world));
+    let stress_kpa = genesis::mean_stress(&world) / 1e3;
+    let mean_radius = world.discs.mean_grain_radius();
     let gap = params.bonding.gap_ratio * mean_radius;
-    pipeline.refresh(&mut world, &sp, gap);
+    StepPipeline::new().refresh(&mut world, &step_params(params, mean_radius), gap);
     let counts = bonds::install(&mut world, &params.law, params.bonding.rate, gap);
     let (r_min, r_max) = world
         .discs
@@ -192,8 +166,10 @@ pub fn prepare(params: &Params, monitor: &dyn Monitor) -> Result<(World, Specime
         porosity,
         coordination,
         stress_kpa,
-        steps,
-        stop,
+        steps: packed.steps,
+        seconds: start.elapsed().as_secs_f64(),
+        stop: packed.stop,
+        genesis: packed.genesis.clone(),
         bonds: counts,
         coordination_at_bonding: 2.0 * counts.contacts_at_bonding as f64
             / world.discs.grains as f64,
@@ -201,21 +177,114 @@ pub fn prepare(params: &Params, monitor: &dyn Monitor) -> Result<(World, Specime
     Ok((world, report))
 }
 
-/// Radius expansion: linear growth from [`GROWTH_START`] to the target; `progress` in [0, 1].
-fn grow_radii(world: &mut World, target: &[f64], progress: f64) {
-    let s = GROWTH_START + (1.0 - GROWTH_START) * progress;
-    for (d, &r) in world.discs.discs.iter_mut().zip(target) {
-        d.radius = r * s;
+/// The packed specimen before bonding, as genesis (or settling) left it.
+pub struct Packing {
+    world: World,
+    genesis: Option<genesis::GenesisReport>,
+    steps: u64,
+    stop: StopReason,
+}
+
+/// Packings shared by the cases of a sweep, keyed by what genesis reads: the cases that vary
+/// only the test, the bonds or the friction share one genesis (the same bits as their own).
+#[derive(Default)]
+pub struct Packings(Mutex<HashMap<String, Arc<PackingSlot>>>);
+
+/// One key's packing: empty until made; locked while it is being made.
+type PackingSlot = Mutex<Option<Arc<Packing>>>;
+
+impl Packings {
+    /// What genesis reads of `params`, as an exact key (`{:?}` prints every f64 exactly).
+    fn key(params: &Params) -> String {
+        let (law, p) = (&params.law, &params.protocol);
+        format!(
+            "{} {:?} {:?} {:?} {:?} {:?} {} {} {} {}",
+            params.seed,
+            params.material,
+            params.specimen,
+            params.generation,
+            law.stiffness,
+            params.numerics,
+            law.local_damping,
+            law.viscous_normal,
+            law.viscous_shear,
+            p.max_stage_steps,
+        )
     }
-    // Growth closes gaps like motion does: count it against the Verlet skin.
-    let v = &mut world.verlet;
-    if v.radius_ref.len() == target.len() {
-        v.max_growth = target
-            .iter()
-            .zip(&v.radius_ref)
-            .map(|(&r, &r0)| r * s - r0)
-            .fold(0.0, f64::max);
+
+    /// The packing of `params`, made now unless a case made it before (a second caller with
+    /// the same key waits for the first, then shares its result; a failure is not kept).
+    fn get(&self, params: &Params, monitor: &dyn Monitor) -> Result<Arc<Packing>> {
+        let slot = self
+            .0
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .entry(Self::key(params))
+            .or_default()
+            .clone();
+        let mut slot = slot.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some(p) = slot.as_ref() {
+            return Ok(p.clone());
+        }
+        let made = Arc::new(pack(params, monitor)?);
+        *slot = Some(made.clone());
+        Ok(made)
     }
+}
+
+/// Genesis for a generated specimen, settling for an imported one.
+fn pack(params: &Params, monitor: &dyn Monitor) -> Result<Packing> {
+    let specimen::Specimen {
+        mut world,
+        target_radii,
+    } = specimen::build(params)?;
+    let mean_radius = target_radii.iter().sum::<f64>() / target_radii.len() as f64;
+    let mut sp = step_params(params, mean_radius);
+    if params.specimen.particles.is_none() {
+        let report = genesis::generate(&mut world, target_radii, &mut sp, params, monitor)?;
+        Ok(Packing {
+            world,
+            steps: report.steps,
+            stop: report.stop,
+            genesis: Some(report),
+        })
+    } else {
+        let (stop, steps) = settle_imported(&mut world, &mut sp, params, monitor)?;
+        Ok(Packing {
+            world,
+            genesis: None,
+            steps,
+            stop,
+        })
+    }
+}
+
+/// An imported particle list keeps its radii: it settles frictionless in its box until the
+/// unbalanced-force ratio is under the generation's tolerance.
+fn settle_imported(
+    world: &mut World,
+    sp: &mut StepParams,
+    params: &Params,
+    monitor: &dyn Monitor,
+) -> Result<(StopReason, u64)> {
+    sp.kinds.grain_friction = 0.0;
+    let floor = REFERENCE_STRESS * 2.0 * world.discs.mean_grain_radius() * THICKNESS;
+    let (tol, max) = (
+        params.generation.equilibrium_ratio,
+        params.protocol.max_stage_steps,
+    );
+    run_stage(
+        &mut StepPipeline::new(),
+        world,
+        sp,
+        max,
+        |_, _| Ok(()),
+        |world, k| {
+            monitor.progress("specimen", "settling", (k as f64 / max as f64).min(1.0));
+            let ratio = world.unbalanced_ratio(floor);
+            (ratio < tol).then_some(StopReason::Equilibrium { ratio })
+        },
+    )
 }
 
 /// Puts the membrane on: retires the lateral walls and lays a chain of discs of `radius`
@@ -262,6 +331,20 @@ fn attach_membrane(
     });
 }
 
+/// Duration of the platens' ramp-up [s]: `loading_ramp_transits` elastic wave transits of
+/// the specimen height, at the bar speed `sqrt(E / ρ)` with `E` the contact modulus (Emod,
+/// or kn / t for given stiffnesses) and `ρ` the bulk density of the grains.
+pub fn ramp_time(params: &Params, world: &World) -> f64 {
+    let modulus = match params.law.stiffness {
+        StiffnessModel::Deformability { emod, .. } => emod,
+        StiffnessModel::Direct { kn, .. } => kn / THICKNESS,
+    };
+    let density = world.discs.grain_area() / world.enclosed_area()
+        * params.material.grain_density
+        * params.numerics.density_scaling;
+    params.protocol.loading_ramp_transits * world.height() / (modulus / density).sqrt()
+}
+
 /// One test in progress: its world, step settings and boundary conditions.
 struct Test<'a> {
     world: World,
@@ -282,7 +365,7 @@ pub fn run_test(
     on_record: &mut dyn FnMut(&Record) -> Result<()>,
 ) -> Result<TestRun> {
     let task = format!("σ3 = {} kPa", confining / 1e3);
-    let sp = step_params(params, world.discs.mean_grain_radius(), false);
+    let sp = step_params(params, world.discs.mean_grain_radius());
     let refreshes0 = world.verlet.refreshes;
     let lateral = set_boundaries(&mut world, confining, params, sp.kinds.grain_friction);
     let mut test = Test {
@@ -345,7 +428,7 @@ fn set_boundaries(
     if let Some(m) = &mut world.membrane {
         m.pressure = confining;
     }
-    // Generation was frictionless; the test's friction applies to the existing records too.
+    // The test's friction replaces the generation's on the existing records too.
     world
         .contacts
         .iter_mut()
@@ -355,8 +438,9 @@ fn set_boundaries(
         .wall_contacts
         .iter_mut()
         .for_each(|c| c.mu = walls[c.i as usize].friction);
-    // New bodies: the next step rebuilds the neighbour lists.
+    // New bodies: the next step rebuilds the neighbour lists and sets a new time step.
     world.verlet.disc_ref.clear();
+    world.clock.dt = 0.0;
     lateral
 }
 
@@ -398,11 +482,9 @@ impl Test<'_> {
         on_record: &mut dyn FnMut(&Record) -> Result<()>,
     ) -> Result<(Vec<Record>, u64)> {
         let p = &self.params.protocol;
+        let ramp = ramp_time(self.params, &self.world);
         let world = &mut self.world;
-        world.control.platens = PlatenDrive::Velocity {
-            speed: p.loading_rate,
-            top_only: p.test == TestKind::Oedometer,
-        };
+        let top_only = p.test == TestKind::Oedometer;
         world.control.lateral = self.lateral;
         let mut meter = StressMeter::new(world, self.confining);
         let mut records = vec![meter.record(world)];
@@ -410,7 +492,16 @@ impl Test<'_> {
         let mut next = p.record_interval;
         let mut steps = 0u64;
         let mut peak = f64::NEG_INFINITY;
+        let t0 = world.clock.time;
         loop {
+            // SPEC §4: the platens ramp up from rest, so no inertial jump starts the curve.
+            let ramped = world.clock.time - t0 >= ramp;
+            let speed = if ramped {
+                p.loading_rate
+            } else {
+                p.loading_rate * (world.clock.time - t0) / ramp
+            };
+            world.control.platens = PlatenDrive::Velocity { speed, top_only };
             self.pipeline.step(world, &self.sp)?;
             steps += 1;
             meter.accumulate(world);
@@ -418,7 +509,9 @@ impl Test<'_> {
             if strain + 1e-12 >= next.min(p.final_strain) {
                 let r = meter.record(world);
                 on_record(&r)?;
-                peak = peak.max(r.deviatoric_kpa);
+                if ramped {
+                    peak = peak.max(r.deviatoric_kpa);
+                }
                 let past_peak = p
                     .post_peak_stop
                     .is_some_and(|f| peak > 0.0 && r.deviatoric_kpa < f * peak);

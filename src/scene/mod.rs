@@ -24,6 +24,8 @@ pub struct Scene {
     pub material: Material,
     /// Specimen size and how its particles are obtained.
     pub specimen: Specimen,
+    /// How the specimen is packed: frictional radius expansion under a small isotropic stress.
+    pub generation: Generation,
     /// The contact law between grains (and, with its own friction, grains and boundaries).
     pub contact: Contact,
     /// Lateral boundary and platens.
@@ -83,6 +85,7 @@ impl Default for Scene {
             seed: 1,
             material: Material::default(),
             specimen: Specimen::default(),
+            generation: Generation::default(),
             contact: Contact::default(),
             boundary: Boundary::default(),
             protocol: Protocol::default(),
@@ -189,12 +192,58 @@ impl Default for Specimen {
 /// Source of the particles.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub enum Particles {
-    /// Radius expansion: count by Eq. 7, random placement, growth to the target porosity.
+    /// Material genesis: count by Eq. 7, random placement, frictional radius expansion to the
+    /// target porosity (the `generation` section).
     Generate,
     /// An explicit list `x_m,y_m,radius_m` (header line required), inside the box
     /// `[0, width] × [0, height]` (a wall overlap below half a radius is allowed); a relative
     /// path is taken from the scene file's folder.
     FromCsv(PathBuf),
+}
+
+/// Material genesis (SPEC §1): the discs grow with grain friction `friction_start` until the
+/// mean stress reaches `stress_kpa`; a radius servo then holds it there while the friction is
+/// lowered step by step until the porosity reaches the target.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Generation {
+    /// Isotropic stress p0 installed and held by the radius servo [kPa].
+    pub stress_kpa: f64,
+    /// The mean stress counts as installed within this relative error of p0.
+    pub stress_tolerance: f64,
+    /// Grain friction at the start of growth (the loosest packing reachable).
+    pub friction_start: f64,
+    /// Factor in (0, 1) by which the grain friction is lowered while the packing is too loose.
+    pub friction_factor: f64,
+    /// Below this grain friction the next reduction goes straight to 0 (frictionless).
+    pub friction_min: f64,
+    /// The porosity is reached within this absolute tolerance of the target.
+    pub porosity_tolerance: f64,
+    /// Each equilibrium ends when the unbalanced-force ratio falls below this.
+    pub equilibrium_ratio: f64,
+    /// Largest fraction of floaters (grains with fewer than 2 contacts) left in the specimen;
+    /// above it they grow under the servo until they touch their neighbours.
+    pub floater_limit: f64,
+    /// Fix the grains' rotation during genesis (rolling resistance taken to its limit): a
+    /// packing of rotating discs jams too dense at p0 for the looser dry densities. The
+    /// grains rotate freely from bonding on.
+    pub fixed_rotation: bool,
+}
+
+impl Default for Generation {
+    fn default() -> Self {
+        Generation {
+            stress_kpa: 10.0,
+            stress_tolerance: 0.05,
+            friction_start: 1.0,
+            friction_factor: 0.8,
+            friction_min: 0.01,
+            porosity_tolerance: 0.002,
+            equilibrium_ratio: 1.0e-2,
+            floater_limit: 0.05,
+            fixed_rotation: true,
+        }
+    }
 }
 
 /// The linear contact bond model (SPEC §2).
@@ -254,8 +303,8 @@ pub struct Bond {
     pub cb_shears_kpa: f64,
     /// Bond rate BR = bonded / all contacts at installation (Eq. 6), in [0, 1].
     pub bond_rate: f64,
-    /// Pairs closer than this gap count as contacts when bonds are installed, as a fraction of
-    /// the mean radius.
+    /// Grain pairs closer than this gap at the end of generation count as contacts when bonds
+    /// are installed, as a fraction of the mean radius.
     pub bonding_gap_ratio: f64,
 }
 
@@ -265,7 +314,7 @@ impl Default for Bond {
             cb_tens_kpa: 2000.0,
             cb_shears_kpa: 2000.0,
             bond_rate: 1.0,
-            bonding_gap_ratio: 0.1,
+            bonding_gap_ratio: 0.01,
         }
     }
 }
@@ -363,6 +412,9 @@ pub struct Protocol {
     pub confining_kpa: Vec<f64>,
     /// Speed of each platen toward the specimen centre during shearing [m/s].
     pub loading_rate_m_s: f64,
+    /// The platens ramp up to the loading rate over this many elastic wave transits of the
+    /// specimen height (0 = start at full speed); peaks count after the ramp.
+    pub loading_ramp_transits: f64,
     /// Axial strain at which shearing stops.
     pub final_strain: f64,
     /// Stop shearing early once `q` has fallen below this fraction of its peak so far (the
@@ -371,8 +423,6 @@ pub struct Protocol {
     pub post_peak_stop: Option<f64>,
     /// Axial strain between two records of the stress–strain curve.
     pub record_strain_interval: f64,
-    /// Generation ends when the unbalanced-force ratio falls below this.
-    pub generation_ratio: f64,
     /// Consolidation ends when every measured boundary stress is within this relative error of σ3.
     pub consolidation_stress_tol: f64,
     /// ... and the unbalanced-force ratio is below this.
@@ -393,10 +443,10 @@ impl Default for Protocol {
             test: TestKind::Biaxial,
             confining_kpa: vec![100.0, 200.0, 300.0, 400.0],
             loading_rate_m_s: 0.02,
+            loading_ramp_transits: 3.0,
             final_strain: 0.15,
             post_peak_stop: None,
             record_strain_interval: 0.001,
-            generation_ratio: 1.0e-4,
             consolidation_stress_tol: 0.01,
             consolidation_ratio: 1.0e-3,
             max_stage_steps: 2_000_000,

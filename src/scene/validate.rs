@@ -262,7 +262,7 @@ pub fn validate(scene: &Scene, path: &Path) -> Result<Params> {
             )
         },
     )?;
-    check.positive("protocol.generation_ratio", p.generation_ratio)?;
+    check.non_negative("protocol.loading_ramp_transits", p.loading_ramp_transits)?;
     check.positive(
         "protocol.consolidation_stress_tol",
         p.consolidation_stress_tol,
@@ -296,10 +296,10 @@ pub fn validate(scene: &Scene, path: &Path) -> Result<Params> {
         test: p.test,
         confining: p.confining_kpa.iter().map(|s| s * KPA).collect(),
         loading_rate: p.loading_rate_m_s,
+        loading_ramp_transits: p.loading_ramp_transits,
         final_strain: p.final_strain,
         post_peak_stop: p.post_peak_stop,
         record_interval: p.record_strain_interval,
-        generation_ratio: p.generation_ratio,
         consolidation_stress_tol: p.consolidation_stress_tol,
         consolidation_ratio: p.consolidation_ratio,
         max_stage_steps: p.max_stage_steps,
@@ -339,6 +339,7 @@ pub fn validate(scene: &Scene, path: &Path) -> Result<Params> {
             height,
             particles,
         },
+        generation: generation(&check, &scene.generation)?,
         law,
         bonding,
         boundary: BoundaryParams {
@@ -348,6 +349,39 @@ pub fn validate(scene: &Scene, path: &Path) -> Result<Params> {
         protocol,
         numerics,
         output: scene.output.clone(),
+    })
+}
+
+/// The `generation` section (SPEC §1).
+fn generation(check: &Checker, g: &super::Generation) -> Result<GenerationParams> {
+    check.positive("generation.stress_kpa", g.stress_kpa)?;
+    let fraction = |field: &str, v: f64| {
+        check.range_open(field, v, 0.0, 1.0, || {
+            format!("must lie in (0, 1), got {v}")
+        })
+    };
+    fraction("generation.stress_tolerance", g.stress_tolerance)?;
+    check.positive("generation.friction_start", g.friction_start)?;
+    fraction("generation.friction_factor", g.friction_factor)?;
+    check.range_half_open(
+        "generation.friction_min",
+        g.friction_min,
+        0.0,
+        g.friction_start,
+    )?;
+    fraction("generation.porosity_tolerance", g.porosity_tolerance)?;
+    fraction("generation.equilibrium_ratio", g.equilibrium_ratio)?;
+    check.range_closed("generation.floater_limit", g.floater_limit, 0.0, 1.0)?;
+    Ok(GenerationParams {
+        stress: g.stress_kpa * KPA,
+        stress_tolerance: g.stress_tolerance,
+        friction_start: g.friction_start,
+        friction_factor: g.friction_factor,
+        friction_min: g.friction_min,
+        porosity_tolerance: g.porosity_tolerance,
+        equilibrium_ratio: g.equilibrium_ratio,
+        floater_limit: g.floater_limit,
+        fixed_rotation: g.fixed_rotation,
     })
 }
 

@@ -7,9 +7,10 @@ use crate::world::World;
 use crate::world::contacts::{Bond, BondCounts};
 use rand::seq::SliceRandom;
 
-/// Bonds `round(rate · N_c)` of the grain–grain pairs whose surface gap is below `gap` [m],
-/// chosen uniformly with the world's random stream. The world's contact table must already
-/// hold every pair within `gap`. Returns the bond counts.
+/// Bonds `round(rate · N_c)` of the grain–grain pairs whose surface gap is below `gap` [m]
+/// (the contacts at the end of genesis), chosen uniformly with the world's random stream,
+/// each stress-free as it stands; unbonded contacts keep their force. The world's contact
+/// table must already hold every pair within `gap`. Returns the bond counts.
 pub fn install(world: &mut World, law: &ContactLaw, rate: f64, gap: f64) -> BondCounts {
     let discs = &world.discs;
     let mut candidates: Vec<(usize, f64)> = world
@@ -35,12 +36,15 @@ pub fn install(world: &mut World, law: &ContactLaw, rate: f64, gap: f64) -> Bond
             discs.discs[c.i as usize].radius,
             discs.discs[c.j as usize].radius,
         );
+        // Stress-free at installation: its reference is the pair's gap (or overlap, g < 0)
+        // now, and its forces start from zero (SPEC §2).
         c.bond = Bond::Intact {
-            // Across a gap the bond is stress-free there; on an overlap it keeps the force.
-            gap0: g.max(0.0),
+            gap0: g,
             tension: law.cb_tens * area,
             shear: law.cb_shears * area,
         };
+        c.force_n = 0.0;
+        c.force_s = 0.0;
         counts.installed += 1;
         if g > 0.0 {
             counts.spanning_gap += 1;

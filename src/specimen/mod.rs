@@ -25,24 +25,21 @@ pub struct Specimen {
 }
 
 /// Builds the specimen: from the particle list if the scene gives one, otherwise `M` discs by
-/// Eq. 7 with diameters from the size distribution, scaled together so that the box reaches
-/// the target 2D porosity, and placed at random at [`GROWTH_START`] of their radius.
+/// Eq. 7 with diameters from the size distribution, scaled together so that the box holds the
+/// target 2D porosity at full size, and placed at random at [`GROWTH_START`] of their radius.
+/// The grains are numbered in rows so that neighbours sit close in memory.
 ///
-/// Decision: masses are those of the final radii throughout growth (the growth path is not
+/// Decision: masses are those of the full radii throughout genesis (the growth path is not
 /// physical; only its end state is).
 pub fn build(params: &Params) -> Result<Specimen> {
     let mut rng = ChaCha8Rng::seed_from_u64(params.seed);
     let (w, h) = (params.specimen.width, params.specimen.height);
     let density = params.material.grain_density * params.numerics.density_scaling;
-    let (discs, target_radii) = match &params.specimen.particles {
-        Some(list) => {
-            let discs: Vec<Disc> = list
-                .iter()
-                .map(|&(p, r)| Disc::new(p, r, density))
-                .collect();
-            let radii = list.iter().map(|&(_, r)| r).collect();
-            (discs, radii)
-        }
+    let mut grains: Vec<(Disc, f64)> = match &params.specimen.particles {
+        Some(list) => list
+            .iter()
+            .map(|&(p, r)| (Disc::new(p, r, density), r))
+            .collect(),
         None => {
             let m = &params.material;
             let count = psd::particle_count(w * h, m.porosity_2d, m.mean_diameter());
@@ -55,22 +52,27 @@ pub fn build(params: &Params) -> Result<Specimen> {
             let radii: Vec<f64> = diameters.iter().map(|d| 0.5 * d * scale).collect();
             let start: Vec<f64> = radii.iter().map(|r| r * GROWTH_START).collect();
             let centres = placement::place(&start, w, h, &mut rng)?;
-            let discs = centres
+            centres
                 .iter()
                 .zip(&radii)
-                .map(|(&p, &r)| Disc {
-                    radius: r * GROWTH_START,
-                    ..Disc::new(p, r, density)
+                .map(|(&p, &r)| {
+                    let disc = Disc {
+                        radius: r * GROWTH_START,
+                        ..Disc::new(p, r, density)
+                    };
+                    (disc, r)
                 })
-                .collect();
-            (discs, radii)
+                .collect()
         }
     };
+    let r_max = grains.iter().map(|g| g.1).fold(0.0, f64::max);
+    let r_mean = grains.iter().map(|g| g.1).sum::<f64>() / grains.len().max(1) as f64;
+    sort_in_rows(&mut grains, 4.0 * r_mean);
+    let (discs, target_radii): (Vec<Disc>, Vec<f64>) = grains.into_iter().unzip();
     // Walls as thick as two of the largest discs.
-    let thickness = 4.0 * target_radii.iter().copied().fold(0.0, f64::max);
     let world = World::new(
         DiscSet::from_grains(discs),
-        WallSet::rigid_box(w, h, thickness),
+        WallSet::rigid_box(w, h, 4.0 * r_max),
         rng,
     );
     Ok(Specimen {
@@ -79,21 +81,16 @@ pub fn build(params: &Params) -> Result<Specimen> {
     })
 }
 
-/// Renumbers the grains in rows of `row_height` [m] (alternating direction), so that
-/// neighbours sit close in memory. Only for a world without contact history: the neighbour
-/// lists are cleared and must be rebuilt by a fresh step pipeline.
-pub fn sort_spatially(world: &mut World, row_height: f64) {
-    let key = |d: &crate::world::discs::Disc| {
+/// Orders the grains in rows of `row_height` [m] (alternating direction), so that neighbours
+/// sit close in memory; done before any contact exists, so no history is renumbered.
+fn sort_in_rows(grains: &mut [(Disc, f64)], row_height: f64) {
+    let key = |d: &Disc| {
         let row = (d.pos.y / row_height).floor() as i64;
         let x = if row % 2 == 0 { d.pos.x } else { -d.pos.x };
         (row, x)
     };
-    let grains = world.discs.grains;
-    world.discs.discs[..grains].sort_by(|a, b| {
+    grains.sort_by(|(a, _), (b, _)| {
         let (ka, kb) = (key(a), key(b));
         ka.0.cmp(&kb.0).then(ka.1.total_cmp(&kb.1))
     });
-    world.contacts.clear();
-    world.wall_contacts.clear();
-    world.verlet.disc_ref.clear();
 }

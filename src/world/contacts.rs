@@ -19,7 +19,8 @@ pub enum Bond {
     None,
     /// An intact contact bond.
     Intact {
-        /// Reference gap: the bond is stress-free at this surface gap [m].
+        /// Reference gap: the bond is stress-free at this surface gap [m] (negative: an
+        /// overlap).
         gap0: f64,
         /// Tensile strength as a force `cb_tens A_c` [N].
         tension: f64,

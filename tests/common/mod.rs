@@ -18,6 +18,10 @@ pub fn small_scene() -> Scene {
     s.protocol.final_strain = 0.01;
     s.protocol.loading_rate_m_s = 0.05;
     s.boundary.lateral = Lateral::Membrane(MembraneSpec::default());
+    // 28 diameters across, the packing densifies in avalanches: at ρd 1.7 one friction step
+    // from the same state gave n2d 0.1923 or 0.1859 (a jump of 0.006, beyond the default
+    // ± 0.002 that the full-size specimen meets), so this specimen is held to ± 0.005.
+    s.generation.porosity_tolerance = 0.005;
     s
 }
 

@@ -1,0 +1,604 @@
+//! Material genesis (SPEC §1): frictional radius expansion to a small isotropic stress `p0`,
+//! then friction reduction under a radius servo until the porosity reaches its target, with
+//! the floaters grown back into the network.
+//!
+//! In a fixed box the porosity follows from the radius multiplier alone, so holding `p0`
+//! while the friction falls lets the grains rearrange into a denser packing at the same
+//! stress: the friction that reaches the target porosity is found by lowering it in steps
+//! (Chareyre's REFD method), from a saved state whenever a step overshoots.
+
+use super::{CHECK_EVERY, Monitor, StopReason, run_stage};
+use crate::error::{Error, Result};
+use crate::params::{GenerationParams, Params, THICKNESS};
+use crate::specimen::GROWTH_START;
+use crate::step::law;
+use crate::step::{StepParams, StepPipeline};
+use crate::world::World;
+use crate::world::contacts::Contact;
+use crate::world::discs::Disc;
+use serde::Serialize;
+use std::time::Instant;
+
+/// Radius growth from [`GROWTH_START`] to full size takes at least this many critical time
+/// steps, whatever the safety factor: a faster growth pushes discs together faster than they
+/// can part.
+pub const GROWTH_CRITICAL_STEPS: f64 = 3200.0;
+
+/// Specimens up to this many mean diameters across grow at the rate of
+/// [`GROWTH_CRITICAL_STEPS`]; larger ones proportionally slower, since the grains must move
+/// proportionally further to make room (the paper's specimen is 116 across).
+pub const GROWTH_DIAMETERS_ACROSS: f64 = 120.0;
+
+/// Fraction of the stress error the radius servo corrects over one check interval: the
+/// overlaps answer a radius change at once, the grains' rearrangement over many steps.
+const SERVO_GAIN: f64 = 0.5;
+
+/// Largest boost of the servo gain.
+const MAX_BOOST: f64 = 1.0e6;
+
+/// A friction step that overshoots the target porosity is retried from the state saved
+/// before it, at most this many times over the whole genesis.
+const MAX_REFINEMENTS: u32 = 8;
+
+/// Floater growth rounds at most, each followed by a new equilibrium.
+const MAX_FLOATER_ROUNDS: u32 = 20;
+
+/// A grown floater overlaps its nearest neighbour by this fraction of its radius, so that
+/// it touches it once the servo has settled.
+const FLOATER_OVERLAP: f64 = 0.01;
+
+/// Steps of radius growth at a time-step safety factor, for a specimen `across` mean
+/// diameters along its longer side.
+pub fn growth_steps(dt_safety: f64, across: f64) -> u64 {
+    let size = (across / GROWTH_DIAMETERS_ACROSS).max(1.0);
+    (GROWTH_CRITICAL_STEPS * size / dt_safety).ceil() as u64
+}
+
+/// One equilibrium of genesis at a grain friction.
+#[derive(Debug, Clone, Serialize)]
+pub struct FrictionStage {
+    /// Grain friction μ_g of the stage.
+    pub friction: f64,
+    /// Porosity at its equilibrium.
+    pub porosity: f64,
+    /// Mean stress at its equilibrium [kPa].
+    pub stress_kpa: f64,
+    /// Floater fraction at its equilibrium.
+    pub floater_fraction: f64,
+    /// Steps it took.
+    pub steps: u64,
+    /// Whether the specimen went on from it (`false`: it overshot the target porosity and
+    /// genesis went back to the stage before).
+    pub kept: bool,
+}
+
+/// What genesis produced (SPEC §1's report).
+#[derive(Debug, Clone, Serialize)]
+pub struct GenesisReport {
+    /// Target porosity.
+    pub target_porosity: f64,
+    /// Porosity reached.
+    pub porosity: f64,
+    /// Grain friction μ_g at the end.
+    pub friction: f64,
+    /// Mean stress at the end [kPa] (Love's formula over the contacts).
+    pub stress_kpa: f64,
+    /// Mechanical coordination: force-carrying contacts per grain, floaters excluded.
+    pub mechanical_coordination: f64,
+    /// Fraction of grains with fewer than 2 force-carrying contacts.
+    pub floater_fraction: f64,
+    /// Floater growth rounds over the whole genesis.
+    pub floater_rounds: u32,
+    /// Every equilibrium, in order.
+    pub stages: Vec<FrictionStage>,
+    /// Steps of genesis.
+    pub steps: u64,
+    /// Wall time of genesis [s].
+    pub seconds: f64,
+    /// How the last equilibrium ended.
+    pub stop: StopReason,
+}
+
+/// The radius servo: every grain's radius is its shape radius times one multiplier. The
+/// multiplier first grows at the growth rate until the mean stress reaches `p0` (or full
+/// size); from then on it drives the mean stress to `p0`.
+struct RadiusServo {
+    shape: Vec<f64>,
+    scale: f64,
+    rate: f64,
+    max_rate: f64,
+    target: f64,
+    growing: bool,
+    /// Gain multiplier: doubles while the stress error keeps its sign, resets when it flips.
+    boost: f64,
+    last_error: f64,
+}
+
+impl RadiusServo {
+    /// Moves the multiplier by a step of growth or of the servo, and sets the radii.
+    fn step(&mut self, world: &mut World) {
+        self.scale += if self.growing {
+            self.max_rate
+        } else {
+            self.rate
+        };
+        self.apply(world);
+    }
+
+    /// Sets every grain's radius, counting the growth against the Verlet skin.
+    fn apply(&self, world: &mut World) {
+        for (d, &r) in world.discs.discs.iter_mut().zip(&self.shape) {
+            d.radius = r * self.scale;
+        }
+        let v = &mut world.verlet;
+        if v.radius_ref.len() == world.discs.len() {
+            v.max_growth = world
+                .discs
+                .discs
+                .iter()
+                .zip(&v.radius_ref)
+                .map(|(d, &r0)| d.radius - r0)
+                .fold(0.0, f64::max);
+        }
+    }
+
+    /// Sets the rate for the next check interval: a fraction [`SERVO_GAIN`] of the change
+    /// that would bring the mean stress to `p0` if the packing answered elastically, times
+    /// the boost, capped at the growth rate. A loose packing answers far more softly than
+    /// its contacts' stiffness says (it rearranges); the boost finds how softly.
+    fn update(&mut self, world: &World) {
+        let (stress, stiffness) = stress_and_stiffness(world);
+        let error = self.target - stress;
+        self.growing &= error > 0.0 && self.scale < 1.0;
+        if self.growing {
+            return;
+        }
+        self.boost = if error * self.last_error > 0.0 {
+            (2.0 * self.boost).min(MAX_BOOST)
+        } else {
+            1.0
+        };
+        self.last_error = error;
+        let wanted = if stiffness > 0.0 {
+            self.boost * SERVO_GAIN * self.scale * error / (stiffness * CHECK_EVERY as f64)
+        } else {
+            self.max_rate
+        };
+        self.rate = wanted.clamp(-self.max_rate, self.max_rate);
+    }
+}
+
+/// Mean stress `p = Σ F_n l / 2A` (Love's formula; `l` the branch length, the centre distance
+/// between grains, the radius at a wall) and its stiffness against the radius multiplier,
+/// `s dp/ds = Σ kn l² / 2A`, over the force-carrying contacts [Pa].
+fn stress_and_stiffness(world: &World) -> (f64, f64) {
+    let discs = &world.discs.discs;
+    let (mut stress, mut stiffness) = (0.0, 0.0);
+    for c in world.contacts.iter().filter(|c| c.force_n > 0.0) {
+        let (a, b) = (&discs[c.i as usize], &discs[c.j as usize]);
+        let l = (b.pos - a.pos).norm();
+        stress += c.force_n * l;
+        stiffness += c.kn * (a.radius + b.radius).powi(2);
+    }
+    for c in world.wall_contacts.iter().filter(|c| c.force_n > 0.0) {
+        let r = discs[c.j as usize].radius;
+        stress += c.force_n * r;
+        stiffness += c.kn * r * r;
+    }
+    let area = 2.0 * world.enclosed_area() * THICKNESS;
+    (stress / area, stiffness / area)
+}
+
+/// Mean stress of the contact network [Pa] (Love's formula, see [`stress_and_stiffness`]).
+pub fn mean_stress(world: &World) -> f64 {
+    stress_and_stiffness(world).0
+}
+
+/// Contacts of each grain that carry force or a bond, walls included.
+pub fn contacts_per_grain(world: &World) -> Vec<u32> {
+    let mut n = vec![0u32; world.discs.grains];
+    for c in world
+        .contacts
+        .iter()
+        .filter(|c| c.force_n > 0.0 || c.is_bonded())
+    {
+        for k in [c.i as usize, c.j as usize] {
+            if let Some(x) = n.get_mut(k) {
+                *x += 1;
+            }
+        }
+    }
+    for c in world.wall_contacts.iter().filter(|c| c.force_n > 0.0) {
+        n[c.j as usize] += 1;
+    }
+    n
+}
+
+/// Fraction of grains with fewer than 2 force-carrying contacts.
+pub fn floater_fraction(world: &World) -> f64 {
+    let n = contacts_per_grain(world);
+    n.iter().filter(|&&k| k < 2).count() as f64 / n.len().max(1) as f64
+}
+
+/// Mechanical coordination `(2C − N₁) / (N − N₀ − N₁)`: contacts per grain with the grains
+/// of no or one contact left out, and their single contacts with them.
+pub fn mechanical_coordination(world: &World) -> f64 {
+    let n = contacts_per_grain(world);
+    let ends: u32 = n.iter().sum();
+    let (n0, n1) = (
+        n.iter().filter(|&&k| k == 0).count(),
+        n.iter().filter(|&&k| k == 1).count(),
+    );
+    let carrying = n.len() - n0 - n1;
+    if carrying == 0 {
+        0.0
+    } else {
+        (ends as f64 - n1 as f64) / carrying as f64
+    }
+}
+
+/// Sets the grain friction of every existing contact and of the pairs still to come.
+fn set_friction(world: &mut World, sp: &mut StepParams, mu: f64) {
+    sp.kinds.grain_friction = mu;
+    for c in &mut world.contacts {
+        c.mu = mu;
+    }
+}
+
+/// The state genesis can go back to when a friction step overshoots.
+#[derive(Clone)]
+struct Saved {
+    world: World,
+    shape: Vec<f64>,
+    scale: f64,
+}
+
+/// Genesis proper: the world holds the grains at [`GROWTH_START`] of `target_radii` in their
+/// rigid, frictionless box. Ends at `p0` within tolerance of the target porosity, with the
+/// grains' masses and contact stiffnesses set from their final radii.
+pub fn generate(
+    world: &mut World,
+    target_radii: Vec<f64>,
+    sp: &mut StepParams,
+    params: &Params,
+    monitor: &dyn Monitor,
+) -> Result<GenesisReport> {
+    let start = Instant::now();
+    let g = &params.generation;
+    let target = params.material.porosity_2d;
+    let mean_radius = target_radii.iter().sum::<f64>() / target_radii.len().max(1) as f64;
+    let across = params.specimen.width.max(params.specimen.height) / (2.0 * mean_radius);
+    let growth = growth_steps(params.numerics.dt_safety, across);
+    let mut servo = RadiusServo {
+        shape: target_radii,
+        scale: GROWTH_START,
+        rate: 0.0,
+        max_rate: (1.0 - GROWTH_START) / growth as f64,
+        target: g.stress,
+        growing: true,
+        boost: 1.0,
+        last_error: 0.0,
+    };
+    let mut pipeline = StepPipeline::new();
+    let mut search = FrictionSearch::new(target, g);
+    sp.rotation = !g.fixed_rotation;
+    let mut mu = g.friction_start;
+    let (mut refinements, mut steps) = (0, 0u64);
+    let mut stages: Vec<FrictionStage> = Vec::new();
+    let mut saved: Option<Saved> = None;
+    set_friction(world, sp, mu);
+    loop {
+        let (stage, stop) = equilibrate(world, &mut servo, &mut pipeline, sp, params, mu, monitor)?;
+        steps += stage.steps;
+        let porosity = stage.porosity;
+        stages.push(stage);
+        if porosity < target - g.porosity_tolerance {
+            // Too dense: at the start friction the target is out of reach; later, go back.
+            let Some(s) = saved.as_ref().filter(|_| refinements < MAX_REFINEMENTS) else {
+                return Err(too_loose(g, target, &stages));
+            };
+            stages.last_mut().expect("a stage was pushed").kept = false;
+            (*world, servo.shape, servo.scale) = (s.world.clone(), s.shape.clone(), s.scale);
+            pipeline = StepPipeline::new();
+            refinements += 1;
+            search.dense = Some((mu, porosity));
+            mu = search.next();
+            set_friction(world, sp, mu);
+            continue;
+        }
+        if porosity <= target + g.porosity_tolerance {
+            let (floater_rounds, floater_steps, floater_stop) =
+                eliminate_floaters(world, &mut servo, &mut pipeline, sp, params, mu, monitor)?;
+            steps += floater_steps;
+            let stop = if floater_rounds > 0 {
+                floater_stop
+            } else {
+                stop
+            };
+            let report = GenesisReport {
+                target_porosity: target,
+                porosity: world.porosity(),
+                friction: mu,
+                stress_kpa: mean_stress(world) / 1e3,
+                mechanical_coordination: mechanical_coordination(world),
+                floater_fraction: floater_fraction(world),
+                floater_rounds,
+                stages,
+                steps,
+                seconds: start.elapsed().as_secs_f64(),
+                stop,
+            };
+            settle_properties(world, params);
+            sp.rotation = true;
+            return Ok(report);
+        }
+        if mu == 0.0 {
+            return Err(Error::Generation(format!(
+                "the target porosity {target:.4} is denser than this size distribution packs \
+                 without friction ({porosity:.4} at {:.1} kPa); raise material.porosity_2d \
+                 (or the dry density's 2D porosity) or widen material.psd",
+                g.stress / 1e3
+            )));
+        }
+        saved = Some(Saved {
+            world: world.clone(),
+            shape: servo.shape.clone(),
+            scale: servo.scale,
+        });
+        search.keep(mu, porosity);
+        mu = search.next();
+        set_friction(world, sp, mu);
+    }
+}
+
+/// The choice of the next grain friction: porosity falls about linearly with ln μ_g, so the
+/// next friction is the secant's guess at the target, between the last friction kept (too
+/// loose) and the highest one found too dense from there, or extrapolated from the last two
+/// kept; at most one `friction_factor` step down without a bracket, at least a tenth of the
+/// bracket in from either end.
+struct FrictionSearch {
+    target: f64,
+    factor: f64,
+    min: f64,
+    /// The last two stages kept, `(μ, porosity)`, newest last.
+    kept: Vec<(f64, f64)>,
+    /// The stage found too dense from the last one kept.
+    dense: Option<(f64, f64)>,
+}
+
+impl FrictionSearch {
+    fn new(target: f64, g: &GenerationParams) -> Self {
+        FrictionSearch {
+            target,
+            factor: g.friction_factor,
+            min: g.friction_min,
+            kept: Vec::new(),
+            dense: None,
+        }
+    }
+
+    /// Records a stage kept (still too loose).
+    fn keep(&mut self, mu: f64, porosity: f64) {
+        self.kept.push((mu, porosity));
+        if self.kept.len() > 2 {
+            self.kept.remove(0);
+        }
+        self.dense = self.dense.filter(|&(d, _)| d < mu);
+    }
+
+    /// The next friction to try from the last stage kept.
+    fn next(&self) -> f64 {
+        let &(mu, n) = self.kept.last().expect("a stage was kept");
+        // ln μ where the line through (ln a, na) and (ln b, nb) meets the target.
+        let secant = |(a, na): (f64, f64), (b, nb): (f64, f64)| {
+            let (la, lb) = (a.max(1e-12).ln(), b.max(1e-12).ln());
+            (na != nb).then(|| la + (self.target - na) * (lb - la) / (nb - na))
+        };
+        if let Some((d, nd)) = self.dense {
+            // Inside a bracket: on ln μ, or on μ itself when its low end is frictionless.
+            let (hi, lo) = if d > 0.0 {
+                (mu.ln(), d.ln())
+            } else {
+                (mu, 0.0)
+            };
+            let guess = lo + (self.target - nd) * (hi - lo) / (n - nd);
+            let inside = guess.clamp(lo + 0.1 * (hi - lo), hi - 0.1 * (hi - lo));
+            return if d > 0.0 { inside.exp() } else { inside };
+        }
+        let step = self.factor.ln();
+        let guess = match self.kept.as_slice() {
+            [a, b] if b.1 < a.1 => secant(*a, *b).unwrap_or(mu.ln() + step),
+            _ => mu.ln() + step,
+        };
+        let next = guess.clamp(mu.ln() + 4.0 * step, mu.ln() + step).exp();
+        if next < self.min { 0.0 } else { next }
+    }
+}
+
+/// The error for a packing denser than the target: at the start friction it cannot be made
+/// looser; after a reduction, the refinements ran out. Lists the stages tried.
+fn too_loose(g: &GenerationParams, target: f64, stages: &[FrictionStage]) -> Error {
+    let last = stages.last().expect("a stage was run");
+    let (porosity, mu) = (last.porosity, last.friction);
+    let tried: Vec<String> = stages
+        .iter()
+        .map(|s| format!("{:.4} → {:.4}", s.friction, s.porosity))
+        .collect();
+    Error::Generation(if stages.len() == 1 {
+        format!(
+            "the target porosity {target:.4} is looser than this packing reaches at \
+             generation.friction_start = {mu} ({porosity:.4} at {:.1} kPa); raise \
+             generation.friction_start, fix the rotation (generation.fixed_rotation) or lower \
+             the target porosity",
+            g.stress / 1e3
+        )
+    } else {
+        format!(
+            "no grain friction tried reaches the target porosity {target:.4} within ±{} \
+             (μ_g → porosity: {}); widen generation.porosity_tolerance or raise \
+             generation.friction_factor",
+            g.porosity_tolerance,
+            tried.join(", ")
+        )
+    })
+}
+
+/// One equilibrium at friction `mu`: the servo holds `p0` until the stress and the
+/// unbalanced-force ratio are within tolerance (or the stage's step limit).
+fn equilibrate(
+    world: &mut World,
+    servo: &mut RadiusServo,
+    pipeline: &mut StepPipeline,
+    sp: &StepParams,
+    params: &Params,
+    mu: f64,
+    monitor: &dyn Monitor,
+) -> Result<(FrictionStage, StopReason)> {
+    let g = &params.generation;
+    let floor = super::REFERENCE_STRESS * 2.0 * world.discs.mean_grain_radius() * THICKNESS;
+    let max = params.protocol.max_stage_steps;
+    let task = format!("specimen (μ_g = {mu:.3})");
+    let servo = std::cell::RefCell::new(servo);
+    let (stop, steps) = run_stage(
+        pipeline,
+        world,
+        sp,
+        max,
+        |world, k| {
+            // Right after each check: the rate for the coming interval.
+            if k % CHECK_EVERY == 1 {
+                servo.borrow_mut().update(world);
+            }
+            servo.borrow_mut().step(world);
+            Ok(())
+        },
+        |world, k| {
+            monitor.progress(&task, "generation", (k as f64 / max as f64).min(1.0));
+            let error = (mean_stress(world) - g.stress).abs() / g.stress;
+            let ratio = world.unbalanced_ratio(floor);
+            (!servo.borrow().growing && error < g.stress_tolerance && ratio < g.equilibrium_ratio)
+                .then_some(StopReason::Equilibrium { ratio })
+        },
+    )?;
+    let stage = FrictionStage {
+        friction: mu,
+        porosity: world.porosity(),
+        stress_kpa: mean_stress(world) / 1e3,
+        floater_fraction: floater_fraction(world),
+        steps,
+        kept: true,
+    };
+    Ok((stage, stop))
+}
+
+/// Grows floaters, those with the smallest gap first, until each overlaps its nearest
+/// neighbour (grain or wall) within the Verlet skin by [`FLOATER_OVERLAP`] of its radius
+/// (PFC's floater elimination, in one increment), as long as the grain area they add stays
+/// within `budget` [m²], so that the porosity stays in its tolerance. Returns the number grown.
+fn grow_floaters(world: &mut World, servo: &mut RadiusServo, skin: f64, budget: f64) -> usize {
+    let counts = contacts_per_grain(world);
+    let discs = &world.discs.discs;
+    let mut gap = vec![f64::INFINITY; counts.len()];
+    for c in &world.contacts {
+        let (i, j) = (c.i as usize, c.j as usize);
+        if j < gap.len() {
+            let g = (discs[j].pos - discs[i].pos).norm() - discs[i].radius - discs[j].radius;
+            gap[i] = gap[i].min(g);
+            gap[j] = gap[j].min(g);
+        }
+    }
+    for w in &world.walls.walls {
+        let (face, n) = (w.face(), w.inward_normal());
+        for (k, d) in discs[..gap.len()].iter().enumerate() {
+            let along = if n.x == 0.0 { d.pos.y } else { d.pos.x };
+            gap[k] = gap[k].min((along - face).abs() - d.radius);
+        }
+    }
+    let mut floaters: Vec<usize> = (0..counts.len())
+        .filter(|&k| counts[k] < 2 && gap[k] < skin)
+        .collect();
+    floaters.sort_by(|&a, &b| gap[a].total_cmp(&gap[b]));
+    let (mut added, mut grown) = (0.0, 0);
+    for k in floaters {
+        let r = discs[k].radius;
+        let to = r + gap[k].max(0.0) + FLOATER_OVERLAP * r;
+        added += std::f64::consts::PI * (to * to - r * r);
+        if added > budget {
+            break;
+        }
+        servo.shape[k] *= to / r;
+        grown += 1;
+    }
+    servo.apply(world);
+    grown
+}
+
+/// Floater elimination at the end of genesis: rounds of [`grow_floaters`], each followed by
+/// a new equilibrium, while the floaters exceed the limit and the porosity has room above
+/// the tolerance band's low end; a round that leaves the band (the servo compacts the
+/// packing after the growth) is undone and ends the elimination. Returns the rounds kept and
+/// the steps.
+fn eliminate_floaters(
+    world: &mut World,
+    servo: &mut RadiusServo,
+    pipeline: &mut StepPipeline,
+    sp: &StepParams,
+    params: &Params,
+    mu: f64,
+    monitor: &dyn Monitor,
+) -> Result<(u32, u64, StopReason)> {
+    let g = &params.generation;
+    let low = params.material.porosity_2d - g.porosity_tolerance;
+    let (mut rounds, mut steps) = (0, 0);
+    let mut stop = StopReason::Skipped;
+    while rounds < MAX_FLOATER_ROUNDS && floater_fraction(world) > g.floater_limit {
+        let before = (world.clone(), servo.shape.clone(), servo.scale);
+        // Half the room: the servo compacts the packing again after the growth.
+        let budget = 0.5 * (world.porosity() - low) * world.enclosed_area();
+        if grow_floaters(world, servo, sp.skin, budget) == 0 {
+            break;
+        }
+        let (stage, s) = equilibrate(world, servo, pipeline, sp, params, mu, monitor)?;
+        steps += stage.steps;
+        if stage.porosity < low {
+            (*world, servo.shape, servo.scale) = before;
+            *pipeline = StepPipeline::new();
+            break;
+        }
+        (rounds, stop) = (rounds + 1, s);
+    }
+    Ok((rounds, steps, stop))
+}
+
+/// Gives every grain the mass of its final radius and rebuilds every contact record's
+/// properties from its pair's final radii (the floaters grew alone), keeping the history.
+fn settle_properties(world: &mut World, params: &Params) {
+    let density = params.material.grain_density * params.numerics.density_scaling;
+    let grains = world.discs.grains;
+    for d in &mut world.discs.discs[..grains] {
+        *d = Disc {
+            vel: d.vel,
+            angle: d.angle,
+            omega: d.omega,
+            ..Disc::new(d.pos, d.radius, density)
+        };
+    }
+    let discs = &world.discs.discs;
+    let keep_history = |c: &mut Contact, fresh: Contact| {
+        *c = Contact {
+            force_n: c.force_n,
+            force_s: c.force_s,
+            bond: c.bond,
+            ..fresh
+        }
+    };
+    for c in &mut world.contacts {
+        let (a, b) = (&discs[c.i as usize], &discs[c.j as usize]);
+        keep_history(c, law::disc_pair(&params.law, c.i, c.j, a, b, c.mu));
+    }
+    for c in &mut world.wall_contacts {
+        let disc = &discs[c.j as usize];
+        keep_history(c, law::wall_pair(&params.law, c.i, c.j, disc, c.mu));
+    }
+    world.clock.dt = 0.0; // masses changed: the next step sets a new time step
+}

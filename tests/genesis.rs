@@ -1,0 +1,141 @@
+//! Material genesis and bonding (SPEC §1–2) on a reduced specimen: the porosity of Table 1 at
+//! every dry density, a real contact network at the isotropic stress p0, bonds on contacts and
+//! stress-free, and a clear error for a target out of reach.
+
+mod common;
+use loess_dem::protocol::{self, genesis};
+use loess_dem::scene::Scene;
+use loess_dem::step::{StepPipeline, geometry, law};
+
+/// The reduced specimen (about 400 discs) at dry density `rho`.
+fn scene(rho: f64) -> Scene {
+    let mut s = common::small_scene();
+    s.material.dry_density_g_cm3 = rho;
+    s
+}
+
+#[test]
+fn every_table1_density_reaches_its_porosity_with_a_contact_network() {
+    for rho in [1.4, 1.5, 1.6, 1.7] {
+        let params = common::params(&scene(rho));
+        let g = &params.generation;
+        let (world, report) = protocol::prepare(&params, &()).expect("Table 1 densities generate");
+        let genesis = report.genesis.as_ref().expect("a generated specimen");
+        let target = params.material.porosity_2d;
+        // The tolerance is the scene's own (SPEC §1: ± 0.002 by default).
+        assert!(
+            (world.porosity() - target).abs() <= g.porosity_tolerance,
+            "ρd {rho}: porosity {} against {target}",
+            world.porosity()
+        );
+        // p0 at bonding within ± 20 % (the bound; the servo's own tolerance is 5 %).
+        let p0 = g.stress / 1e3;
+        assert!(
+            (report.stress_kpa - p0).abs() <= 0.2 * p0,
+            "ρd {rho}: stress at bonding {} kPa against {p0}",
+            report.stress_kpa
+        );
+        // A loose frictional packing still carries its stress on a network: isostatic
+        // frictional discs need Z ≥ 3 (frictionless 4); 2.5 allows the small specimen's scatter
+        // at the loosest density; ρd 1.7 is held to 3 below.
+        assert!(
+            genesis.mechanical_coordination > 2.5,
+            "ρd {rho}: coordination {}",
+            genesis.mechanical_coordination
+        );
+        assert!(genesis.friction < g.friction_start);
+        if rho == 1.7 {
+            assert!(
+                genesis.mechanical_coordination >= 3.0,
+                "ρd 1.7: coordination {}",
+                genesis.mechanical_coordination
+            );
+        }
+    }
+}
+
+#[test]
+fn bonds_sit_on_contacts_and_start_stress_free() {
+    let params = common::params(&scene(1.7));
+    let (mut world, report) = protocol::prepare(&params, &()).unwrap();
+    let bonds = report.bonds;
+    assert_eq!(
+        bonds.installed, bonds.contacts_at_bonding,
+        "BR 1 bonds every candidate"
+    );
+    // Candidates are contacts, not gaps: a pair within 1 % of a radius that does not touch is
+    // rare (the floating specimen of old had 99.9 % gaps).
+    assert!(
+        (bonds.spanning_gap as f64) < 0.1 * bonds.installed as f64,
+        "{} of {} bonds span a gap",
+        bonds.spanning_gap,
+        bonds.installed
+    );
+    let mean_radius = world.discs.mean_grain_radius();
+    let start: Vec<_> = world.discs.grains().iter().map(|d| d.pos).collect();
+    // As installed, every bond carries nothing: its reference is the gap or overlap it was
+    // installed at (and its shear starts from 0). Bound: 1e-9 of the mean contact force at
+    // p0, round-off of `kn (overlap + gap0)`.
+    let mean_force = params.generation.stress * 2.0 * mean_radius;
+    let discs = &world.discs.discs;
+    for c in world.contacts.iter().filter(|c| c.is_bonded()) {
+        let g = geometry::disc_disc(&discs[c.i as usize], &discs[c.j as usize]);
+        let f = law::evaluate(&mut c.clone(), &g, 0.0, 0);
+        assert!(
+            f.normal.abs() < 1e-9 * mean_force && f.shear == 0.0,
+            "a fresh bond carries {} N, {} N (mean contact force {mean_force} N)",
+            f.normal,
+            f.shear
+        );
+    }
+    let sp = protocol::step_params(&params, mean_radius);
+    let mut pipeline = StepPipeline::new();
+    // At rest it stays at rest: only p0's contacts on the walls relax into the bonds, which
+    // moves a bonded grain by about p0 / Emod of a radius (2e-5 here); a bond pulling across
+    // its gap would move it by a good part of the bonding gap (1e-2 of a radius). Floaters,
+    // held by no bond, keep the drift genesis left them (its equilibrium ratio is 1e-2).
+    let bonds_of = genesis::contacts_per_grain(&world);
+    for _ in 0..2000 {
+        pipeline.step(&mut world, &sp).unwrap();
+    }
+    let moved = world
+        .discs
+        .grains()
+        .iter()
+        .zip(&start)
+        .zip(&bonds_of)
+        .filter(|(_, n)| **n >= 2)
+        .map(|((d, p), _)| (d.pos - p).norm())
+        .fold(0.0, f64::max);
+    assert!(
+        moved < 1e-3 * mean_radius,
+        "a bonded grain moved {} radii in 2000 steps",
+        moved / mean_radius
+    );
+}
+
+#[test]
+fn a_target_looser_than_the_start_friction_reaches_is_refused_with_a_way_out() {
+    let mut s = scene(1.4);
+    s.generation.friction_start = 0.05;
+    s.generation.friction_min = 0.0;
+    let params = common::params(&s);
+    let err = protocol::prepare(&params, &()).expect_err("μ_g 0.05 cannot hold n = 0.23");
+    let text = err.to_string();
+    assert!(
+        text.contains("looser") && text.contains("generation.friction_start"),
+        "{text}"
+    );
+}
+
+#[test]
+fn mechanical_coordination_leaves_out_floaters() {
+    let params = common::params(&scene(1.7));
+    let (world, _) = protocol::prepare(&params, &()).unwrap();
+    let n = genesis::contacts_per_grain(&world);
+    let raw = n.iter().sum::<u32>() as f64 / n.len() as f64;
+    let floaters = genesis::floater_fraction(&world);
+    assert!(floaters > 0.0 && floaters < 0.5, "floaters {floaters}");
+    // Leaving out grains of 0 or 1 contact raises the mean above the raw one.
+    assert!(genesis::mechanical_coordination(&world) > raw);
+}
