@@ -44,6 +44,8 @@ pub struct TestSummary {
     pub consolidation_stop: StopReason,
     /// Time step of shearing [s].
     pub dt_s: f64,
+    /// Duration of the platens' ramp-up to the loading rate [s].
+    pub ramp_s: f64,
     /// Neighbour list refreshes over the test.
     pub neighbour_refreshes: u64,
     /// Mean measured lateral stress over the shear records [kPa].
@@ -272,6 +274,7 @@ fn summarise(run: &TestRun, specimen: &SpecimenReport, params: &Params, secs: f6
         consolidation_steps: run.steps[0],
         consolidation_stop: run.consolidation,
         dt_s: run.dt,
+        ramp_s: run.ramp,
         neighbour_refreshes: run.refreshes,
         sigma3_mean_kpa,
         sigma3_max_error,

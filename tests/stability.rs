@@ -44,6 +44,10 @@ fn outcome(scene: &Scene) -> String {
 fn corner() -> Scene {
     let mut s = common::small_scene();
     s.protocol.final_strain = 0.004;
+    // The corners probe the test stages; a coarse genesis is enough (tests/genesis.rs holds
+    // genesis to its defaults), and keeps dt_safety 0.1 affordable.
+    s.generation.porosity_tolerance = 0.01;
+    s.generation.equilibrium_ratio = 0.05;
     s
 }
 

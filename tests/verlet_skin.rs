@@ -1,5 +1,5 @@
-//! Regressions found in review: the Verlet refresh test with growing radii, and the lever arms
-//! of a bond installed across a gap.
+//! The Verlet skin: the refresh test with growing radii, the lever arms of a bond installed
+//! across a gap, and results that do not depend on the skin.
 
 mod common;
 use loess_dem::math::Vec2;
@@ -68,4 +68,35 @@ fn a_pair_bonded_across_a_gap_spinning_rigidly_has_no_shear() {
     );
     let f = law::evaluate(&mut c, &g, 1e-7, 0);
     assert!(f.shear.abs() < 1e-9, "shear {}", f.shear);
+}
+
+/// SPEC §5: the time step comes from the current contacts, not from the Verlet pairs, so the
+/// skin only decides how often the lists are refreshed. Two skins must then give the same
+/// test: the extra pairs of the wider skin carry exactly zero force, so the same bits, far
+/// inside the run-to-run noise floor (a 1 % change of dt moves the peak by 16 %,
+/// docs/performance.md).
+#[test]
+fn two_skins_give_the_same_strength() {
+    use loess_dem::job::{self, JobOptions};
+    let tmp = tempfile::tempdir().unwrap();
+    let run = |skin: f64, sub: &str| {
+        let mut scene = common::small_scene();
+        scene.protocol.final_strain = 0.004;
+        scene.numerics.verlet_skin_ratio = skin;
+        let options = JobOptions {
+            out_dir: tmp.path().join(sub),
+            threads: Some(1),
+        };
+        job::run(&scene, std::path::Path::new("<test>"), &options, &()).unwrap()
+    };
+    let (narrow, wide) = (run(0.2, "narrow"), run(0.6, "wide"));
+    assert!(
+        narrow.tests[0].neighbour_refreshes > wide.tests[0].neighbour_refreshes,
+        "the wider skin refreshes less often"
+    );
+    assert_eq!(narrow.tests[0].dt_s, wide.tests[0].dt_s, "time step");
+    assert_eq!(
+        narrow.tests[0].strength_kpa, wide.tests[0].strength_kpa,
+        "strength"
+    );
 }

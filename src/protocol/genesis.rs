@@ -47,6 +47,10 @@ const MAX_FLOATER_ROUNDS: u32 = 20;
 /// it touches it once the servo has settled.
 const FLOATER_OVERLAP: f64 = 0.01;
 
+/// A floater grows only to a neighbour within this fraction of the mean radius (or the
+/// Verlet skin, if smaller): a fixed reach, so that genesis does not depend on the skin.
+const FLOATER_REACH: f64 = 0.1;
+
 /// Steps of radius growth at a time-step safety factor, for a specimen `across` mean
 /// diameters along its longer side.
 pub fn growth_steps(dt_safety: f64, across: f64) -> u64 {
@@ -492,10 +496,11 @@ fn equilibrate(
 }
 
 /// Grows floaters, those with the smallest gap first, until each overlaps its nearest
-/// neighbour (grain or wall) within the Verlet skin by [`FLOATER_OVERLAP`] of its radius
+/// neighbour (grain or wall) within [`FLOATER_REACH`] by [`FLOATER_OVERLAP`] of its radius
 /// (PFC's floater elimination, in one increment), as long as the grain area they add stays
 /// within `budget` [m²], so that the porosity stays in its tolerance. Returns the number grown.
 fn grow_floaters(world: &mut World, servo: &mut RadiusServo, skin: f64, budget: f64) -> usize {
+    let reach = (FLOATER_REACH * world.discs.mean_grain_radius()).min(skin);
     let counts = contacts_per_grain(world);
     let discs = &world.discs.discs;
     let mut gap = vec![f64::INFINITY; counts.len()];
@@ -515,7 +520,7 @@ fn grow_floaters(world: &mut World, servo: &mut RadiusServo, skin: f64, budget: 
         }
     }
     let mut floaters: Vec<usize> = (0..counts.len())
-        .filter(|&k| counts[k] < 2 && gap[k] < skin)
+        .filter(|&k| counts[k] < 2 && gap[k] < reach)
         .collect();
     floaters.sort_by(|&a, &b| gap[a].total_cmp(&gap[b]));
     let (mut added, mut grown) = (0.0, 0);

@@ -83,6 +83,8 @@ pub struct TestRun {
     pub refreshes: u64,
     /// Time step of the shear stage [s].
     pub dt: f64,
+    /// Duration of the platens' ramp-up [s].
+    pub ramp: f64,
 }
 
 /// Builds the step settings of `params` for a test (generation sets its own grain friction).
@@ -381,8 +383,9 @@ pub fn run_test(
     } else {
         test.consolidate(&|f| monitor.progress(&task, "consolidation", f))?
     };
+    let ramp = ramp_time(params, &test.world);
     let (records, shear_steps) =
-        test.shear(&|f| monitor.progress(&task, "shearing", f), on_record)?;
+        test.shear(ramp, &|f| monitor.progress(&task, "shearing", f), on_record)?;
     Ok(TestRun {
         confining,
         records,
@@ -390,6 +393,7 @@ pub fn run_test(
         steps: [consolidation_steps, shear_steps],
         refreshes: test.world.verlet.refreshes - refreshes0,
         dt: test.world.clock.dt,
+        ramp,
     })
 }
 
@@ -478,11 +482,11 @@ impl Test<'_> {
     /// oedometer), lateral boundary as in consolidation, a record every strain interval.
     fn shear(
         &mut self,
+        ramp: f64,
         progress: &dyn Fn(f64),
         on_record: &mut dyn FnMut(&Record) -> Result<()>,
     ) -> Result<(Vec<Record>, u64)> {
         let p = &self.params.protocol;
-        let ramp = ramp_time(self.params, &self.world);
         let world = &mut self.world;
         let top_only = p.test == TestKind::Oedometer;
         world.control.lateral = self.lateral;

@@ -246,15 +246,17 @@ pub const DT_EVERY: u64 = 100;
 
 /// Critical time step (SPEC §5): the smallest `sqrt(m / Σk)` and `sqrt(I / Σ ks R²)` over
 /// discs, with `k = max(kn, ks)` (the stiffer direction; ks exceeds kn when kratio < 1),
-/// summing over the disc's current contacts (force-carrying or bonded), as PFC does, so that
+/// summing over the disc's current contacts (overlapping or bonded), as PFC does, so that
 /// the step does not depend on the Verlet skin; the safety factor covers the contacts that
 /// form before the next setting. A disc with no contact counts one contact with its twin.
 pub fn critical_dt(world: &World, law: &ContactLaw) -> f64 {
     let discs = &world.discs.discs;
     let mut k = vec![0.0f64; discs.len()];
     let mut k_rot = vec![0.0f64; discs.len()];
+    // In contact now (overlapping, by the positions) or held by a bond.
     let touching = |c: &&crate::world::contacts::Contact| {
-        c.force_n != 0.0 || c.force_s != 0.0 || c.is_bonded()
+        let (a, b) = (&discs[c.i as usize], &discs[c.j as usize]);
+        c.is_bonded() || (b.pos - a.pos).norm_squared() < (a.radius + b.radius).powi(2)
     };
     for c in world.contacts.iter().filter(touching) {
         let (i, j) = (c.i as usize, c.j as usize);
@@ -263,7 +265,11 @@ pub fn critical_dt(world: &World, law: &ContactLaw) -> f64 {
         k_rot[i] += c.ks * discs[i].radius.powi(2);
         k_rot[j] += c.ks * discs[j].radius.powi(2);
     }
-    for c in world.wall_contacts.iter().filter(touching) {
+    let walls = &world.walls.walls;
+    let on_wall = |c: &&crate::world::contacts::Contact| {
+        geometry::wall_query(&walls[c.i as usize], &discs[c.j as usize], 0.0).is_some()
+    };
+    for c in world.wall_contacts.iter().filter(on_wall) {
         let j = c.j as usize;
         k[j] += c.kn.max(c.ks);
         k_rot[j] += c.ks * discs[j].radius.powi(2);
