@@ -499,7 +499,13 @@ fn equilibrate(
 /// neighbour (grain or wall) within [`FLOATER_REACH`] by [`FLOATER_OVERLAP`] of its radius
 /// (PFC's floater elimination, in one increment), as long as the grain area they add stays
 /// within `budget` [m²], so that the porosity stays in its tolerance. Returns the number grown.
-fn grow_floaters(world: &mut World, servo: &mut RadiusServo, skin: f64, budget: f64) -> usize {
+fn grow_floaters(
+    world: &mut World,
+    servo: &mut RadiusServo,
+    law: &crate::params::ContactLaw,
+    skin: f64,
+    budget: f64,
+) -> usize {
     let reach = (FLOATER_REACH * world.discs.mean_grain_radius()).min(skin);
     let counts = contacts_per_grain(world);
     let discs = &world.discs.discs;
@@ -535,6 +541,7 @@ fn grow_floaters(world: &mut World, servo: &mut RadiusServo, skin: f64, budget: 
         grown += 1;
     }
     servo.apply(world);
+    rebuild_contacts(world, law);
     grown
 }
 
@@ -560,7 +567,7 @@ fn eliminate_floaters(
         let before = (world.clone(), servo.shape.clone(), servo.scale);
         // Half the room: the servo compacts the packing again after the growth.
         let budget = 0.5 * (world.porosity() - low) * world.enclosed_area();
-        if grow_floaters(world, servo, sp.skin, budget) == 0 {
+        if grow_floaters(world, servo, &params.law, sp.skin, budget) == 0 {
             break;
         }
         let (stage, s) = equilibrate(world, servo, pipeline, sp, params, mu, monitor)?;
@@ -575,8 +582,8 @@ fn eliminate_floaters(
     Ok((rounds, steps, stop))
 }
 
-/// Gives every grain the mass of its final radius and rebuilds every contact record's
-/// properties from its pair's final radii (the floaters grew alone), keeping the history.
+/// Gives every grain the mass of its final radius and rebuilds the contact records' properties
+/// from the radii reached.
 fn settle_properties(world: &mut World, params: &Params) {
     let density = params.material.grain_density * params.numerics.density_scaling;
     let grains = world.discs.grains;
@@ -588,6 +595,14 @@ fn settle_properties(world: &mut World, params: &Params) {
             ..Disc::new(d.pos, d.radius, density)
         };
     }
+    rebuild_contacts(world, &params.law);
+    world.clock.dt = 0.0; // masses changed: the next step sets a new time step
+}
+
+/// Rebuilds every contact record's properties from its pair's current radii and masses,
+/// keeping the history: after floaters grew alone, a record made before the growth and one
+/// made after must not differ (when a record is made depends on the skin).
+fn rebuild_contacts(world: &mut World, law: &crate::params::ContactLaw) {
     let discs = &world.discs.discs;
     let keep_history = |c: &mut Contact, fresh: Contact| {
         *c = Contact {
@@ -599,11 +614,10 @@ fn settle_properties(world: &mut World, params: &Params) {
     };
     for c in &mut world.contacts {
         let (a, b) = (&discs[c.i as usize], &discs[c.j as usize]);
-        keep_history(c, law::disc_pair(&params.law, c.i, c.j, a, b, c.mu));
+        keep_history(c, law::disc_pair(law, c.i, c.j, a, b, c.mu));
     }
     for c in &mut world.wall_contacts {
         let disc = &discs[c.j as usize];
-        keep_history(c, law::wall_pair(&params.law, c.i, c.j, disc, c.mu));
+        keep_history(c, law::wall_pair(law, c.i, c.j, disc, c.mu));
     }
-    world.clock.dt = 0.0; // masses changed: the next step sets a new time step
 }
