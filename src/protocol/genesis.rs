@@ -241,14 +241,6 @@ pub fn mechanical_coordination(world: &World) -> f64 {
     }
 }
 
-/// Sets the grain friction of every existing contact and of the pairs still to come.
-fn set_friction(world: &mut World, sp: &mut StepParams, mu: f64) {
-    sp.kinds.grain_friction = mu;
-    for c in &mut world.contacts {
-        c.mu = mu;
-    }
-}
-
 /// The state genesis can go back to when a friction step overshoots.
 #[derive(Clone)]
 struct Saved {
@@ -273,26 +265,31 @@ pub fn generate(
     let mean_radius = target_radii.iter().sum::<f64>() / target_radii.len().max(1) as f64;
     let across = params.specimen.width.max(params.specimen.height) / (2.0 * mean_radius);
     let growth = growth_steps(params.numerics.dt_safety, across);
-    let mut servo = RadiusServo {
-        shape: target_radii,
-        scale: GROWTH_START,
-        rate: 0.0,
-        max_rate: (1.0 - GROWTH_START) / growth as f64,
-        target: g.stress,
-        growing: true,
-        boost: 1.0,
-        last_error: 0.0,
-    };
-    let mut pipeline = StepPipeline::new();
-    let mut search = FrictionSearch::new(target, g);
     sp.rotation = !g.fixed_rotation;
+    let mut packer = Packer {
+        servo: RadiusServo {
+            shape: target_radii,
+            scale: GROWTH_START,
+            rate: 0.0,
+            max_rate: (1.0 - GROWTH_START) / growth as f64,
+            target: g.stress,
+            growing: true,
+            boost: 1.0,
+            last_error: 0.0,
+        },
+        pipeline: StepPipeline::new(),
+        sp,
+        params,
+        monitor,
+    };
+    let mut search = FrictionSearch::new(target, g);
     let mut mu = g.friction_start;
     let (mut refinements, mut steps) = (0, 0u64);
     let mut stages: Vec<FrictionStage> = Vec::new();
     let mut saved: Option<Saved> = None;
-    set_friction(world, sp, mu);
+    packer.set_friction(world, mu);
     loop {
-        let (stage, stop) = equilibrate(world, &mut servo, &mut pipeline, sp, params, mu, monitor)?;
+        let (stage, stop) = packer.equilibrate(world, mu)?;
         steps += stage.steps;
         let porosity = stage.porosity;
         stages.push(stage);
@@ -302,17 +299,16 @@ pub fn generate(
                 return Err(too_loose(g, target, &stages));
             };
             stages.last_mut().expect("a stage was pushed").kept = false;
-            (*world, servo.shape, servo.scale) = (s.world.clone(), s.shape.clone(), s.scale);
-            pipeline = StepPipeline::new();
+            packer.restore(world, s);
             refinements += 1;
             search.dense = Some((mu, porosity));
             mu = search.next();
-            set_friction(world, sp, mu);
+            packer.set_friction(world, mu);
             continue;
         }
         if porosity <= target + g.porosity_tolerance {
             let (floater_rounds, floater_steps, floater_stop) =
-                eliminate_floaters(world, &mut servo, &mut pipeline, sp, params, mu, monitor)?;
+                packer.eliminate_floaters(world, mu)?;
             steps += floater_steps;
             let stop = if floater_rounds > 0 {
                 floater_stop
@@ -333,7 +329,7 @@ pub fn generate(
                 stop,
             };
             settle_properties(world, params);
-            sp.rotation = true;
+            packer.sp.rotation = true;
             return Ok(report);
         }
         if mu == 0.0 {
@@ -344,14 +340,10 @@ pub fn generate(
                 g.stress / 1e3
             )));
         }
-        saved = Some(Saved {
-            world: world.clone(),
-            shape: servo.shape.clone(),
-            scale: servo.scale,
-        });
+        saved = Some(packer.save(world));
         search.keep(mu, porosity);
         mu = search.next();
-        set_friction(world, sp, mu);
+        packer.set_friction(world, mu);
     }
 }
 
@@ -447,52 +439,113 @@ fn too_loose(g: &GenerationParams, target: f64, stages: &[FrictionStage]) -> Err
     })
 }
 
-/// One equilibrium at friction `mu`: the servo holds `p0` until the stress and the
-/// unbalanced-force ratio are within tolerance (or the stage's step limit).
-fn equilibrate(
-    world: &mut World,
-    servo: &mut RadiusServo,
-    pipeline: &mut StepPipeline,
-    sp: &StepParams,
-    params: &Params,
-    mu: f64,
-    monitor: &dyn Monitor,
-) -> Result<(FrictionStage, StopReason)> {
-    let g = &params.generation;
-    let floor = super::REFERENCE_STRESS * 2.0 * world.discs.mean_grain_radius() * THICKNESS;
-    let max = params.protocol.max_stage_steps;
-    let task = format!("specimen (μ_g = {mu:.3})");
-    let servo = std::cell::RefCell::new(servo);
-    let (stop, steps) = run_stage(
-        pipeline,
-        world,
-        sp,
-        max,
-        |world, k| {
-            // Right after each check: the rate for the coming interval.
-            if k % CHECK_EVERY == 1 {
-                servo.borrow_mut().update(world);
+/// The machinery of one genesis, apart from the world it packs: the radius servo, the step
+/// pipeline and the settings.
+struct Packer<'a> {
+    servo: RadiusServo,
+    pipeline: StepPipeline,
+    sp: &'a mut StepParams,
+    params: &'a Params,
+    monitor: &'a dyn Monitor,
+}
+
+impl Packer<'_> {
+    /// Sets the grain friction of every existing contact and of the pairs still to come.
+    fn set_friction(&mut self, world: &mut World, mu: f64) {
+        self.sp.kinds.grain_friction = mu;
+        for c in &mut world.contacts {
+            c.mu = mu;
+        }
+    }
+
+    /// The state to go back to if the next step overshoots.
+    fn save(&self, world: &World) -> Saved {
+        Saved {
+            world: world.clone(),
+            shape: self.servo.shape.clone(),
+            scale: self.servo.scale,
+        }
+    }
+
+    /// Goes back to `saved`, with a fresh pipeline for the world it restores.
+    fn restore(&mut self, world: &mut World, saved: &Saved) {
+        *world = saved.world.clone();
+        self.servo.shape.clone_from(&saved.shape);
+        self.servo.scale = saved.scale;
+        self.pipeline = StepPipeline::new();
+    }
+
+    /// One equilibrium at friction `mu`: the servo holds `p0` until the stress and the
+    /// unbalanced-force ratio are within tolerance (or the stage's step limit).
+    fn equilibrate(&mut self, world: &mut World, mu: f64) -> Result<(FrictionStage, StopReason)> {
+        let (params, monitor) = (self.params, self.monitor);
+        let g = &params.generation;
+        let floor = super::REFERENCE_STRESS * 2.0 * world.discs.mean_grain_radius() * THICKNESS;
+        let max = params.protocol.max_stage_steps;
+        let task = format!("specimen (μ_g = {mu:.3})");
+        let servo = std::cell::RefCell::new(&mut self.servo);
+        let (stop, steps) = run_stage(
+            &mut self.pipeline,
+            world,
+            self.sp,
+            max,
+            |world, k| {
+                // Right after each check: the rate for the coming interval.
+                if k % CHECK_EVERY == 1 {
+                    servo.borrow_mut().update(world);
+                }
+                servo.borrow_mut().step(world);
+                Ok(())
+            },
+            |world, k| {
+                monitor.progress(&task, "generation", (k as f64 / max as f64).min(1.0));
+                let error = (mean_stress(world) - g.stress).abs() / g.stress;
+                let ratio = world.unbalanced_ratio(floor);
+                (!servo.borrow().growing
+                    && error < g.stress_tolerance
+                    && ratio < g.equilibrium_ratio)
+                    .then_some(StopReason::Equilibrium { ratio })
+            },
+        )?;
+        let stage = FrictionStage {
+            friction: mu,
+            porosity: world.porosity(),
+            stress_kpa: mean_stress(world) / 1e3,
+            floater_fraction: floater_fraction(world),
+            steps,
+            kept: true,
+        };
+        Ok((stage, stop))
+    }
+
+    /// Floater elimination at the end of genesis: rounds of [`grow_floaters`], each followed by
+    /// a new equilibrium, while the floaters exceed the limit and the porosity has room above
+    /// the tolerance band's low end; a round that leaves the band (the servo compacts the
+    /// packing after the growth) is undone and ends the elimination. Returns the rounds kept and
+    /// the steps.
+    fn eliminate_floaters(&mut self, world: &mut World, mu: f64) -> Result<(u32, u64, StopReason)> {
+        let params = self.params;
+        let g = &params.generation;
+        let low = params.material.porosity_2d - g.porosity_tolerance;
+        let (mut rounds, mut steps) = (0, 0);
+        let mut stop = StopReason::Skipped;
+        while rounds < MAX_FLOATER_ROUNDS && floater_fraction(world) > g.floater_limit {
+            let before = self.save(world);
+            // Half the room: the servo compacts the packing again after the growth.
+            let budget = 0.5 * (world.porosity() - low) * world.enclosed_area();
+            if grow_floaters(world, &mut self.servo, &params.law, self.sp.skin, budget) == 0 {
+                break;
             }
-            servo.borrow_mut().step(world);
-            Ok(())
-        },
-        |world, k| {
-            monitor.progress(&task, "generation", (k as f64 / max as f64).min(1.0));
-            let error = (mean_stress(world) - g.stress).abs() / g.stress;
-            let ratio = world.unbalanced_ratio(floor);
-            (!servo.borrow().growing && error < g.stress_tolerance && ratio < g.equilibrium_ratio)
-                .then_some(StopReason::Equilibrium { ratio })
-        },
-    )?;
-    let stage = FrictionStage {
-        friction: mu,
-        porosity: world.porosity(),
-        stress_kpa: mean_stress(world) / 1e3,
-        floater_fraction: floater_fraction(world),
-        steps,
-        kept: true,
-    };
-    Ok((stage, stop))
+            let (stage, s) = self.equilibrate(world, mu)?;
+            steps += stage.steps;
+            if stage.porosity < low {
+                self.restore(world, &before);
+                break;
+            }
+            (rounds, stop) = (rounds + 1, s);
+        }
+        Ok((rounds, steps, stop))
+    }
 }
 
 /// Grows floaters, those with the smallest gap first, until each overlaps its nearest
@@ -543,43 +596,6 @@ fn grow_floaters(
     servo.apply(world);
     rebuild_contacts(world, law);
     grown
-}
-
-/// Floater elimination at the end of genesis: rounds of [`grow_floaters`], each followed by
-/// a new equilibrium, while the floaters exceed the limit and the porosity has room above
-/// the tolerance band's low end; a round that leaves the band (the servo compacts the
-/// packing after the growth) is undone and ends the elimination. Returns the rounds kept and
-/// the steps.
-fn eliminate_floaters(
-    world: &mut World,
-    servo: &mut RadiusServo,
-    pipeline: &mut StepPipeline,
-    sp: &StepParams,
-    params: &Params,
-    mu: f64,
-    monitor: &dyn Monitor,
-) -> Result<(u32, u64, StopReason)> {
-    let g = &params.generation;
-    let low = params.material.porosity_2d - g.porosity_tolerance;
-    let (mut rounds, mut steps) = (0, 0);
-    let mut stop = StopReason::Skipped;
-    while rounds < MAX_FLOATER_ROUNDS && floater_fraction(world) > g.floater_limit {
-        let before = (world.clone(), servo.shape.clone(), servo.scale);
-        // Half the room: the servo compacts the packing again after the growth.
-        let budget = 0.5 * (world.porosity() - low) * world.enclosed_area();
-        if grow_floaters(world, servo, &params.law, sp.skin, budget) == 0 {
-            break;
-        }
-        let (stage, s) = equilibrate(world, servo, pipeline, sp, params, mu, monitor)?;
-        steps += stage.steps;
-        if stage.porosity < low {
-            (*world, servo.shape, servo.scale) = before;
-            *pipeline = StepPipeline::new();
-            break;
-        }
-        (rounds, stop) = (rounds + 1, s);
-    }
-    Ok((rounds, steps, stop))
 }
 
 /// Gives every grain the mass of its final radius and rebuilds the contact records' properties
