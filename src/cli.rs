@@ -116,6 +116,7 @@ pub fn run(cli: Cli) -> Result<()> {
                 summary.wall_seconds,
                 options.out_dir.display()
             );
+            println!("  {}", specimen_line(&summary.specimen));
             for t in &summary.tests {
                 println!(
                     "  σ3 = {:>6.1} kPa: strength {:>8.1} kPa at ε_a = {:.3} ({:?}), modulus {} kPa, measured σ3 {:.1} kPa",
@@ -215,6 +216,33 @@ fn print_sweep(report: &crate::sweep::SweepReport, out: &Path) -> Result<()> {
     }
 }
 
+/// One line on the specimen a run packed and bonded (SPEC §1–2's report).
+fn specimen_line(r: &crate::protocol::SpecimenReport) -> String {
+    let b = &r.bonds;
+    let bonds = format!(
+        "{} bonds on {} contacts ({} across a gap)",
+        b.installed, b.contacts_at_bonding, b.spanning_gap
+    );
+    match &r.genesis {
+        Some(g) => format!(
+            "specimen: n2d {:.4} (target {:.4}), mechanical coordination {:.2}, floaters {:.1} %, \
+             μ_g {:.3}, {:.2} kPa at bonding, genesis {} steps in {:.1} s; {bonds}",
+            g.porosity,
+            g.target_porosity,
+            g.mechanical_coordination,
+            100.0 * g.floater_fraction,
+            g.friction,
+            r.stress_kpa,
+            g.steps,
+            g.seconds
+        ),
+        None => format!(
+            "specimen (imported): n2d {:.4}, {:.2} kPa, settled in {} steps; {bonds}",
+            r.porosity, r.stress_kpa, r.steps
+        ),
+    }
+}
+
 /// What `check` prints: derived counts, sizes, time step, steps and memory.
 pub fn describe(p: &Params) -> String {
     let m = &p.material;
@@ -273,6 +301,22 @@ pub fn describe(p: &Params) -> String {
         "time step",
         format!("{dt:.3e} s (dt / dt_crit = {:.3})", dt / dt_crit),
     );
+    if p.specimen.particles.is_none() {
+        let g = &p.generation;
+        line(
+            "genesis",
+            format!(
+                "p0 {} kPa; μ_g from {}, lowered × {:.2}–{:.2} a stage, to n2d {:.3} ± {}; rotation {}",
+                g.stress / 1e3,
+                g.friction_start,
+                g.friction_factor,
+                g.friction_factor.powi(4),
+                m.porosity_2d,
+                g.porosity_tolerance,
+                if g.fixed_rotation { "fixed" } else { "free" }
+            ),
+        );
+    }
     line("density scaling", format!("{}", p.numerics.density_scaling));
     line(
         "confining pressures",
