@@ -242,7 +242,6 @@ pub fn mechanical_coordination(world: &World) -> f64 {
 }
 
 /// The state genesis can go back to when a friction step overshoots.
-#[derive(Clone)]
 struct Saved {
     world: World,
     shape: Vec<f64>,

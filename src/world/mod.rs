@@ -267,9 +267,4 @@ impl World {
     pub fn porosity(&self) -> f64 {
         1.0 - self.discs.grain_area() / self.enclosed_area()
     }
-
-    /// Mean coordination number of the grains (force-carrying grain–grain contacts).
-    pub fn coordination(&self) -> f64 {
-        2.0 * self.grain_contacts() as f64 / self.discs.grains.max(1) as f64
-    }
 }
