@@ -29,6 +29,7 @@ pub mod scene;
 pub mod specimen;
 pub mod step;
 pub mod sweep;
+pub mod units;
 pub mod world;
 
 pub use error::{Error, Result};

@@ -13,6 +13,7 @@ use crate::params::{GenerationParams, Params, THICKNESS};
 use crate::specimen::GROWTH_START;
 use crate::step::law;
 use crate::step::{StepParams, StepPipeline};
+use crate::units::to_kpa;
 use crate::world::World;
 use crate::world::contacts::Contact;
 use crate::world::discs::Disc;
@@ -318,7 +319,7 @@ pub fn generate(
                 target_porosity: target,
                 porosity: world.porosity(),
                 friction: mu,
-                stress_kpa: mean_stress(world) / 1e3,
+                stress_kpa: to_kpa(mean_stress(world)),
                 mechanical_coordination: mechanical_coordination(world),
                 floater_fraction: floater_fraction(world),
                 floater_rounds,
@@ -336,7 +337,7 @@ pub fn generate(
                 "the target porosity {target:.4} is denser than this size distribution packs \
                  without friction ({porosity:.4} at {:.1} kPa); raise material.porosity_2d \
                  (or the dry density's 2D porosity) or widen material.psd",
-                g.stress / 1e3
+                to_kpa(g.stress)
             )));
         }
         saved = Some(packer.save(world));
@@ -425,7 +426,7 @@ fn too_loose(g: &GenerationParams, target: f64, stages: &[FrictionStage]) -> Err
              generation.friction_start = {mu} ({porosity:.4} at {:.1} kPa); raise \
              generation.friction_start, fix the rotation (generation.fixed_rotation) or lower \
              the target porosity",
-            g.stress / 1e3
+            to_kpa(g.stress)
         )
     } else {
         format!(
@@ -509,7 +510,7 @@ impl Packer<'_> {
         let stage = FrictionStage {
             friction: mu,
             porosity: world.porosity(),
-            stress_kpa: mean_stress(world) / 1e3,
+            stress_kpa: to_kpa(mean_stress(world)),
             floater_fraction: floater_fraction(world),
             steps,
             kept: true,

@@ -13,6 +13,7 @@ use crate::specimen::{self, bonds};
 use crate::step::law::viscous;
 use crate::step::neighbours::PairKinds;
 use crate::step::{StepParams, StepPipeline};
+use crate::units::to_kpa;
 use crate::world::contacts::BondCounts;
 use crate::world::discs::Disc;
 use crate::world::membrane::{Chain, Membrane};
@@ -27,7 +28,7 @@ pub use stop::StopReason;
 pub const CHECK_EVERY: u64 = 100;
 /// Stress scale [Pa] that floors the mean contact force in the unbalanced-force ratio, so that
 /// a loose, force-free packing reads as balanced (SPEC §1 note).
-const REFERENCE_STRESS: f64 = 1.0e3;
+const REFERENCE_STRESS: f64 = crate::units::KPA;
 
 /// Progress reports from a running job; `()` reports nothing.
 pub trait Monitor: Sync {
@@ -150,7 +151,7 @@ pub fn prepare_shared(
     };
     let mut world = packed.world.clone();
     let (porosity, coordination) = (world.porosity(), genesis::mechanical_coordination(&world));
-    let stress_kpa = genesis::mean_stress(&world) / 1e3;
+    let stress_kpa = to_kpa(genesis::mean_stress(&world));
     let mean_radius = world.discs.mean_grain_radius();
     let gap = params.bonding.gap_ratio * mean_radius;
     StepPipeline::new().refresh(&mut world, &step_params(params, mean_radius), gap);
@@ -366,7 +367,7 @@ pub fn run_test(
     monitor: &dyn Monitor,
     on_record: &mut dyn FnMut(&Record) -> Result<()>,
 ) -> Result<TestRun> {
-    let task = format!("σ3 = {} kPa", confining / 1e3);
+    let task = format!("σ3 = {} kPa", to_kpa(confining));
     let sp = step_params(params, world.discs.mean_grain_radius());
     let refreshes0 = world.verlet.refreshes;
     let lateral = set_boundaries(&mut world, confining, params, sp.kinds.grain_friction);

@@ -1,5 +1,6 @@
 //! Observation during a run: boundary stresses and strains, read from the world only.
 
+use crate::units::to_kpa;
 use crate::world::World;
 use serde::{Deserialize, Serialize};
 
@@ -80,14 +81,14 @@ impl StressMeter {
         self.samples = 0;
         let b = &world.bonds;
         Record {
-            confining_kpa: self.confining / 1e3,
+            confining_kpa: to_kpa(self.confining),
             step: world.clock.step,
             time_s: world.clock.time - self.time0,
             axial_strain: self.axial_strain(world),
             volumetric_strain: (self.area0 - world.enclosed_area()) / self.area0,
-            sigma1_kpa: s1 / 1e3,
-            sigma3_kpa: s3 / 1e3,
-            deviatoric_kpa: (s1 - s3) / 1e3,
+            sigma1_kpa: to_kpa(s1),
+            sigma3_kpa: to_kpa(s3),
+            deviatoric_kpa: to_kpa(s1 - s3),
             bonds_intact: b.intact(),
             bonds_broken_tension: b.broken_tension,
             bonds_broken_shear: b.broken_shear,
