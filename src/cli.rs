@@ -4,9 +4,9 @@ use crate::error::Result;
 use crate::job::{self, JobOptions};
 use crate::output::progress::Bars;
 use crate::params::Params;
-use crate::scene::{Scene, TestKind, overrides, validate};
-use crate::specimen::psd;
-use crate::step::law::linear;
+use crate::scene::estimate::Estimate;
+use crate::scene::{Scene, overrides, validate};
+use crate::units::{to_kpa, to_mm};
 use clap::{Parser, Subcommand};
 use std::path::{Path, PathBuf};
 
@@ -29,8 +29,8 @@ pub enum Command {
         /// Output folder [default: out/<scene name>/].
         #[arg(long)]
         out: Option<PathBuf>,
-        /// Worker threads [default: one per core]; results do not depend on it.
-        #[arg(long)]
+        /// Worker threads, 1 to 256 (0 or none: one per core); results do not depend on it.
+        #[arg(long, value_parser = threads_arg)]
         threads: Option<usize>,
         /// Seed of the random stream, replacing the scene's.
         #[arg(long)]
@@ -50,8 +50,8 @@ pub enum Command {
         /// Output folder [default: out/<scene name>/].
         #[arg(long)]
         out: Option<PathBuf>,
-        /// Worker threads [default: one per core]; results do not depend on it.
-        #[arg(long)]
+        /// Worker threads, 1 to 256 (0 or none: one per core); results do not depend on it.
+        #[arg(long, value_parser = threads_arg)]
         threads: Option<usize>,
         /// Override a scene field in every case (repeatable).
         #[arg(long = "set", value_name = "KEY=VALUE")]
@@ -134,6 +134,9 @@ pub fn run(cli: Cli) -> Result<()> {
                     mc.cohesion_kpa, mc.friction_angle_deg, mc.r2
                 );
             }
+            if let Some(note) = &summary.mohr_coulomb_note {
+                println!("  Mohr–Coulomb: none, {note}");
+            }
             Ok(())
         }
         Command::Sweep {
@@ -163,7 +166,14 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Check { scene, overrides } => {
             let s = load(&scene, &overrides)?;
             let params = validate::validate(&s, &scene)?;
-            print!("{}", describe(&params));
+            let cases = match s.sweep {
+                Some(_) => Some(crate::sweep::validate_cases(&s, &scene)?),
+                None => None,
+            };
+            print!("{}", describe(&params)?);
+            if let Some(n) = cases {
+                println!("{:<28}{n} cases, every one valid", "sweep");
+            }
             Ok(())
         }
     }
@@ -175,9 +185,26 @@ pub fn exit_code(result: Result<()>) -> std::process::ExitCode {
         Ok(()) => std::process::ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("error: {e}");
-            std::process::ExitCode::FAILURE
+            std::process::ExitCode::from(e.exit_code())
         }
     }
+}
+
+/// Most worker threads `--threads` accepts: far beyond any core count, and a pool of more
+/// takes seconds to start.
+pub const MAX_THREADS: usize = 256;
+
+/// Parses `--threads`: 0 (one per core) to [`MAX_THREADS`].
+pub fn threads_arg(s: &str) -> std::result::Result<usize, String> {
+    let n: usize = s
+        .parse()
+        .map_err(|_| format!("`{s}` is not a whole number"))?;
+    if n > MAX_THREADS {
+        return Err(format!(
+            "{n} threads: at most {MAX_THREADS} (0 = one per core)"
+        ));
+    }
+    Ok(n)
 }
 
 /// Reads a scene and applies the `--set` overrides.
@@ -243,63 +270,80 @@ fn specimen_line(r: &crate::protocol::SpecimenReport) -> String {
     }
 }
 
-/// What `check` prints: derived counts, sizes, time step, steps and memory.
-pub fn describe(p: &Params) -> String {
+/// What `check` prints: what the run will use (counts, sizes, porosity, time step) and its
+/// estimated steps, memory and core time. An imported packing is built to give its own
+/// porosity, sizes and the time step its first step takes.
+pub fn describe(p: &Params) -> Result<String> {
     let m = &p.material;
-    let (w, h) = (p.specimen.width, p.specimen.height);
-    let (count, source, r_min, r_max) = match &p.specimen.particles {
+    let e = Estimate::of(p);
+    let (porosity, mean_d, r_min, r_max, dt_crit, dt_note) = match &p.specimen.particles {
         Some(list) => {
+            let mut world = crate::specimen::build(p)?.world;
+            let mean_radius = world.discs.mean_grain_radius();
+            let sp = crate::protocol::step_params(p, mean_radius);
+            crate::step::StepPipeline::new().refresh(&mut world, &sp, sp.skin);
             let radii = list.iter().map(|&(_, r)| r);
-            let r_min = radii.clone().fold(f64::INFINITY, f64::min);
-            (list.len(), "from file", r_min, radii.fold(0.0, f64::max))
+            (
+                world.porosity(),
+                2.0 * mean_radius,
+                radii.clone().fold(f64::INFINITY, f64::min),
+                radii.fold(0.0, f64::max),
+                crate::step::critical_dt(&world, &p.law),
+                "the file's contacts, as the first step sets it",
+            )
         }
         None => (
-            psd::particle_count(w * h, m.porosity_2d, m.mean_diameter()),
-            "Eq. 7",
-            0.5 * m.min_diameter(),
+            m.porosity_2d,
+            m.mean_diameter(),
+            e.min_radius,
             0.5 * m.max_diameter(),
+            e.dt_crit,
+            "est.: the smallest disc with 4 neighbours",
         ),
     };
-    let density = m.grain_density * p.numerics.density_scaling;
-    let mass = density * std::f64::consts::PI * r_min * r_min * crate::params::THICKNESS;
-    let (kn, _) = linear::stiffness(&p.law.stiffness, r_min, Some(r_min));
-    // Estimate: the smallest disc with four neighbours of its own size.
-    let dt_crit = (mass / (4.0 * kn)).sqrt();
     let dt = p
         .numerics
         .fixed_dt
         .unwrap_or(p.numerics.dt_safety * dt_crit);
-    let travel = match p.protocol.test {
-        TestKind::Biaxial => 0.5 * p.protocol.final_strain * h,
-        TestKind::Oedometer => p.protocol.final_strain * h,
+    let source = if p.specimen.particles.is_some() {
+        "from file"
+    } else {
+        "Eq. 7"
     };
-    let shear_steps = travel / p.protocol.loading_rate / dt;
-    let tests = p.protocol.confining.len();
-    // Per disc: state, force, Verlet reference, Rapier collider; about 3 pairs per disc.
-    let bytes_per_disc =
-        7 * 8 + 3 * 8 + 3 * 8 + 400 + 3 * std::mem::size_of::<crate::world::contacts::Contact>();
-    let mib = (count * bytes_per_disc * (tests + 1)) as f64 / (1 << 20) as f64;
     let mut s = String::new();
     let mut line = |k: &str, v: String| s.push_str(&format!("{k:<28}{v}\n"));
     line("scene", p.name.clone());
     line("void ratio e (3D)", format!("{:.3}", m.void_ratio_3d));
-    line("2D porosity n2d", format!("{:.3}", m.porosity_2d));
     line(
-        "mean diameter D (Eq. 7)",
-        format!("{:.4} mm", m.mean_diameter() * 1e3),
+        "2D porosity n2d",
+        format!(
+            "{porosity:.3} ({})",
+            if p.specimen.particles.is_some() {
+                "of the file"
+            } else {
+                "target"
+            }
+        ),
     );
-    line("particles", format!("{count} ({source})"));
+    line("mean diameter", format!("{:.4} mm", to_mm(mean_d)));
+    line("particles", format!("{} ({source})", e.grains.round()));
+    if e.membrane_discs > 0.0 {
+        line("membrane discs", format!("{}", e.membrane_discs.round()));
+    }
     line(
         "diameter range",
-        format!("{:.4} – {:.4} mm", 2e3 * r_min, 2e3 * r_max),
+        format!("{:.4} – {:.4} mm", to_mm(2.0 * r_min), to_mm(2.0 * r_max)),
     );
-    line(
-        "critical time step (est.)",
-        format!("{dt_crit:.3e} s (smallest disc, 4 neighbours)"),
-    );
+    line("critical time step", format!("{dt_crit:.3e} s ({dt_note})"));
     line(
         "time step",
-        format!("{dt:.3e} s (dt / dt_crit = {:.3})", dt / dt_crit),
+        format!(
+            "{dt:.3e} s ({})",
+            match p.numerics.fixed_dt {
+                Some(_) => "numerics.dt_s".to_string(),
+                None => format!("dt_safety {}", p.numerics.dt_safety),
+            }
+        ),
     );
     if p.specimen.particles.is_none() {
         let g = &p.generation;
@@ -307,7 +351,7 @@ pub fn describe(p: &Params) -> String {
             "genesis",
             format!(
                 "p0 {} kPa; μ_g from {}, lowered × {:.2}–{:.2} a stage, to n2d {:.3} ± {}; rotation {}",
-                g.stress / 1e3,
+                to_kpa(g.stress),
                 g.friction_start,
                 g.friction_factor,
                 g.friction_factor.powi(4),
@@ -325,14 +369,23 @@ pub fn describe(p: &Params) -> String {
             p.protocol
                 .confining
                 .iter()
-                .map(|s| s / 1e3)
+                .map(|&s| to_kpa(s))
                 .collect::<Vec<_>>()
         ),
     );
+    let shear_steps = e.shear_steps * e.dt / dt;
+    line("shear steps per test (est.)", format!("{shear_steps:.3e}"));
     line(
-        "shear steps per test (est.)",
-        format!("{:.3e}", shear_steps),
+        "memory (est.)",
+        format!("{:.1} MiB", e.memory_bytes / f64::from(1u32 << 20)),
     );
-    line("memory (est.)", format!("{mib:.1} MiB"));
-    s
+    line(
+        "core time, shearing (est.)",
+        format!(
+            "{:.2} core-hours for {} tests (genesis and consolidation come on top)",
+            e.core_seconds * e.dt / dt / 3600.0,
+            p.protocol.confining.len()
+        ),
+    );
+    Ok(s)
 }

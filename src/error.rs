@@ -35,6 +35,15 @@ pub enum Error {
         /// The underlying I/O error.
         source: std::io::Error,
     },
+    /// An input file is not one that can be read: empty name, not a regular file, too large,
+    /// not UTF-8.
+    #[error("{path}: {reason}")]
+    Input {
+        /// The file concerned.
+        path: PathBuf,
+        /// Why it is refused.
+        reason: String,
+    },
     /// A CSV input (a particle list, a run's curves) is malformed.
     #[error("{path}:{line}: {reason}")]
     CsvFile {
@@ -68,7 +77,33 @@ pub enum Error {
     },
 }
 
+/// Exit status of `loess-dem` for an error in the input (scene, particle file, `--set`,
+/// limits): fix the input.
+pub const EXIT_BAD_INPUT: u8 = 1;
+/// Exit status for a command line clap refuses (its own convention).
+pub const EXIT_USAGE: u8 = 2;
+/// Exit status for a simulation that failed: an instability, or a genesis that cannot reach
+/// its target.
+pub const EXIT_SIMULATION: u8 = 3;
+/// Exit status when some tests of a run or cases of a sweep failed and the rest was written.
+pub const EXIT_PARTIAL: u8 = 4;
+/// Exit status for a file that could not be read or written (missing, permissions, disk).
+pub const EXIT_IO: u8 = 5;
+
 impl Error {
+    /// The process exit status for this error (documented in the README).
+    pub fn exit_code(&self) -> u8 {
+        match self {
+            Error::SceneSyntax { .. }
+            | Error::Invalid { .. }
+            | Error::Input { .. }
+            | Error::CsvFile { .. } => EXIT_BAD_INPUT,
+            Error::Generation(_) | Error::Instability { .. } => EXIT_SIMULATION,
+            Error::CasesFailed { .. } => EXIT_PARTIAL,
+            Error::Io { .. } => EXIT_IO,
+        }
+    }
+
     /// An [`Error::Io`] for `path`.
     pub fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
         Error::Io {

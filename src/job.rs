@@ -7,6 +7,7 @@ use crate::output;
 use crate::params::Params;
 use crate::protocol::{self, Monitor, Packings, SpecimenReport, StopReason, TestRun};
 use crate::scene::{Scene, validate};
+use crate::units::to_kpa;
 use crate::world::World;
 use rayon::prelude::*;
 use serde::Serialize;
@@ -75,6 +76,8 @@ pub struct Summary {
     pub tests: Vec<TestSummary>,
     /// Mohr–Coulomb fit over the finished tests (≥ 3 pressures), or null.
     pub mohr_coulomb: Option<mohr_coulomb::MohrCoulomb>,
+    /// Why there is no Mohr–Coulomb fit of a biaxial series, or null.
+    pub mohr_coulomb_note: Option<String>,
     /// Tests that failed, with their errors.
     pub failed: Vec<FailedTest>,
 }
@@ -112,6 +115,16 @@ pub fn run(
 
 /// A rayon pool of `threads` workers (`None`: one per core).
 pub fn thread_pool(threads: Option<usize>, scene_path: &Path) -> Result<rayon::ThreadPool> {
+    if let Some(n) = threads.filter(|&n| n > crate::cli::MAX_THREADS) {
+        return Err(Error::Invalid {
+            path: scene_path.to_path_buf(),
+            field: "--threads".into(),
+            reason: format!(
+                "{n} threads: at most {} (0 = one per core)",
+                crate::cli::MAX_THREADS
+            ),
+        });
+    }
     rayon::ThreadPoolBuilder::new()
         .num_threads(threads.unwrap_or(0))
         .build()
@@ -140,7 +153,7 @@ pub fn run_here(
 
 fn part_path(out: &Path, confining: f64) -> PathBuf {
     out.join("parts")
-        .join(format!("curves_{}kpa.csv", confining / 1e3))
+        .join(format!("curves_{}kpa.csv", to_kpa(confining)))
 }
 
 fn run_in_pool(
@@ -186,7 +199,7 @@ fn run_in_pool(
             Ok(run) => tests.push(summarise(&run, &specimen, params, secs)),
             Err(e) => {
                 failed.push(FailedTest {
-                    confining_kpa: s3 / 1e3,
+                    confining_kpa: to_kpa(s3),
                     error: e.to_string(),
                 });
                 first_error.get_or_insert(e);
@@ -197,16 +210,18 @@ fn run_in_pool(
         .iter()
         .map(|t| (t.confining_kpa, t.sigma1_at_strength_kpa))
         .collect();
+    let fit = match params.protocol.test {
+        crate::scene::TestKind::Biaxial => mohr_coulomb::fit(&points).map_err(Some),
+        crate::scene::TestKind::Oedometer => Err(None),
+    };
     let summary = Summary {
         scene: params.name.clone(),
         seed: params.seed,
         particles: specimen.particles,
         wall_seconds: start.elapsed().as_secs_f64(),
         density_scaling: params.numerics.density_scaling,
-        mohr_coulomb: match params.protocol.test {
-            crate::scene::TestKind::Biaxial => mohr_coulomb::fit(&points),
-            crate::scene::TestKind::Oedometer => None,
-        },
+        mohr_coulomb: fit.as_ref().ok().copied(),
+        mohr_coulomb_note: fit.err().flatten(),
         specimen,
         tests,
         failed,
@@ -246,7 +261,7 @@ fn run_one(
 fn summarise(run: &TestRun, specimen: &SpecimenReport, params: &Params, secs: f64) -> TestSummary {
     let s = curves::strength(&run.records).expect("a test always has its first record");
     let window = params.protocol.modulus_window;
-    let target = run.confining / 1e3;
+    let target = to_kpa(run.confining);
     let shear = &run.records[1..];
     let sigma3_mean_kpa =
         shear.iter().map(|r| r.sigma3_kpa).sum::<f64>() / shear.len().max(1) as f64;

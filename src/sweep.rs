@@ -9,7 +9,7 @@ use crate::error::{Error, Result};
 use crate::job;
 use crate::output;
 use crate::protocol::{Monitor, Packings};
-use crate::scene::{Scene, SweepMode, overrides};
+use crate::scene::{Scene, SweepMode, overrides, validate};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -77,6 +77,34 @@ pub fn cases(scene: &Scene, path: &Path) -> Result<Vec<Case>> {
             "needs at least one parameter, each with at least one value".into(),
         ));
     }
+    let mut fields: Vec<String> = Vec::new();
+    for p in &sweep.parameters {
+        let field = overrides::resolve_key(scene, &p.key, path)?;
+        if let Some(k) = fields.iter().position(|f| *f == field) {
+            return Err(invalid(format!(
+                "keys `{}` and `{}` both set `{field}`; sweep each field once",
+                sweep.parameters[k].key, p.key
+            )));
+        }
+        fields.push(field);
+    }
+    // Counted before any case is built: a grid's size is the product of its lists.
+    let count = match sweep.mode {
+        SweepMode::Zip => Some(lists[0].len()),
+        SweepMode::Grid => lists.iter().try_fold(1usize, |n, l| n.checked_mul(l.len())),
+    };
+    let limit = scene.limits.max_sweep_cases;
+    if count.is_none_or(|n| n as u64 > limit) {
+        let size = lists
+            .iter()
+            .map(|l| l.len().to_string())
+            .collect::<Vec<_>>();
+        return Err(invalid(format!(
+            "{:?} of {} values gives more than limits.max_sweep_cases = {limit} cases",
+            sweep.mode,
+            size.join(" × ")
+        )));
+    }
     let values: Vec<Vec<f64>> = match sweep.mode {
         SweepMode::Zip => {
             let n = lists[0].len();
@@ -122,6 +150,28 @@ pub fn case_scene(scene: &Scene, case: &Case, path: &Path) -> Result<Scene> {
         overrides::apply(&mut s, &format!("{key}={text}"), path)?;
     }
     Ok(s)
+}
+
+/// [`case_scene`], validated as its run will validate it; the error names the case.
+fn valid_case_scene(scene: &Scene, case: &Case, path: &Path) -> Result<Scene> {
+    let named = |e: Error| Error::Invalid {
+        path: path.to_path_buf(),
+        field: "sweep".into(),
+        reason: format!("case {} ({:?}): {e}", case.index, case.values),
+    };
+    let s = case_scene(scene, case, path).map_err(named)?;
+    validate::validate(&s, path).map_err(named)?;
+    Ok(s)
+}
+
+/// Validates every case of the scene's sweep, as `sweep` does before running any; returns
+/// their number.
+pub fn validate_cases(scene: &Scene, path: &Path) -> Result<usize> {
+    let all = cases(scene, path)?;
+    for case in &all {
+        valid_case_scene(scene, case, path)?;
+    }
+    Ok(all.len())
 }
 
 fn keys(scene: &Scene) -> Vec<String> {
@@ -178,10 +228,10 @@ pub fn run(
         .into_iter()
         .filter(|c| shard.is_none_or(|s| c.index % s.n == s.k))
         .collect();
-    // Check every case's overrides before running any.
+    // Check every case before running any.
     let scenes: Vec<Scene> = mine
         .iter()
-        .map(|c| case_scene(scene, c, path))
+        .map(|c| valid_case_scene(scene, c, path))
         .collect::<Result<_>>()?;
     std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
     let pool = job::thread_pool(threads, path)?;

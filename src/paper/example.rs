@@ -21,8 +21,8 @@ pub struct Args {
     /// Output folder [default: out/paper/<study>, with `_quick` for --quick].
     #[arg(long)]
     pub out: Option<PathBuf>,
-    /// Worker threads (cases and pressures run in parallel) [default: all cores].
-    #[arg(long)]
+    /// Worker threads (cases and pressures run in parallel), 1 to 256 [default, or 0: all cores].
+    #[arg(long, value_parser = crate::cli::threads_arg)]
     pub threads: Option<usize>,
     /// Extra `key=value` scene overrides, applied after --quick.
     #[arg(long = "set", value_name = "KEY=VALUE")]

@@ -5,11 +5,13 @@
 //! their unit (`_kpa`, `_mm`, `_g_cm3`, `_m_s`); [`validate`] converts them to SI once and checks
 //! every range. `docs/scene.md` is the user-facing reference of this schema.
 
+pub mod estimate;
 pub mod overrides;
 pub mod validate;
 
 use crate::error::{Error, Result};
-use serde::{Deserialize, Serialize};
+use serde::{Deserialize, Deserializer, Serialize};
+use std::io::Read;
 use std::path::{Path, PathBuf};
 
 /// A whole scene: specimen, contact law, boundaries, test protocol, numerics and outputs.
@@ -38,6 +40,35 @@ pub struct Scene {
     pub output: Output,
     /// Parameter sweep run by `loess-dem sweep` (ignored by `run`).
     pub sweep: Option<Sweep>,
+    /// Resource limits checked before anything is allocated.
+    pub limits: Limits,
+}
+
+/// Resource limits: a scene whose estimate exceeds one is refused before any allocation, with
+/// the estimate and the limit in the message. Raise one here to run such a scene on purpose.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Limits {
+    /// Most particles (grains and membrane discs) of one test.
+    pub max_particles: u64,
+    /// Most time steps the shearing of one test is estimated to take, and the most
+    /// `protocol.max_stage_steps` may allow.
+    pub max_steps: f64,
+    /// Most memory the tests of one run are estimated to hold at once [GiB].
+    pub max_memory_gib: f64,
+    /// Most cases of a sweep.
+    pub max_sweep_cases: u64,
+}
+
+impl Default for Limits {
+    fn default() -> Self {
+        Limits {
+            max_particles: 2_000_000,
+            max_steps: 1.0e9,
+            max_memory_gib: 8.0,
+            max_sweep_cases: 100_000,
+        }
+    }
 }
 
 /// A parameter study: every case is the scene with some fields overridden.
@@ -92,6 +123,7 @@ impl Default for Scene {
             numerics: Numerics::default(),
             output: Output::default(),
             sweep: None,
+            limits: Limits::default(),
         }
     }
 }
@@ -130,6 +162,7 @@ impl Default for Material {
 
 /// How the 2D porosity `n2d` is chosen.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub enum Porosity2d {
     /// The paper's Table 1 value for the dry density (1.4, 1.5, 1.6 or 1.7 g/cm³).
     Table1,
@@ -191,6 +224,7 @@ impl Default for Specimen {
 
 /// Source of the particles.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub enum Particles {
     /// Material genesis: count by Eq. 7, random placement, frictional radius expansion to the
     /// target porosity (the `generation` section).
@@ -276,6 +310,7 @@ impl Default for Contact {
 
 /// Spring stiffness model.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub enum Stiffness {
     /// PFC's deformability method: `kn = Emod A_c / L`, `ks = kn / kratio`.
     Deformability {
@@ -362,6 +397,7 @@ impl Default for Boundary {
 
 /// Lateral boundary kind.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub enum Lateral {
     /// Flexible membrane of bonded disc chains loaded by Eq. 14.
     Membrane(MembraneSpec),
@@ -433,7 +469,9 @@ pub struct Protocol {
     pub servo_gain: f64,
     /// Largest servo wall speed [m/s].
     pub servo_max_velocity_m_s: f64,
-    /// Fraction of the peak stress bounding the modulus fit window, `[low, high]`.
+    /// Fraction of the peak stress bounding the modulus fit window, `[low, high]` (or
+    /// `(low, high)`).
+    #[serde(deserialize_with = "pair")]
     pub modulus_window: [f64; 2],
 }
 
@@ -515,11 +553,13 @@ impl Default for Output {
     }
 }
 
+/// Largest scene file read [bytes]: a scene is a page of text, not a data file.
+pub const MAX_SCENE_BYTES: u64 = 1 << 20;
+
 impl Scene {
     /// Reads and parses a scene file; syntax errors carry `file:line:column`.
     pub fn load(path: &Path) -> Result<Scene> {
-        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
-        Scene::parse(&text, path)
+        Scene::parse(&read_text(path, MAX_SCENE_BYTES)?, path)
     }
 
     /// Parses scene text; `path` is only used in error messages.
@@ -530,7 +570,14 @@ impl Scene {
                 path: path.to_path_buf(),
                 line: e.span.start.line,
                 column: e.span.start.col,
-                message: e.code.to_string(),
+                message: match e.code {
+                    // RON's own advice here ("try the raw identifier") misleads: a struct was
+                    // written as a tuple.
+                    ron::error::Error::SuggestRawIdentifier(found) => format!(
+                        "expected `field: value`, found `{found}`: write this struct's fields by name (see docs/scene.md)"
+                    ),
+                    code => code.to_string(),
+                },
             })
     }
 
@@ -539,4 +586,70 @@ impl Scene {
         let config = ron::ser::PrettyConfig::new().struct_names(true);
         ron::ser::to_string_pretty(self, config).expect("a Scene always serialises")
     }
+}
+
+/// Reads a text input of at most `max_bytes`: a regular file, in UTF-8. Refuses before reading
+/// more (a device or a huge file), and names the byte, line and column of invalid UTF-8.
+pub fn read_text(path: &Path, max_bytes: u64) -> Result<String> {
+    let refuse = |reason: String| Error::Input {
+        path: path.to_path_buf(),
+        reason,
+    };
+    if path.as_os_str().is_empty() {
+        return Err(refuse("the file name is empty".into()));
+    }
+    let meta = std::fs::metadata(path).map_err(|e| Error::io(path, e))?;
+    if !meta.is_file() {
+        return Err(refuse(
+            "is not a regular file (a folder or a device)".into(),
+        ));
+    }
+    let mut bytes = Vec::new();
+    std::fs::File::open(path)
+        .and_then(|f| f.take(max_bytes + 1).read_to_end(&mut bytes))
+        .map_err(|e| Error::io(path, e))?;
+    if bytes.len() as u64 > max_bytes {
+        return Err(refuse(format!(
+            "is larger than the {max_bytes} bytes allowed for this kind of input"
+        )));
+    }
+    String::from_utf8(bytes).map_err(|e| {
+        let at = e.utf8_error().valid_up_to();
+        let before = &e.as_bytes()[..at];
+        let line = 1 + before.iter().filter(|&&b| b == b'\n').count();
+        let start = before
+            .iter()
+            .rposition(|&b| b == b'\n')
+            .map_or(0, |k| k + 1);
+        let column = 1 + String::from_utf8_lossy(&before[start..]).chars().count();
+        refuse(format!(
+            "invalid UTF-8 at byte {at} (line {line}, column {column}); save the file as UTF-8"
+        ))
+    })
+}
+
+/// Reads `[low, high]` or `(low, high)`: docs and users write a list, RON writes a tuple.
+fn pair<'de, D: Deserializer<'de>>(d: D) -> std::result::Result<[f64; 2], D::Error> {
+    struct Pair;
+    impl<'de> serde::de::Visitor<'de> for Pair {
+        type Value = [f64; 2];
+        fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+            write!(f, "two numbers, [low, high]")
+        }
+        fn visit_seq<A: serde::de::SeqAccess<'de>>(
+            self,
+            mut seq: A,
+        ) -> std::result::Result<[f64; 2], A::Error> {
+            let mut next = |k| {
+                seq.next_element::<f64>()?
+                    .ok_or_else(|| serde::de::Error::invalid_length(k, &self))
+            };
+            let pair = [next(0)?, next(1)?];
+            match seq.next_element::<f64>()? {
+                None => Ok(pair),
+                Some(_) => Err(serde::de::Error::invalid_length(3, &self)),
+            }
+        }
+    }
+    d.deserialize_any(Pair)
 }

@@ -20,22 +20,73 @@ pub fn apply(scene: &mut Scene, assignment: &str, path: &Path) -> Result<()> {
     let (key, text) = assignment
         .split_once('=')
         .ok_or_else(|| invalid(assignment, "an override is written key=value".into()))?;
-    let key = key.trim();
-    let value: Value = ron::from_str(text.trim()).map_err(|e| {
-        invalid(
-            key,
-            format!("value `{text}` is not a RON number, string or list: {e}"),
-        )
-    })?;
-    let mut tree = serde_json::to_value(&*scene).expect("a Scene always serialises");
+    let (key, text) = (key.trim(), text.trim());
+    let value = parse_value(text).map_err(|reason| invalid(key, reason))?;
+    let mut tree = tree_of(scene, path)?;
     let full = resolve(&tree, key).map_err(|reason| invalid(key, reason))?;
     let slot = full
         .iter()
         .try_fold(&mut tree, |node, part| node.get_mut(part.as_str()))
         .expect("resolve returned an existing path");
     *slot = value;
-    *scene = serde_json::from_value(tree).map_err(|e| invalid(key, format!("{e}")))?;
+    *scene = serde_path_to_error::deserialize(tree).map_err(|e| {
+        invalid(
+            key,
+            format!("`{text}` does not fit `{}`: {}", full.join("."), e.inner()),
+        )
+    })?;
     Ok(())
+}
+
+/// The full dotted path that `key` sets in `scene` (itself, or the one field it names).
+pub fn resolve_key(scene: &Scene, key: &str, path: &Path) -> Result<String> {
+    let tree = tree_of(scene, path)?;
+    resolve(&tree, key)
+        .map(|parts| parts.join("."))
+        .map_err(|reason| Error::Invalid {
+            path: path.to_path_buf(),
+            field: key.into(),
+            reason,
+        })
+}
+
+/// An override's value: RON, where every number is finite and every word a known one (RON
+/// reads a bare word as `()`, and JSON turns that, NaN and infinity all into null).
+fn parse_value(text: &str) -> std::result::Result<Value, String> {
+    let value: Value = ron::from_str(text)
+        .map_err(|e| format!("value `{text}` is not a RON number, string, boolean or list: {e}"))?;
+    fn has_null(v: &Value) -> bool {
+        match v {
+            Value::Null => true,
+            Value::Array(items) => items.iter().any(has_null),
+            Value::Object(map) => map.values().any(has_null),
+            _ => false,
+        }
+    }
+    if has_null(&value) && text != "None" {
+        return Err(format!(
+            "value `{text}` holds a word or a non-finite number: write finite numbers, \"quoted strings\", true or false, or lists of those"
+        ));
+    }
+    Ok(value)
+}
+
+/// The scene as a JSON tree. A NaN or infinity in the file becomes null there and could not be
+/// read back, so it is named here, not blamed on the override.
+fn tree_of(scene: &Scene, path: &Path) -> Result<Value> {
+    let tree = serde_json::to_value(scene).expect("a Scene always serialises");
+    let nan = |field: String| Error::Invalid {
+        path: path.to_path_buf(),
+        field,
+        reason: "is not a finite number (NaN or infinity in the file); fix it there first".into(),
+    };
+    let back: Scene =
+        serde_path_to_error::deserialize(tree.clone()).map_err(|e| nan(e.path().to_string()))?;
+    // An optional field holding NaN comes back as None.
+    if back != *scene {
+        return Err(nan("(an optional field)".into()));
+    }
+    Ok(tree)
 }
 
 /// The full path of `key`: itself when it exists, else the one leaf path ending in it.

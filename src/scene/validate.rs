@@ -1,27 +1,92 @@
-//! Every range and compatibility check of a scene, and its conversion to SI [`Params`].
+//! Every range and compatibility check of a scene, and its conversion to SI [`Params`]: one
+//! validator per scene section, each checking the file's values and their SI conversions
+//! (finite, positive where physical, within ranges that a run can finish), then the
+//! resource estimate against the scene's `limits`.
 
-use super::{Lateral, Particles, Porosity2d, Scene, Stiffness};
+use super::estimate::Estimate;
+use super::{Lateral, Limits, Particles, Porosity2d, Scene, Stiffness};
 use crate::error::{Error, Result};
 use crate::math::Vec2;
 use crate::params::*;
 use crate::specimen::porosity;
+use crate::units::{KPA, MM, WATER_DENSITY};
 use std::path::Path;
 
-const KPA: f64 = 1.0e3;
-/// Most particles a scene may ask for (about 1 GiB of state per test).
-pub const MAX_PARTICLES: usize = 2_000_000;
-/// Most steps a stage may be given.
-const MAX_STAGE_STEPS: u64 = 1_000_000_000_000;
-const MM: f64 = 1.0e-3;
-/// Density of water [kg/m³].
-const WATER_DENSITY: f64 = 1000.0;
+/// Smallest difference between two confining pressures [kPa]: closer ones make the
+/// Mohr–Coulomb fit ill-conditioned (its slope is the strength difference over the pressure
+/// difference).
+pub const MIN_PRESSURE_GAP_KPA: f64 = 1.0;
+/// Most records of one test's curve (`final_strain / record_strain_interval`).
+pub const MAX_RECORDS: f64 = 1.0e5;
+/// Largest fraction of the smallest radius a platen or a servoed wall may move in one step.
+const MAX_WALL_STEP: f64 = 0.1;
+/// Largest particle file read [bytes] (two million discs of three numbers each fit well below).
+const MAX_PARTICLE_FILE_BYTES: u64 = 512 << 20;
+/// Largest ratio of the specimen's height to its width, or of its width to its height.
+const MAX_ASPECT: f64 = 1.0e3;
+/// Longest scene name (it names a folder).
+const MAX_NAME_LEN: usize = 100;
 
 /// Checks `scene` (read from `path`) and converts it to SI parameters.
 pub fn validate(scene: &Scene, path: &Path) -> Result<Params> {
     let check = Checker { path };
-    let m = &scene.material;
+    name(&check, &scene.name)?;
+    limits(&check, &scene.limits)?;
+    let material = material(&check, &scene.material)?;
+    let specimen = specimen(&check, &scene.specimen, &material, &scene.limits)?;
+    let (law, bonding) = contact(&check, &scene.contact)?;
+    let params = Params {
+        name: scene.name.clone(),
+        seed: scene.seed,
+        boundary: boundary(&check, &scene.boundary, &material)?,
+        material,
+        specimen,
+        generation: generation(&check, &scene.generation)?,
+        law,
+        bonding,
+        protocol: protocol(&check, &scene.protocol, &scene.limits)?,
+        numerics: numerics(&check, &scene.numerics)?,
+        output: scene.output.clone(),
+    };
+    resources(&check, &params, &scene.limits)?;
+    Ok(params)
+}
+
+/// The name makes the default output folder `out/<name>/`: a plain file name, so that no
+/// output leaves `out/`.
+fn name(check: &Checker, name: &str) -> Result<()> {
+    let safe = |c: char| c.is_ascii_alphanumeric() || "_-.".contains(c);
+    if name.is_empty()
+        || name.len() > MAX_NAME_LEN
+        || name.starts_with('.')
+        || !name.chars().all(safe)
+    {
+        return Err(check.invalid(
+            "name",
+            format!(
+                "{name:?} is not a plain folder name: use 1 to {MAX_NAME_LEN} of the letters A–Z, a–z, digits, `_`, `-` and `.`, not starting with `.`"
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// The `limits` section: each a positive number.
+fn limits(check: &Checker, l: &Limits) -> Result<()> {
+    check.at_least("limits.max_particles", l.max_particles, 1)?;
+    check.positive("limits.max_steps", l.max_steps)?;
+    check.positive("limits.max_memory_gib", l.max_memory_gib)?;
+    check.at_least("limits.max_sweep_cases", l.max_sweep_cases, 1)
+}
+
+/// The `material` section (SPEC §1).
+fn material(check: &Checker, m: &super::Material) -> Result<MaterialParams> {
     check.positive("material.dry_density_g_cm3", m.dry_density_g_cm3)?;
-    check.positive("material.specific_gravity", m.specific_gravity)?;
+    let grain_density = check.positive_si(
+        "material.specific_gravity",
+        m.specific_gravity,
+        WATER_DENSITY,
+    )?;
     check.positive("material.size_factor", m.size_factor)?;
     let void_ratio_3d = porosity::void_ratio(m.specific_gravity, m.dry_density_g_cm3);
     check.range_open(
@@ -48,23 +113,24 @@ pub fn validate(scene: &Scene, path: &Path) -> Result<Params> {
         })?,
         Porosity2d::Value(n) => *n,
         Porosity2d::Reconstructed { e_max, e_min } => {
-            if !(e_max > e_min && *e_min > 0.0) {
+            if !(e_max > e_min && *e_min > 0.0 && e_max.is_finite()) {
                 return Err(check.invalid(
                     "material.porosity_2d",
-                    format!("needs e_max > e_min > 0, got e_max = {e_max}, e_min = {e_min}"),
+                    format!("needs e_max > e_min > 0, both finite, got e_max = {e_max}, e_min = {e_min}"),
                 ));
             }
             porosity::reconstructed_porosity_2d(void_ratio_3d, *e_max, *e_min)
         }
     };
-    check.range_open("material.porosity_2d", porosity_2d, 0.0, 1.0, || {
-        format!("2D porosity {porosity_2d} must lie in (0, 1)")
+    // Discs do not pack looser than about 0.35 even with rotation fixed (docs/reproduction.md);
+    // far looser targets would only make a box of mostly empty cells.
+    check.range_open("material.porosity_2d", porosity_2d, 0.0, 0.9, || {
+        format!("2D porosity {porosity_2d} must lie in (0, 0.9)")
     })?;
     if m.psd.is_empty() {
         return Err(check.invalid("material.psd", "needs at least one size band".into()));
     }
-    let total: f64 = m.psd.iter().map(|b| b.fraction).sum();
-    let mut bands = Vec::with_capacity(m.psd.len());
+    let mut total = 0.0;
     for (k, b) in m.psd.iter().enumerate() {
         let field = format!("material.psd[{k}]");
         if !(b.d_min_mm > 0.0 && b.d_max_mm >= b.d_min_mm && b.d_max_mm.is_finite()) {
@@ -76,17 +142,18 @@ pub fn validate(scene: &Scene, path: &Path) -> Result<Params> {
                 ),
             ));
         }
-        if !(b.fraction >= 0.0 && b.fraction.is_finite()) {
+        check.non_negative(&format!("{field}.fraction"), b.fraction)?;
+        let scaled = b.d_min_mm * MM * m.size_factor;
+        if !(scaled > 0.0 && (b.d_max_mm * MM * m.size_factor).is_finite()) {
             return Err(check.invalid(
-                &format!("{field}.fraction"),
-                format!("must be >= 0, got {}", b.fraction),
+                &field,
+                format!(
+                    "its diameters times size_factor {} are {scaled:e} m, not a finite length > 0",
+                    m.size_factor
+                ),
             ));
         }
-        bands.push(Band {
-            d_min: b.d_min_mm * MM * m.size_factor,
-            d_max: b.d_max_mm * MM * m.size_factor,
-            fraction: b.fraction / total,
-        });
+        total += b.fraction;
     }
     if !(total.is_finite() && total > 0.0) {
         return Err(check.invalid(
@@ -94,21 +161,53 @@ pub fn validate(scene: &Scene, path: &Path) -> Result<Params> {
             format!("the fractions must add up to a finite number > 0, got {total}"),
         ));
     }
-    let material = MaterialParams {
-        grain_density: m.specific_gravity * WATER_DENSITY,
+    // A band of fraction 0 gives no disc: it must not set the smallest size either.
+    let bands = m
+        .psd
+        .iter()
+        .filter(|b| b.fraction > 0.0)
+        .map(|b| Band {
+            d_min: b.d_min_mm * MM * m.size_factor,
+            d_max: b.d_max_mm * MM * m.size_factor,
+            fraction: b.fraction / total,
+        })
+        .collect();
+    Ok(MaterialParams {
+        grain_density,
         void_ratio_3d,
         porosity_2d,
         bands,
-    };
+    })
+}
 
-    let s = &scene.specimen;
-    check.positive("specimen.width_mm", s.width_mm)?;
-    check.positive("specimen.height_mm", s.height_mm)?;
-    let (width, height) = (s.width_mm * MM, s.height_mm * MM);
+/// The `specimen` section; reads the particle file of `FromCsv`.
+fn specimen(
+    check: &Checker,
+    s: &super::Specimen,
+    material: &MaterialParams,
+    limits: &Limits,
+) -> Result<SpecimenParams> {
+    let width = check.positive_si("specimen.width_mm", s.width_mm, MM)?;
+    let height = check.positive_si("specimen.height_mm", s.height_mm, MM)?;
+    let aspect = height / width;
+    if !(1.0 / MAX_ASPECT..=MAX_ASPECT).contains(&aspect) {
+        return Err(check.invalid(
+            "specimen.height_mm",
+            format!(
+                "height / width = {aspect:.3e}; at most {MAX_ASPECT} either way (a biaxial specimen is about twice as high as wide)"
+            ),
+        ));
+    }
     let particles = match &s.particles {
         Particles::Generate => None,
         Particles::FromCsv(file) => {
-            let file = path.parent().unwrap_or(Path::new(".")).join(file);
+            if file.as_os_str().is_empty() {
+                return Err(check.invalid(
+                    "specimen.particles",
+                    "FromCsv needs a file name, e.g. FromCsv(\"packing.csv\")".into(),
+                ));
+            }
+            let file = check.path.parent().unwrap_or(Path::new(".")).join(file);
             Some(read_particles(&file, width, height)?)
         }
     };
@@ -116,25 +215,64 @@ pub fn validate(scene: &Scene, path: &Path) -> Result<Params> {
         Some(list) => list.len() as f64,
         None => {
             let d = material.mean_diameter();
-            4.0 * width * height * (1.0 - porosity_2d) / (std::f64::consts::PI * d * d)
+            4.0 * width * height * (1.0 - material.porosity_2d) / (std::f64::consts::PI * d * d)
         }
     };
-    if !(count.round() >= 1.0 && count <= MAX_PARTICLES as f64) {
+    let max = limits.max_particles as f64;
+    if !(count.round() >= 1.0 && count <= max) {
         return Err(check.invalid(
             "specimen",
             format!(
-                "gives {count:.3e} particles (Eq. 7); between 1 and {MAX_PARTICLES} are allowed: check width_mm, height_mm, size_factor and psd"
+                "gives {count:.3e} particles (Eq. 7); between 1 and limits.max_particles = {max} are allowed: check width_mm, height_mm, size_factor and psd"
             ),
         ));
     }
+    Ok(SpecimenParams {
+        width,
+        height,
+        particles,
+    })
+}
 
-    let c = &scene.contact;
+/// The `generation` section (SPEC §1).
+fn generation(check: &Checker, g: &super::Generation) -> Result<GenerationParams> {
+    let stress = check.positive_si("generation.stress_kpa", g.stress_kpa, KPA)?;
+    // Tolerances have floors: below them round-off and the creep of a loose packing keep an
+    // equilibrium from ending before `max_stage_steps`, in every stage of the search.
+    check.tolerance("generation.stress_tolerance", g.stress_tolerance, 1e-4)?;
+    check.positive("generation.friction_start", g.friction_start)?;
+    // At most 0.95 a stage, and down to a millionth of the start: the friction search ends
+    // within ln(1e-6)/ln(0.95) ≈ 270 stages.
+    check.range_closed("generation.friction_factor", g.friction_factor, 0.01, 0.95)?;
+    check.range_half_open(
+        "generation.friction_min",
+        g.friction_min,
+        1e-6 * g.friction_start,
+        g.friction_start,
+    )?;
+    check.tolerance("generation.porosity_tolerance", g.porosity_tolerance, 1e-5)?;
+    check.tolerance("generation.equilibrium_ratio", g.equilibrium_ratio, 1e-6)?;
+    check.range_closed("generation.floater_limit", g.floater_limit, 0.0, 1.0)?;
+    Ok(GenerationParams {
+        stress,
+        stress_tolerance: g.stress_tolerance,
+        friction_start: g.friction_start,
+        friction_factor: g.friction_factor,
+        friction_min: g.friction_min,
+        porosity_tolerance: g.porosity_tolerance,
+        equilibrium_ratio: g.equilibrium_ratio,
+        floater_limit: g.floater_limit,
+        fixed_rotation: g.fixed_rotation,
+    })
+}
+
+/// The `contact` section (SPEC §2): the law and the bond installation.
+fn contact(check: &Checker, c: &super::Contact) -> Result<(ContactLaw, BondingParams)> {
     let stiffness = match c.stiffness {
         Stiffness::Deformability { emod_kpa, kratio } => {
-            check.positive("contact.stiffness.emod_kpa", emod_kpa)?;
             check.positive("contact.stiffness.kratio", kratio)?;
             StiffnessModel::Deformability {
-                emod: emod_kpa * KPA,
+                emod: check.positive_si("contact.stiffness.emod_kpa", emod_kpa, KPA)?,
                 kratio,
             }
         }
@@ -151,47 +289,50 @@ pub fn validate(scene: &Scene, path: &Path) -> Result<Params> {
         }
     };
     check.non_negative("contact.fric", c.fric)?;
-    check.non_negative("contact.bond.cb_tens_kpa", c.bond.cb_tens_kpa)?;
-    check.non_negative("contact.bond.cb_shears_kpa", c.bond.cb_shears_kpa)?;
+    let cb_tens = check.non_negative_si("contact.bond.cb_tens_kpa", c.bond.cb_tens_kpa, KPA)?;
+    let cb_shears =
+        check.non_negative_si("contact.bond.cb_shears_kpa", c.bond.cb_shears_kpa, KPA)?;
     check.range_closed("contact.bond.bond_rate", c.bond.bond_rate, 0.0, 1.0)?;
-    check.non_negative("contact.bond.bonding_gap_ratio", c.bond.bonding_gap_ratio)?;
+    // A contact is a touching pair: half a radius of gap is already a neighbour, not a contact,
+    // and a wider search would pair every grain with every other.
+    check.range_closed(
+        "contact.bond.bonding_gap_ratio",
+        c.bond.bonding_gap_ratio,
+        0.0,
+        0.5,
+    )?;
     check.range_half_open("contact.damping.local", c.damping.local, 0.0, 1.0)?;
     // Beyond critical damping the explicit dashpot needs a smaller step than dt_crit.
-    check.range_closed(
-        "contact.damping.viscous_normal",
-        c.damping.viscous_normal,
-        0.0,
-        1.0,
-    )?;
-    check.range_closed(
-        "contact.damping.viscous_shear",
-        c.damping.viscous_shear,
-        0.0,
-        1.0,
-    )?;
+    let d = &c.damping;
+    check.range_closed("contact.damping.viscous_normal", d.viscous_normal, 0.0, 1.0)?;
+    check.range_closed("contact.damping.viscous_shear", d.viscous_shear, 0.0, 1.0)?;
     let law = ContactLaw {
         stiffness,
         fric: c.fric,
-        cb_tens: c.bond.cb_tens_kpa * KPA,
-        cb_shears: c.bond.cb_shears_kpa * KPA,
-        viscous_normal: c.damping.viscous_normal,
-        viscous_shear: c.damping.viscous_shear,
-        local_damping: c.damping.local,
+        cb_tens,
+        cb_shears,
+        viscous_normal: d.viscous_normal,
+        viscous_shear: d.viscous_shear,
+        local_damping: d.local,
     };
     let bonding = BondingParams {
         rate: c.bond.bond_rate,
         gap_ratio: c.bond.bonding_gap_ratio,
     };
+    Ok((law, bonding))
+}
 
-    let b = &scene.boundary;
+/// The `boundary` section (SPEC §3).
+fn boundary(
+    check: &Checker,
+    b: &super::Boundary,
+    material: &MaterialParams,
+) -> Result<BoundaryParams> {
     check.non_negative("boundary.platen_friction", b.platen_friction)?;
     let lateral = match &b.lateral {
         Lateral::Membrane(mem) => {
             let diameter = match mem.disc_diameter_mm {
-                Some(d) => {
-                    check.positive("boundary.lateral.disc_diameter_mm", d)?;
-                    d * MM
-                }
+                Some(d) => check.positive_si("boundary.lateral.disc_diameter_mm", d, MM)?,
                 None => material.min_diameter(),
             };
             check.positive(
@@ -205,13 +346,6 @@ pub fn validate(scene: &Scene, path: &Path) -> Result<Params> {
                 0.0,
                 1.0,
             )?;
-            let discs = height / diameter + 2.0;
-            if discs > MAX_PARTICLES as f64 {
-                return Err(check.invalid(
-                    "boundary.lateral.disc_diameter_mm",
-                    format!("gives {discs:.3e} membrane discs per side; at most {MAX_PARTICLES}"),
-                ));
-            }
             LateralParams::Membrane {
                 radius: 0.5 * diameter,
                 link_stiffness: mem.link_stiffness_n_per_m,
@@ -226,19 +360,34 @@ pub fn validate(scene: &Scene, path: &Path) -> Result<Params> {
             }
         }
     };
+    Ok(BoundaryParams {
+        lateral,
+        platen_friction: b.platen_friction,
+    })
+}
 
-    let p = &scene.protocol;
+/// The `protocol` section (SPEC §4).
+fn protocol(check: &Checker, p: &super::Protocol, limits: &Limits) -> Result<ProtocolParams> {
     if p.confining_kpa.is_empty() {
         return Err(check.invalid(
             "protocol.confining_kpa",
             "needs at least one confining pressure".into(),
         ));
     }
+    let mut confining = Vec::with_capacity(p.confining_kpa.len());
     for (k, &s3) in p.confining_kpa.iter().enumerate() {
         let field = format!("protocol.confining_kpa[{k}]");
-        check.non_negative(&field, s3)?;
-        if p.confining_kpa[..k].contains(&s3) {
-            return Err(check.invalid(&field, format!("{s3} kPa is listed twice")));
+        confining.push(check.non_negative_si(&field, s3, KPA)?);
+        if let Some(&other) = p.confining_kpa[..k]
+            .iter()
+            .find(|&&o| (o - s3).abs() < MIN_PRESSURE_GAP_KPA)
+        {
+            return Err(check.invalid(
+                &field,
+                format!(
+                    "{s3} kPa is within {MIN_PRESSURE_GAP_KPA} kPa of {other} kPa, listed before it: pressures must differ by at least {MIN_PRESSURE_GAP_KPA} kPa (closer ones make the Mohr–Coulomb fit ill-conditioned)"
+                ),
+            ));
         }
     }
     check.positive("protocol.loading_rate_m_s", p.loading_rate_m_s)?;
@@ -250,40 +399,43 @@ pub fn validate(scene: &Scene, path: &Path) -> Result<Params> {
             format!("must lie in (0, 1) (a fraction of the peak q), got {f}")
         })?;
     }
+    let fewest = p.final_strain / MAX_RECORDS;
     check.range_open(
         "protocol.record_strain_interval",
         p.record_strain_interval,
-        0.0,
+        fewest * (1.0 - 1e-12),
         p.final_strain,
         || {
             format!(
-                "must lie in (0, final_strain = {}), got {}",
+                "must lie in [final_strain / {MAX_RECORDS}, final_strain) = [{fewest:e}, {}) (at most {MAX_RECORDS} records a test), got {}",
                 p.final_strain, p.record_strain_interval
             )
         },
     )?;
-    check.non_negative("protocol.loading_ramp_transits", p.loading_ramp_transits)?;
-    check.positive(
+    check.range_closed(
+        "protocol.loading_ramp_transits",
+        p.loading_ramp_transits,
+        0.0,
+        1000.0,
+    )?;
+    check.tolerance(
         "protocol.consolidation_stress_tol",
         p.consolidation_stress_tol,
+        1e-4,
     )?;
-    check.positive("protocol.consolidation_ratio", p.consolidation_ratio)?;
-    if !(1..=MAX_STAGE_STEPS).contains(&p.max_stage_steps) {
+    check.tolerance("protocol.consolidation_ratio", p.consolidation_ratio, 1e-7)?;
+    let most = limits.max_steps.min(u64::MAX as f64) as u64;
+    if !(1..=most).contains(&p.max_stage_steps) {
         return Err(check.invalid(
             "protocol.max_stage_steps",
             format!(
-                "must lie in [1, {MAX_STAGE_STEPS}], got {}",
+                "must lie in [1, limits.max_steps = {most}], got {}",
                 p.max_stage_steps
             ),
         ));
     }
-    check.range_open(
-        "protocol.servo_gain",
-        p.servo_gain,
-        0.0,
-        1.0 + 1e-12,
-        || format!("must lie in (0, 1], got {}", p.servo_gain),
-    )?;
+    // Far below 1 the servo takes more than max_stage_steps to move its walls at all.
+    check.range_closed("protocol.servo_gain", p.servo_gain, 1e-3, 1.0)?;
     check.positive("protocol.servo_max_velocity_m_s", p.servo_max_velocity_m_s)?;
     let [lo, hi] = p.modulus_window;
     if !(0.0 <= lo && lo < hi && hi <= 1.0) {
@@ -292,9 +444,9 @@ pub fn validate(scene: &Scene, path: &Path) -> Result<Params> {
             format!("needs 0 <= low < high <= 1, got [{lo}, {hi}]"),
         ));
     }
-    let protocol = ProtocolParams {
+    Ok(ProtocolParams {
         test: p.test,
-        confining: p.confining_kpa.iter().map(|s| s * KPA).collect(),
+        confining,
         loading_rate: p.loading_rate_m_s,
         loading_ramp_transits: p.loading_ramp_transits,
         final_strain: p.final_strain,
@@ -308,87 +460,109 @@ pub fn validate(scene: &Scene, path: &Path) -> Result<Params> {
             max_velocity: p.servo_max_velocity_m_s,
         },
         modulus_window: p.modulus_window,
-    };
+    })
+}
 
-    let n = &scene.numerics;
+/// The `numerics` section (SPEC §5).
+fn numerics(check: &Checker, n: &super::Numerics) -> Result<NumericsParams> {
     // Central differences are stable up to √2 sqrt(m/k) for a pair and 2/√3 for the coupled
     // shear–rotation mode at kratio 1: beyond 1 the run can blow up.
     check.range_open("numerics.dt_safety", n.dt_safety, 0.0, 1.0 + 1e-12, || {
         format!("must lie in (0, 1], got {}", n.dt_safety)
     })?;
-    check.positive("numerics.verlet_skin_ratio", n.verlet_skin_ratio)?;
+    // Beyond two radii the Verlet lists hold most of the specimen's pairs.
+    check.range_open(
+        "numerics.verlet_skin_ratio",
+        n.verlet_skin_ratio,
+        0.0,
+        2.0 + 1e-12,
+        || format!("must lie in (0, 2], got {}", n.verlet_skin_ratio),
+    )?;
     check.positive("numerics.density_scaling", n.density_scaling)?;
-    check.positive("numerics.max_overlap_ratio", n.max_overlap_ratio)?;
+    check.range_open(
+        "numerics.max_overlap_ratio",
+        n.max_overlap_ratio,
+        0.0,
+        1.0 + 1e-12,
+        || format!("must lie in (0, 1], got {}", n.max_overlap_ratio),
+    )?;
     if let Some(dt) = n.dt_s {
         check.positive("numerics.dt_s", dt)?;
     }
-    let numerics = NumericsParams {
+    Ok(NumericsParams {
         dt_safety: n.dt_safety,
         fixed_dt: n.dt_s,
         skin_ratio: n.verlet_skin_ratio,
         density_scaling: n.density_scaling,
         max_overlap_ratio: n.max_overlap_ratio,
-    };
-
-    Ok(Params {
-        name: scene.name.clone(),
-        seed: scene.seed,
-        material,
-        specimen: SpecimenParams {
-            width,
-            height,
-            particles,
-        },
-        generation: generation(&check, &scene.generation)?,
-        law,
-        bonding,
-        boundary: BoundaryParams {
-            lateral,
-            platen_friction: b.platen_friction,
-        },
-        protocol,
-        numerics,
-        output: scene.output.clone(),
     })
 }
 
-/// The `generation` section (SPEC §1).
-fn generation(check: &Checker, g: &super::Generation) -> Result<GenerationParams> {
-    check.positive("generation.stress_kpa", g.stress_kpa)?;
-    let fraction = |field: &str, v: f64| {
-        check.range_open(field, v, 0.0, 1.0, || {
-            format!("must lie in (0, 1), got {v}")
-        })
+/// The run's estimated needs against `limits`: particles, steps, memory, and wall moves per
+/// step that the time step can follow.
+fn resources(check: &Checker, p: &Params, limits: &Limits) -> Result<()> {
+    let e = Estimate::of(p);
+    let particles = e.grains + e.membrane_discs;
+    if particles > limits.max_particles as f64 {
+        return Err(check.invalid(
+            "boundary.lateral.disc_diameter_mm",
+            format!(
+                "the membrane adds {:.3e} discs to {:.3e} grains, beyond limits.max_particles = {}",
+                e.membrane_discs, e.grains, limits.max_particles
+            ),
+        ));
+    }
+    let step_cause = if p.numerics.fixed_dt.is_some() {
+        "numerics.dt_s"
+    } else {
+        "the stiffness, density_scaling and grain sizes"
     };
-    fraction("generation.stress_tolerance", g.stress_tolerance)?;
-    check.positive("generation.friction_start", g.friction_start)?;
-    fraction("generation.friction_factor", g.friction_factor)?;
-    check.range_half_open(
-        "generation.friction_min",
-        g.friction_min,
-        0.0,
-        g.friction_start,
-    )?;
-    fraction("generation.porosity_tolerance", g.porosity_tolerance)?;
-    fraction("generation.equilibrium_ratio", g.equilibrium_ratio)?;
-    check.range_closed("generation.floater_limit", g.floater_limit, 0.0, 1.0)?;
-    Ok(GenerationParams {
-        stress: g.stress_kpa * KPA,
-        stress_tolerance: g.stress_tolerance,
-        friction_start: g.friction_start,
-        friction_factor: g.friction_factor,
-        friction_min: g.friction_min,
-        porosity_tolerance: g.porosity_tolerance,
-        equilibrium_ratio: g.equilibrium_ratio,
-        floater_limit: g.floater_limit,
-        fixed_rotation: g.fixed_rotation,
-    })
+    if e.shear_steps.is_nan() || e.shear_steps > limits.max_steps {
+        return Err(check.invalid(
+            "protocol.loading_rate_m_s",
+            format!(
+                "shearing one test would take an estimated {:.3e} steps of {:.3e} s, beyond limits.max_steps = {:e}: raise the loading rate or the time step (set by {step_cause}), or raise the limit on purpose",
+                e.shear_steps, e.dt, limits.max_steps
+            ),
+        ));
+    }
+    let gib = e.memory_bytes / f64::from(1u32 << 30);
+    if gib.is_nan() || gib > limits.max_memory_gib {
+        return Err(check.invalid(
+            "specimen",
+            format!(
+                "the run would hold an estimated {gib:.1} GiB ({:.3e} discs in {} tests and the specimen), beyond limits.max_memory_gib = {}",
+                particles,
+                p.protocol.confining.len(),
+                limits.max_memory_gib
+            ),
+        ));
+    }
+    let reach = MAX_WALL_STEP * e.min_radius / e.dt;
+    for (field, v) in [
+        ("protocol.loading_rate_m_s", p.protocol.loading_rate),
+        (
+            "protocol.servo_max_velocity_m_s",
+            p.protocol.servo.max_velocity,
+        ),
+    ] {
+        if v > reach {
+            return Err(check.invalid(
+                field,
+                format!(
+                    "{v} m/s moves a wall by more than {MAX_WALL_STEP} of the smallest radius in one step of {:.3e} s; at most {reach:.3e} m/s",
+                    e.dt
+                ),
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// Reads `x_m,y_m,radius_m` rows; every disc must lie inside the box, give or take less than
 /// half its radius of overlap with a wall.
 fn read_particles(file: &Path, width: f64, height: f64) -> Result<Vec<(Vec2, f64)>> {
-    let text = std::fs::read_to_string(file).map_err(|e| Error::io(file, e))?;
+    let text = super::read_text(file, MAX_PARTICLE_FILE_BYTES)?;
     let bad = |line: usize, reason: String| Error::CsvFile {
         path: file.to_path_buf(),
         line,
@@ -441,6 +615,16 @@ fn read_particles(file: &Path, width: f64, height: f64) -> Result<Vec<(Vec2, f64
     Ok(discs)
 }
 
+/// A number as a message shows it: plain when short, in scientific notation when not.
+fn num(v: f64) -> String {
+    let plain = format!("{v}");
+    if plain.len() <= 12 {
+        plain
+    } else {
+        format!("{v:e}")
+    }
+}
+
 /// Range checks that name the scene file and field.
 struct Checker<'a> {
     path: &'a Path,
@@ -459,7 +643,10 @@ impl Checker<'_> {
         if v > 0.0 && v.is_finite() {
             Ok(())
         } else {
-            Err(self.invalid(field, format!("must be a finite number > 0, got {v}")))
+            Err(self.invalid(
+                field,
+                format!("must be a finite number > 0, got {}", num(v)),
+            ))
         }
     }
 
@@ -467,7 +654,57 @@ impl Checker<'_> {
         if v >= 0.0 && v.is_finite() {
             Ok(())
         } else {
-            Err(self.invalid(field, format!("must be a finite number >= 0, got {v}")))
+            Err(self.invalid(
+                field,
+                format!("must be a finite number >= 0, got {}", num(v)),
+            ))
+        }
+    }
+
+    /// `v` in the file's unit, converted by `unit` to SI: both finite and > 0.
+    fn positive_si(&self, field: &str, v: f64, unit: f64) -> Result<f64> {
+        self.positive(field, v)?;
+        self.finite_si(field, v, unit, 0.0 < v * unit)
+    }
+
+    /// `v` in the file's unit, converted by `unit` to SI: both finite and >= 0.
+    fn non_negative_si(&self, field: &str, v: f64, unit: f64) -> Result<f64> {
+        self.non_negative(field, v)?;
+        self.finite_si(field, v, unit, v == 0.0 || 0.0 < v * unit)
+    }
+
+    fn finite_si(&self, field: &str, v: f64, unit: f64, nonzero: bool) -> Result<f64> {
+        let si = v * unit;
+        if si.is_finite() && nonzero {
+            Ok(si)
+        } else {
+            Err(self.invalid(
+                field,
+                format!("{} is {si:e} in SI units (× {unit:e}), not a number the engine can compute with", num(v)),
+            ))
+        }
+    }
+
+    fn at_least(&self, field: &str, v: u64, lo: u64) -> Result<()> {
+        if v >= lo {
+            Ok(())
+        } else {
+            Err(self.invalid(field, format!("must be at least {lo}, got {v}")))
+        }
+    }
+
+    /// A relative tolerance in `[floor, 1)`.
+    fn tolerance(&self, field: &str, v: f64, floor: f64) -> Result<()> {
+        if (floor..1.0).contains(&v) {
+            Ok(())
+        } else {
+            Err(self.invalid(
+                field,
+                format!(
+                    "must lie in [{floor:e}, 1), got {} (below {floor:e} the stage cannot end before max_stage_steps)",
+                    num(v)
+                ),
+            ))
         }
     }
 
@@ -475,7 +712,7 @@ impl Checker<'_> {
         if (lo..=hi).contains(&v) {
             Ok(())
         } else {
-            Err(self.invalid(field, format!("must lie in [{lo}, {hi}], got {v}")))
+            Err(self.invalid(field, format!("must lie in [{lo}, {hi}], got {}", num(v))))
         }
     }
 
@@ -483,7 +720,7 @@ impl Checker<'_> {
         if (lo..hi).contains(&v) {
             Ok(())
         } else {
-            Err(self.invalid(field, format!("must lie in [{lo}, {hi}), got {v}")))
+            Err(self.invalid(field, format!("must lie in [{lo}, {hi}), got {}", num(v))))
         }
     }
 

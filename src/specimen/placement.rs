@@ -11,11 +11,22 @@ const ATTEMPTS: usize = 10_000;
 /// `[0, width] × [0, height]`. Returns centres in the order of `radii`.
 pub fn place(radii: &[f64], width: f64, height: f64, rng: &mut impl Rng) -> Result<Vec<Vec2>> {
     let r_max = radii.iter().copied().fold(0.0, f64::max);
-    let cell = 2.0 * r_max;
-    let (nx, ny) = (
-        ((width / cell).ceil() as usize).max(1),
-        ((height / cell).ceil() as usize).max(1),
+    // At least a disc's diameter, so that a disc's neighbours lie in the 3 × 3 cells around
+    // it; at least the area per disc, so that a loose box does not allocate empty cells.
+    let cell = (2.0 * r_max).max((width * height / radii.len().max(1) as f64).sqrt());
+    let (cols, rows) = (
+        (width / cell).ceil().max(1.0),
+        (height / cell).ceil().max(1.0),
     );
+    let most = 4.0 * radii.len() as f64 + 1024.0;
+    if (cols * rows).is_nan() || cols * rows > most {
+        return Err(Error::Generation(format!(
+            "a {width} × {height} m box of {} discs would need {:.3e} placement cells (at most {most}): the box is far longer than wide",
+            radii.len(),
+            cols * rows
+        )));
+    }
+    let (nx, ny) = (cols as usize, rows as usize);
     let mut grid: Vec<Vec<usize>> = vec![Vec::new(); nx * ny];
     let cell_of = |p: Vec2| {
         (

@@ -73,6 +73,18 @@ pub struct StepParams {
     pub rotation: bool,
 }
 
+impl StepParams {
+    /// What to change after an instability: the setting that sets the time step here.
+    fn remedy(&self) -> &'static str {
+        match self.fixed_dt {
+            Some(_) => {
+                "lower numerics.dt_s (fixed here, so dt_safety does not apply) or the loading rate"
+            }
+            None => "lower numerics.dt_safety or the loading rate",
+        }
+    }
+}
+
 /// The step sequencer; holds only scratch.
 #[derive(Default)]
 pub struct StepPipeline {
@@ -220,8 +232,9 @@ impl StepPipeline {
                 step,
                 body: format!("discs {i} and {j}"),
                 cause: format!(
-                    "overlap is {ratio:.3} of the smaller radius (limit {}); lower numerics.dt_safety or the loading rate",
-                    params.max_overlap_ratio
+                    "overlap is {ratio:.3} of the smaller radius (limit {}); {}",
+                    params.max_overlap_ratio,
+                    params.remedy()
                 ),
             });
         }
@@ -230,8 +243,9 @@ impl StepPipeline {
                 step,
                 body: format!("disc {k}"),
                 cause: format!(
-                    "non-finite state, or it moved more than {} of its radius in one step; lower numerics.dt_safety or the loading rate",
-                    integrate::MAX_STEP_MOVE
+                    "non-finite state, or it moved more than {} of its radius in one step; {}",
+                    integrate::MAX_STEP_MOVE,
+                    params.remedy()
                 ),
             });
         }
