@@ -28,7 +28,7 @@ fn mohr_coulomb_recovers_c_and_phi_from_synthetic_strengths() {
 
 #[test]
 fn mohr_coulomb_needs_three_pressures() {
-    assert!(mohr_coulomb::fit(&[(100.0, 300.0), (200.0, 500.0)]).is_none());
+    assert!(mohr_coulomb::fit(&[(100.0, 300.0), (200.0, 500.0)]).is_err());
 }
 
 #[test]

@@ -120,7 +120,7 @@ fn bonds_sit_on_contacts_and_start_stress_free() {
 fn a_target_looser_than_the_start_friction_reaches_is_refused_with_a_way_out() {
     let mut s = scene(1.4);
     s.generation.friction_start = 0.05;
-    s.generation.friction_min = 0.0;
+    s.generation.friction_min = 0.001;
     let params = common::params(&s);
     let err = protocol::prepare(&params, &()).expect_err("μ_g 0.05 cannot hold n = 0.23");
     let text = err.to_string();

@@ -7,8 +7,14 @@ use loess_dem::step::StepPipeline;
 
 /// Two discs closing at `speed` [m/s], stepped until something happens.
 fn collide(speed: f64, dt_safety: f64) -> Result<(), Error> {
+    collide_at(speed, dt_safety, None)
+}
+
+/// [`collide`], with the time step fixed at `dt_s` when given.
+fn collide_at(speed: f64, dt_safety: f64, dt_s: Option<f64>) -> Result<(), Error> {
     let mut scene = common::small_scene();
     scene.numerics.dt_safety = dt_safety;
+    scene.numerics.dt_s = dt_s;
     scene.contact.damping.local = 0.0; // so that the closed-form estimates below hold
     let params = common::params(&scene);
     let r = 0.5e-3;
@@ -41,6 +47,26 @@ fn a_disc_crossing_a_quarter_radius_in_one_step_is_an_instability() {
         Err(Error::Instability { body, cause, .. }) => {
             assert!(body == "disc 0" || body == "disc 1", "{body}");
             assert!(cause.contains("one step"), "{cause}");
+        }
+        other => panic!("expected an instability, got {other:?}"),
+    }
+}
+
+#[test]
+fn the_advice_names_the_setting_that_sets_the_time_step() {
+    // The step above (1.65 µs), fixed: dt_safety no longer applies, so it must not be advised.
+    match collide_at(100.0, 0.8, Some(1.65e-6)) {
+        Err(Error::Instability { cause, .. }) => {
+            assert!(
+                cause.contains("numerics.dt_s") && !cause.contains("lower numerics.dt_safety"),
+                "{cause}"
+            );
+        }
+        other => panic!("expected an instability, got {other:?}"),
+    }
+    match collide(100.0, 0.8) {
+        Err(Error::Instability { cause, .. }) => {
+            assert!(cause.contains("numerics.dt_safety"), "{cause}")
         }
         other => panic!("expected an instability, got {other:?}"),
     }

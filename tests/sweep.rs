@@ -15,9 +15,10 @@ fn scene() -> loess_dem::scene::Scene {
                 key: "bond_rate".into(),
                 values: vec![1.0, 0.0],
             },
+            // A fixed step of 1e-5 s is some 50 critical steps: an instability at run time.
             SweepParameter {
-                key: "dt_safety".into(),
-                values: vec![0.8, 5.0],
+                key: "dt_s".into(),
+                values: vec![1.5e-7, 1e-5],
             },
         ],
     });
@@ -46,10 +47,10 @@ fn grid_and_zip_enumerate_cases_in_order() {
     assert_eq!(
         values,
         vec![
-            vec![1.0, 0.8],
-            vec![1.0, 5.0],
-            vec![0.0, 0.8],
-            vec![0.0, 5.0]
+            vec![1.0, 1.5e-7],
+            vec![1.0, 1e-5],
+            vec![0.0, 1.5e-7],
+            vec![0.0, 1e-5]
         ]
     );
     let mut z = s.clone();
@@ -59,7 +60,7 @@ fn grid_and_zip_enumerate_cases_in_order() {
         .into_iter()
         .map(|c| c.values)
         .collect();
-    assert_eq!(values, vec![vec![1.0, 0.8], vec![0.0, 5.0]]);
+    assert_eq!(values, vec![vec![1.0, 1.5e-7], vec![0.0, 1e-5]]);
     let case = sweep::case_scene(
         &s,
         &sweep::cases(&s, Path::new("s.ron")).unwrap()[2],
@@ -67,7 +68,7 @@ fn grid_and_zip_enumerate_cases_in_order() {
     )
     .unwrap();
     assert_eq!(case.contact.bond.bond_rate, 0.0);
-    assert_eq!(case.numerics.dt_safety, 0.8);
+    assert_eq!(case.numerics.dt_s, Some(1.5e-7));
     assert!(case.sweep.is_none());
     // Replicates: a sweep over the seed (an integer field).
     let mut seeds = common::small_scene();
@@ -92,7 +93,7 @@ fn shards_merge_into_the_single_machine_table_and_failures_are_kept() {
     let tmp = tempfile::tempdir().unwrap();
     let (s, p) = (scene(), Path::new("<test>"));
     let whole = sweep::run(&s, p, &tmp.path().join("whole"), Some(2), None, &()).unwrap();
-    // dt_safety = 5.0 is out of range: those cases fail, the others run.
+    // dt_s = 1e-5 s blows up: those cases fail, the others run.
     let failed: Vec<usize> = whole
         .cases
         .iter()
@@ -105,7 +106,7 @@ fn shards_merge_into_the_single_machine_table_and_failures_are_kept() {
             .error
             .as_deref()
             .unwrap()
-            .contains("numerics.dt_safety")
+            .contains("instability")
     );
     assert_eq!(whole.cases[0].strength_kpa.len(), 1);
     for k in 0..2 {
@@ -118,6 +119,22 @@ fn shards_merge_into_the_single_machine_table_and_failures_are_kept() {
         table_without_time(&tmp.path().join("whole")),
         table_without_time(&tmp.path().join("merged"))
     );
+}
+
+#[test]
+fn a_case_out_of_range_stops_the_sweep_before_any_case_runs() {
+    let tmp = tempfile::tempdir().unwrap();
+    let mut s = scene();
+    s.sweep.as_mut().unwrap().parameters[0].values = vec![1.0, 1.5];
+    let out = tmp.path().join("out");
+    let e = sweep::run(&s, Path::new("s.ron"), &out, Some(1), None, &())
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("case 2") && e.contains("contact.bond.bond_rate"),
+        "{e}"
+    );
+    assert!(!out.exists(), "nothing is written for a refused sweep");
 }
 
 #[test]
