@@ -42,6 +42,28 @@ pub enum Command {
         /// No progress bars.
         #[arg(long, short)]
         quiet: bool,
+        /// Write each test's checkpoint this often: `15m` (wall-clock minutes) or `0.5%`
+        /// (axial strain); repeatable, the first due wins. Ctrl-C writes one anyway.
+        #[arg(long, value_name = "EVERY")]
+        checkpoint_every: Vec<String>,
+        /// Clear a non-empty output folder first (without it, such a folder is refused).
+        #[arg(long)]
+        force: bool,
+    },
+    /// Continue an interrupted run from the checkpoints in its output folder; the result is
+    /// the one the uninterrupted run gives.
+    Resume {
+        /// Output folder of the interrupted run.
+        dir: PathBuf,
+        /// Worker threads, 1 to 256 (0 or none: one per core); results do not depend on it.
+        #[arg(long, value_parser = threads_arg)]
+        threads: Option<usize>,
+        /// No progress bars.
+        #[arg(long, short)]
+        quiet: bool,
+        /// Write each test's checkpoint this often, as for `run`.
+        #[arg(long, value_name = "EVERY")]
+        checkpoint_every: Vec<String>,
     },
     /// Run the scene's parameter sweep: one case per combination, cases in parallel.
     Sweep {
@@ -98,46 +120,34 @@ pub fn run(cli: Cli) -> Result<()> {
             seed,
             overrides,
             quiet,
+            checkpoint_every,
+            force,
         } => {
             let mut s = load(&scene, &overrides)?;
             if let Some(seed) = seed {
                 s.seed = seed;
             }
             let out_dir = out.unwrap_or_else(|| Path::new("out").join(&s.name));
-            let options = JobOptions { out_dir, threads };
-            let bars = Bars::new(quiet);
-            let result = job::run(&s, &scene, &options, &bars);
-            bars.clear();
-            let summary = result?;
-            println!(
-                "{}: {} particles, {:.1} s; outputs in {}",
-                summary.scene,
-                summary.particles,
-                summary.wall_seconds,
-                options.out_dir.display()
-            );
-            println!("  {}", specimen_line(&summary.specimen));
-            for t in &summary.tests {
-                println!(
-                    "  σ3 = {:>6.1} kPa: strength {:>8.1} kPa at ε_a = {:.3} ({:?}), modulus {} kPa, measured σ3 {:.1} kPa",
-                    t.confining_kpa,
-                    t.strength_kpa,
-                    t.strain_at_strength,
-                    t.curve_type,
-                    t.modulus_kpa.map_or("–".into(), |m| format!("{m:.0}")),
-                    t.sigma3_mean_kpa
-                );
-            }
-            if let Some(mc) = summary.mohr_coulomb {
-                println!(
-                    "  Mohr–Coulomb: c = {:.1} kPa, φ = {:.2}°, R² = {:.4}",
-                    mc.cohesion_kpa, mc.friction_angle_deg, mc.r2
-                );
-            }
-            if let Some(note) = &summary.mohr_coulomb_note {
-                println!("  Mohr–Coulomb: none, {note}");
-            }
-            Ok(())
+            let options = JobOptions {
+                threads,
+                checkpoint: every(&checkpoint_every, &scene)?,
+                force,
+                ..JobOptions::new(out_dir)
+            };
+            report(&options, quiet, |bars| job::run(&s, &scene, &options, bars))
+        }
+        Command::Resume {
+            dir,
+            threads,
+            quiet,
+            checkpoint_every,
+        } => {
+            let options = JobOptions {
+                threads,
+                checkpoint: every(&checkpoint_every, &dir)?,
+                ..JobOptions::new(dir)
+            };
+            report(&options, quiet, |bars| job::resume(&options, bars))
         }
         Command::Sweep {
             scene,
@@ -205,6 +215,74 @@ pub fn threads_arg(s: &str) -> std::result::Result<usize, String> {
         ));
     }
     Ok(n)
+}
+
+/// Runs a job under the interrupt handler and progress bars, then prints its summary; an
+/// interrupted job says how to resume it.
+fn report(
+    options: &JobOptions,
+    quiet: bool,
+    job: impl FnOnce(&Bars) -> Result<job::Summary>,
+) -> Result<()> {
+    // Without the handler a Ctrl-C still stops the run, only without its checkpoint.
+    if let Err(e) = crate::protocol::observer::install_interrupt_handler() {
+        eprintln!("warning: no interrupt handler ({e}): Ctrl-C will not write a checkpoint");
+    }
+    let bars = Bars::new(quiet);
+    let result = job(&bars);
+    bars.clear();
+    if let Err(crate::Error::Interrupted { .. }) = &result {
+        eprintln!(
+            "checkpoints, curves so far and summary.json (status interrupted) are in {}; continue with:\n  loess-dem resume {}",
+            options.out_dir.display(),
+            options.out_dir.display()
+        );
+    }
+    let summary = result?;
+    println!(
+        "{}: {} particles, {:.1} s; outputs in {}",
+        summary.scene,
+        summary.particles,
+        summary.wall_seconds,
+        options.out_dir.display()
+    );
+    println!("  {}", specimen_line(&summary.specimen));
+    for t in &summary.tests {
+        println!(
+            "  σ3 = {:>6.1} kPa: strength {:>8.1} kPa at ε_a = {:.3} ({:?}), modulus {} kPa, measured σ3 {:.1} kPa",
+            t.confining_kpa,
+            t.strength_kpa,
+            t.strain_at_strength,
+            t.curve_type,
+            t.modulus_kpa.map_or("–".into(), |m| format!("{m:.0}")),
+            t.sigma3_mean_kpa
+        );
+    }
+    if let Some(mc) = summary.mohr_coulomb {
+        println!(
+            "  Mohr–Coulomb: c = {:.1} kPa, φ = {:.2}°, R² = {:.4}",
+            mc.cohesion_kpa, mc.friction_angle_deg, mc.r2
+        );
+    }
+    if let Some(note) = &summary.mohr_coulomb_note {
+        println!("  Mohr–Coulomb: none, {note}");
+    }
+    Ok(())
+}
+
+/// The checkpoint cadence of `--checkpoint-every` values.
+fn every(values: &[String], path: &Path) -> Result<job::checkpoint::Every> {
+    let mut every = job::checkpoint::Every::default();
+    for v in values {
+        every
+            .parse_into(v)
+            .map_err(|reason| crate::Error::Invalid {
+                path: path.to_path_buf(),
+                field: "--checkpoint-every".into(),
+                reason,
+            })?;
+    }
+    Ok(every)
 }
 
 /// Reads a scene and applies the `--set` overrides.

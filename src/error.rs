@@ -67,6 +67,12 @@ pub enum Error {
         /// What was detected, with the values.
         cause: String,
     },
+    /// SIGINT or SIGTERM stopped the job; its checkpoint lets `loess-dem resume` continue.
+    #[error("interrupted at step {step}")]
+    Interrupted {
+        /// World step at which the test stopped.
+        step: u64,
+    },
     /// Some cases of a sweep failed; the others and the table were written.
     #[error("{failed} of {total} sweep cases failed (see sweep.csv)")]
     CasesFailed {
@@ -89,6 +95,8 @@ pub const EXIT_SIMULATION: u8 = 3;
 pub const EXIT_PARTIAL: u8 = 4;
 /// Exit status for a file that could not be read or written (missing, permissions, disk).
 pub const EXIT_IO: u8 = 5;
+/// Exit status of a job stopped by SIGINT or SIGTERM (128 + SIGINT, the shell's convention).
+pub const EXIT_INTERRUPTED: u8 = 130;
 
 impl Error {
     /// The process exit status for this error (documented in the README).
@@ -101,6 +109,7 @@ impl Error {
             Error::Generation(_) | Error::Instability { .. } => EXIT_SIMULATION,
             Error::CasesFailed { .. } => EXIT_PARTIAL,
             Error::Io { .. } => EXIT_IO,
+            Error::Interrupted { .. } => EXIT_INTERRUPTED,
         }
     }
 

@@ -633,6 +633,8 @@ fn check_of_an_imported_lattice_gives_its_own_porosity_and_the_run_s_time_step()
     let options = loess_dem::job::JobOptions {
         out_dir: dir.path().join("out"),
         threads: Some(1),
+
+        ..Default::default()
     };
     let summary = loess_dem::job::run(&scene, &path, &options, &()).unwrap();
     let (dt_check, dt_run) = (value("time step"), summary.tests[0].dt_s);

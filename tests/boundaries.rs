@@ -13,7 +13,7 @@ fn rigid_servo_walls_hold_the_confining_pressure() {
     scene.boundary.lateral = Lateral::RigidWalls { friction: 0.0 };
     let params = common::params(&scene);
     let (world, _) = protocol::prepare(&params, &()).unwrap();
-    let run = protocol::run_test(world, 150.0e3, &params, &(), &mut |_| Ok(())).unwrap();
+    let run = protocol::run_test(world, 150.0e3, &params, &()).unwrap();
     let shear = &run.records[1..];
     let mean = shear.iter().map(|r| r.sigma3_kpa).sum::<f64>() / shear.len() as f64;
     // A proportional servo lags a dilating specimen by about v k Δt / (α A): with the walls
@@ -34,13 +34,9 @@ fn oedometer_keeps_the_width_and_gives_k0_below_one() {
     let params = common::params(&scene);
     let (world, _) = protocol::prepare(&params, &()).unwrap();
     let width = world.width();
-    let mut last = None;
-    let run = protocol::run_test(world, 0.0, &params, &(), &mut |r| {
-        last = Some(r.clone());
-        Ok(())
-    })
-    .unwrap();
-    let r = last.unwrap();
+    let last = Last(std::sync::Mutex::new(None));
+    let run = protocol::run_test(world, 0.0, &params, &last).unwrap();
+    let r = last.0.into_inner().unwrap().unwrap();
     assert_eq!(run.records.last(), Some(&r), "the sink saw every record");
     assert!(
         r.sigma1_kpa > 10.0,
@@ -99,4 +95,18 @@ fn a_snapshot_continues_bit_for_bit_with_a_fresh_pipeline() {
         serde_json::to_string(&world).unwrap(),
         serde_json::to_string(&restored).unwrap()
     );
+}
+
+/// An observer that keeps the last record it was given.
+struct Last(std::sync::Mutex<Option<loess_dem::records::Record>>);
+
+impl protocol::Monitor for Last {
+    fn progress(&self, _: &str, _: &str, _: f64) {}
+}
+
+impl protocol::Observer for Last {
+    fn record(&self, _: f64, r: &loess_dem::records::Record) -> loess_dem::Result<()> {
+        *self.0.lock().unwrap() = Some(r.clone());
+        Ok(())
+    }
 }

@@ -11,6 +11,8 @@ fn curves(threads: usize, dir: &Path) -> Vec<u8> {
     let options = JobOptions {
         out_dir: dir.to_path_buf(),
         threads: Some(threads),
+
+        ..Default::default()
     };
     job::run(&scene, Path::new("<test>"), &options, &()).unwrap();
     std::fs::read(dir.join("curves.csv")).unwrap()
@@ -37,6 +39,8 @@ fn a_different_seed_gives_a_different_specimen() {
         let options = JobOptions {
             out_dir: tmp.path().join(sub),
             threads: Some(1),
+
+            ..Default::default()
         };
         job::run(&scene, Path::new("<test>"), &options, &()).unwrap();
         std::fs::read(tmp.path().join(sub).join("curves.csv")).unwrap()

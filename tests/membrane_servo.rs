@@ -12,7 +12,7 @@ fn frictionless_unbonded_specimen_consolidates_to_sigma3_within_two_percent() {
     scene.protocol.record_strain_interval = 0.001;
     let params = common::params(&scene);
     let (world, _) = protocol::prepare(&params, &()).unwrap();
-    let run = protocol::run_test(world, 100.0e3, &params, &(), &mut |_| Ok(())).unwrap();
+    let run = protocol::run_test(world, 100.0e3, &params, &()).unwrap();
     assert!(
         matches!(run.consolidation, StopReason::Equilibrium { .. }),
         "{:?}",
@@ -36,7 +36,7 @@ fn frictionless_unbonded_specimen_consolidates_to_sigma3_within_two_percent() {
 fn measured_lateral_stress_stays_on_target_while_shearing() {
     let params = common::params(&common::small_scene());
     let (world, _) = protocol::prepare(&params, &()).unwrap();
-    let run = protocol::run_test(world, 200.0e3, &params, &(), &mut |_| Ok(())).unwrap();
+    let run = protocol::run_test(world, 200.0e3, &params, &()).unwrap();
     let shear = &run.records[1..];
     let mean = shear.iter().map(|r| r.sigma3_kpa).sum::<f64>() / shear.len() as f64;
     assert!((mean - 200.0).abs() < 0.02 * 200.0, "mean σ3 {mean}");

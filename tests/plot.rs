@@ -14,6 +14,8 @@ fn a_run_with_three_pressures_gets_curves_and_mohr_circles() {
     let options = JobOptions {
         out_dir: out.clone(),
         threads: Some(2),
+
+        ..Default::default()
     };
     job::run(&scene, Path::new("<test>"), &options, &()).unwrap();
     let files = loess_dem::output::plot::plot(&out).unwrap();

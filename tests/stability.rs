@@ -14,6 +14,8 @@ fn outcome(scene: &Scene) -> String {
     let options = JobOptions {
         out_dir: tmp.path().join("out"),
         threads: Some(1),
+
+        ..Default::default()
     };
     let run = std::panic::catch_unwind(|| job::run(scene, Path::new("corner.ron"), &options, &()));
     match run.unwrap_or_else(|_| panic!("the engine panicked on {scene:?}")) {

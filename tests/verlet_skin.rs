@@ -93,6 +93,8 @@ fn two_skins_give_the_same_strength() {
         let options = JobOptions {
             out_dir: tmp.path().join(sub),
             threads: Some(1),
+
+            ..Default::default()
         };
         let summary = job::run(&scene, std::path::Path::new("<test>"), &options, &()).unwrap();
         (

@@ -55,10 +55,17 @@ pub fn join_curves(parts: &[PathBuf], dest: &Path) -> Result<()> {
     write_text(dest, &out)
 }
 
-/// Writes `text` to `path`.
+/// Writes `text` to `path` atomically: into a temporary file beside it, renamed over it, so
+/// that a killed run leaves the old file or the new one, never half of one.
 pub fn write_text(path: &Path, text: &str) -> Result<()> {
-    let mut f = File::create(path).map_err(|e| Error::io(path, e))?;
-    f.write_all(text.as_bytes()).map_err(|e| Error::io(path, e))
+    let io = |e| Error::io(path, e);
+    let mut tmp = path.as_os_str().to_owned();
+    tmp.push(".tmp");
+    let tmp = PathBuf::from(tmp);
+    let mut f = File::create(&tmp).map_err(io)?;
+    f.write_all(text.as_bytes()).map_err(io)?;
+    drop(f);
+    std::fs::rename(&tmp, path).map_err(io)
 }
 
 /// Writes `value` as pretty JSON.

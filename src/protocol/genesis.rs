@@ -17,7 +17,7 @@ use crate::units::to_kpa;
 use crate::world::World;
 use crate::world::contacts::Contact;
 use crate::world::discs::Disc;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::time::Instant;
 
 /// Radius growth from [`GROWTH_START`] to full size takes at least this many critical time
@@ -60,7 +60,7 @@ pub fn growth_steps(dt_safety: f64, across: f64) -> u64 {
 }
 
 /// One equilibrium of genesis at a grain friction.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct FrictionStage {
     /// Grain friction μ_g of the stage.
     pub friction: f64,
@@ -78,7 +78,7 @@ pub struct FrictionStage {
 }
 
 /// What genesis produced (SPEC §1's report).
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct GenesisReport {
     /// Target porosity.
     pub target_porosity: f64,

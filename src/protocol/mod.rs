@@ -1,13 +1,18 @@
-//! The test stages (SPEC §4): generate → bond → membrane → consolidate → shear. Each stage runs
-//! the step pipeline under [`run_stage`] and ends with a [`StopReason`].
+//! The test stages (SPEC §4): generate → bond → membrane → consolidate → shear. Genesis runs
+//! the step pipeline under [`run_stage`]; a test is a [`TestState`] stepped stage by stage,
+//! which an [`Observer`] can checkpoint between any two steps. Each stage ends with a
+//! [`StopReason`].
 
+pub mod consolidate;
 pub mod genesis;
+pub mod observer;
+pub mod shear;
 pub mod stop;
+pub mod test;
 
 use crate::error::Result;
 use crate::math::Vec2;
 use crate::params::{LateralParams, Params, StiffnessModel, THICKNESS};
-use crate::records::{Record, StressMeter};
 use crate::scene::TestKind;
 use crate::specimen::{self, bonds};
 use crate::step::law::viscous;
@@ -18,11 +23,13 @@ use crate::world::contacts::BondCounts;
 use crate::world::discs::Disc;
 use crate::world::membrane::{Chain, Membrane};
 use crate::world::walls::WallRole;
-use crate::world::{LateralDrive, PlatenDrive, World};
-use serde::Serialize;
+use crate::world::{LateralDrive, World};
+pub use observer::{Monitor, Observer};
+use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
 use std::sync::{Arc, Mutex};
 pub use stop::StopReason;
+pub use test::{TestCheckpoint, TestRun, TestState};
 
 /// Steps between two equilibrium checks.
 pub const CHECK_EVERY: u64 = 100;
@@ -30,18 +37,8 @@ pub const CHECK_EVERY: u64 = 100;
 /// a loose, force-free packing reads as balanced (SPEC §1 note).
 const REFERENCE_STRESS: f64 = crate::units::KPA;
 
-/// Progress reports from a running job; `()` reports nothing.
-pub trait Monitor: Sync {
-    /// `task` (e.g. `"σ3 = 100 kPa"`) is at `fraction` of its `stage`.
-    fn progress(&self, task: &str, stage: &str, fraction: f64);
-}
-
-impl Monitor for () {
-    fn progress(&self, _: &str, _: &str, _: f64) {}
-}
-
 /// What generation and bonding produced (SPEC §1–2: porosity, coordination, stress, bonds).
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SpecimenReport {
     /// Grains.
     pub particles: usize,
@@ -67,25 +64,6 @@ pub struct SpecimenReport {
     /// Grain pairs within the bonding gap per grain (the bond candidates `N_c`, twice over
     /// the grains).
     pub coordination_at_bonding: f64,
-}
-
-/// One biaxial (or oedometer) test's outcome, before analysis.
-#[derive(Debug, Clone)]
-pub struct TestRun {
-    /// Confining pressure [Pa].
-    pub confining: f64,
-    /// Records of the shearing stage.
-    pub records: Vec<Record>,
-    /// Why consolidation stopped.
-    pub consolidation: StopReason,
-    /// Steps of consolidation and of shearing.
-    pub steps: [u64; 2],
-    /// Neighbour refreshes over the test.
-    pub refreshes: u64,
-    /// Time step of the shear stage [s].
-    pub dt: f64,
-    /// Duration of the platens' ramp-up [s].
-    pub ramp: f64,
 }
 
 /// Builds the step settings of `params` for a test (generation sets its own grain friction).
@@ -348,56 +326,6 @@ pub fn ramp_time(params: &Params, world: &World) -> f64 {
     params.protocol.loading_ramp_transits * world.height() / (modulus / density).sqrt()
 }
 
-/// One test in progress: its world, step settings and boundary conditions.
-struct Test<'a> {
-    world: World,
-    pipeline: StepPipeline,
-    sp: StepParams,
-    params: &'a Params,
-    confining: f64,
-    lateral: LateralDrive,
-}
-
-/// Runs one test on a copy of the bonded specimen: consolidation to `confining` [Pa], then
-/// shearing to the final strain; `on_record` gets each record as it is made.
-pub fn run_test(
-    mut world: World,
-    confining: f64,
-    params: &Params,
-    monitor: &dyn Monitor,
-    on_record: &mut dyn FnMut(&Record) -> Result<()>,
-) -> Result<TestRun> {
-    let task = format!("σ3 = {} kPa", to_kpa(confining));
-    let sp = step_params(params, world.discs.mean_grain_radius());
-    let refreshes0 = world.verlet.refreshes;
-    let lateral = set_boundaries(&mut world, confining, params, sp.kinds.grain_friction);
-    let mut test = Test {
-        world,
-        pipeline: StepPipeline::new(),
-        sp,
-        params,
-        confining,
-        lateral,
-    };
-    let (consolidation, consolidation_steps) = if params.protocol.test == TestKind::Oedometer {
-        (StopReason::Skipped, 0) // the oedometer starts from the generated state
-    } else {
-        test.consolidate(&|f| monitor.progress(&task, "consolidation", f))?
-    };
-    let ramp = ramp_time(params, &test.world);
-    let (records, shear_steps) =
-        test.shear(ramp, &|f| monitor.progress(&task, "shearing", f), on_record)?;
-    Ok(TestRun {
-        confining,
-        records,
-        consolidation,
-        steps: [consolidation_steps, shear_steps],
-        refreshes: test.world.verlet.refreshes - refreshes0,
-        dt: test.world.clock.dt,
-        ramp,
-    })
-}
-
 /// Puts on the test's boundaries (membrane or servo walls, or fixed walls for the oedometer)
 /// and the friction of every contact kind; returns the lateral drive.
 fn set_boundaries(
@@ -449,85 +377,13 @@ fn set_boundaries(
     lateral
 }
 
-impl Test<'_> {
-    /// Consolidation (SPEC §4 step 3): platen servo and lateral boundary at σ3 until the
-    /// stresses and the unbalanced-force ratio are within tolerance.
-    fn consolidate(&mut self, progress: &dyn Fn(f64)) -> Result<(StopReason, u64)> {
-        let (p, confining) = (&self.params.protocol, self.confining);
-        let world = &mut self.world;
-        world.control.platens = PlatenDrive::Servo { target: confining };
-        world.control.lateral = self.lateral;
-        let floor_stress = confining.max(REFERENCE_STRESS);
-        let floor = REFERENCE_STRESS * 2.0 * world.discs.mean_grain_radius() * THICKNESS;
-        let max = p.max_stage_steps;
-        run_stage(
-            &mut self.pipeline,
-            world,
-            &self.sp,
-            max,
-            |_, _| Ok(()),
-            |world, k| {
-                progress((k as f64 / max as f64).min(1.0));
-                let err_a = (world.axial_stress() - confining).abs() / floor_stress;
-                let err_l = (world.lateral_stress() - confining).abs() / floor_stress;
-                let ratio = world.unbalanced_ratio(floor);
-                (err_a < p.consolidation_stress_tol
-                    && err_l < p.consolidation_stress_tol
-                    && ratio < p.consolidation_ratio)
-                    .then_some(StopReason::Equilibrium { ratio })
-            },
-        )
-    }
-
-    /// Shearing (SPEC §4 step 4): platens at the loading rate (the top one only for the
-    /// oedometer), lateral boundary as in consolidation, a record every strain interval.
-    fn shear(
-        &mut self,
-        ramp: f64,
-        progress: &dyn Fn(f64),
-        on_record: &mut dyn FnMut(&Record) -> Result<()>,
-    ) -> Result<(Vec<Record>, u64)> {
-        let p = &self.params.protocol;
-        let world = &mut self.world;
-        let top_only = p.test == TestKind::Oedometer;
-        world.control.lateral = self.lateral;
-        let mut meter = StressMeter::new(world, self.confining);
-        let mut records = vec![meter.record(world)];
-        on_record(&records[0])?;
-        let mut next = p.record_interval;
-        let mut steps = 0u64;
-        let mut peak = f64::NEG_INFINITY;
-        let t0 = world.clock.time;
-        loop {
-            // SPEC §4: the platens ramp up from rest, so no inertial jump starts the curve.
-            let ramped = world.clock.time - t0 >= ramp;
-            let speed = if ramped {
-                p.loading_rate
-            } else {
-                p.loading_rate * (world.clock.time - t0) / ramp
-            };
-            world.control.platens = PlatenDrive::Velocity { speed, top_only };
-            self.pipeline.step(world, &self.sp)?;
-            steps += 1;
-            meter.accumulate(world);
-            let strain = meter.axial_strain(world);
-            if strain + 1e-12 >= next.min(p.final_strain) {
-                let r = meter.record(world);
-                on_record(&r)?;
-                if ramped {
-                    peak = peak.max(r.deviatoric_kpa);
-                }
-                let past_peak = p
-                    .post_peak_stop
-                    .is_some_and(|f| peak > 0.0 && r.deviatoric_kpa < f * peak);
-                records.push(r);
-                if past_peak || strain + 1e-12 >= p.final_strain {
-                    progress(1.0);
-                    return Ok((records, steps));
-                }
-                progress(strain / p.final_strain);
-                next += p.record_interval;
-            }
-        }
-    }
+/// Runs one test on a copy of the bonded specimen: consolidation to `confining` [Pa], then
+/// shearing to the final strain, with `observer` told of each record.
+pub fn run_test(
+    world: World,
+    confining: f64,
+    params: &Params,
+    observer: &dyn Observer,
+) -> Result<TestRun> {
+    TestState::start(world, confining, params, observer)?.run(params, observer)
 }

@@ -1,9 +1,9 @@
 //! Why a stage ended.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// The reason a stage stopped; every report carries one.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub enum StopReason {
     /// The unbalanced-force ratio (and, in consolidation, the stress error) fell under
     /// tolerance.

@@ -35,6 +35,7 @@ pub struct Record {
 
 /// Measures the shearing stage: reference height and area, and stresses averaged between
 /// records (a transducer's low-pass, so one noisy step does not stand for the interval).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct StressMeter {
     confining: f64,
     height0: f64,
@@ -55,6 +56,11 @@ impl StressMeter {
             sum: [0.0; 2],
             samples: 0,
         }
+    }
+
+    /// The confining pressure of the test measured [Pa].
+    pub fn confining(&self) -> f64 {
+        self.confining
     }
 
     /// Adds the current stresses to the running means.

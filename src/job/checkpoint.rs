@@ -1,0 +1,143 @@
+//! Checkpoints: the bonded specimen and each test's state, in `DIR/checkpoint/`, written
+//! atomically (a temporary file renamed over the old one) and read back only by the same
+//! program version for the same resolved scene.
+
+use crate::error::{Error, Result};
+use crate::protocol::SpecimenReport;
+use crate::units::to_kpa;
+use crate::world::World;
+use serde::de::DeserializeOwned;
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+/// Layout version of the checkpoint files; with the program version, it must match.
+pub const FORMAT: u32 = 1;
+
+/// What identifies a checkpoint's origin.
+#[derive(Debug, Serialize, Deserialize, PartialEq)]
+struct Header {
+    /// `loess-dem` version that wrote it.
+    version: String,
+    /// [`FORMAT`] of the file.
+    format: u32,
+    /// The resolved scene (every default filled in) of the run.
+    scene: String,
+}
+
+impl Header {
+    fn of(scene: &str) -> Self {
+        Header {
+            version: env!("CARGO_PKG_VERSION").into(),
+            format: FORMAT,
+            scene: scene.into(),
+        }
+    }
+}
+
+/// The bonded specimen every test of a job starts from.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct SpecimenCheckpoint {
+    /// The world after bonding.
+    pub world: World,
+    /// Its genesis and bonding report.
+    pub report: SpecimenReport,
+}
+
+/// The checkpoint folder of a job's output folder.
+pub fn dir(out: &Path) -> PathBuf {
+    out.join("checkpoint")
+}
+
+/// The specimen's checkpoint file.
+pub fn specimen_path(out: &Path) -> PathBuf {
+    dir(out).join("specimen.bin")
+}
+
+/// The checkpoint file of the test at `confining` [Pa].
+pub fn test_path(out: &Path, confining: f64) -> PathBuf {
+    dir(out).join(format!("test_{}kpa.bin", to_kpa(confining)))
+}
+
+/// Writes `value` with the header of `scene` to `path`, atomically.
+pub fn write<T: Serialize>(path: &Path, scene: &str, value: &T) -> Result<()> {
+    let io = |e| Error::io(path, e);
+    let mut bytes = postcard::to_stdvec(&Header::of(scene)).expect("a header serialises");
+    bytes.extend(postcard::to_stdvec(value).expect("checkpoint state serialises"));
+    if let Some(parent) = path.parent() {
+        std::fs::create_dir_all(parent).map_err(io)?;
+    }
+    let tmp = path.with_extension("bin.tmp");
+    std::fs::write(&tmp, bytes).map_err(io)?;
+    std::fs::rename(&tmp, path).map_err(io)
+}
+
+/// Reads the checkpoint at `path`, refusing one written by another version or for another
+/// scene than `scene`.
+pub fn read<T: DeserializeOwned>(path: &Path, scene: &str) -> Result<T> {
+    let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+    let refuse = |reason: String| Error::Input {
+        path: path.to_path_buf(),
+        reason,
+    };
+    let (header, rest): (Header, _) = postcard::take_from_bytes(&bytes)
+        .map_err(|e| refuse(format!("not a loess-dem checkpoint ({e})")))?;
+    let ours = Header::of(scene);
+    if (header.version.as_str(), header.format) != (ours.version.as_str(), ours.format) {
+        return Err(refuse(format!(
+            "written by loess-dem {} (checkpoint format {}); this is {} (format {}): rerun the scene",
+            header.version, header.format, ours.version, ours.format
+        )));
+    }
+    if header.scene != ours.scene {
+        return Err(refuse(
+            "written for another scene than the folder's scene.resolved.ron: rerun the scene"
+                .into(),
+        ));
+    }
+    postcard::from_bytes(rest).map_err(|e| refuse(format!("damaged checkpoint ({e})")))
+}
+
+/// When a test writes a checkpoint: every so many minutes of wall time, every so much
+/// axial strain, or both (whichever comes first); never when both are `None`.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Every {
+    /// Wall-clock interval.
+    pub wall: Option<Duration>,
+    /// Axial strain interval.
+    pub strain: Option<f64>,
+}
+
+impl Every {
+    /// Adds one `--checkpoint-every` value: `15m` or `15min` (minutes of wall time) or `0.5%`
+    /// (axial strain).
+    pub fn parse_into(&mut self, text: &str) -> std::result::Result<(), String> {
+        let t = text.trim();
+        let number = |s: &str| {
+            s.trim()
+                .parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite() && *v > 0.0)
+                .ok_or_else(|| format!("`{text}`: write minutes as 15m, or strain as 0.5%"))
+        };
+        if let Some(m) = t.strip_suffix("min").or_else(|| t.strip_suffix('m')) {
+            self.wall = Some(Duration::from_secs_f64(60.0 * number(m)?));
+        } else if let Some(p) = t.strip_suffix('%') {
+            self.strain = Some(number(p)? / 100.0);
+        } else {
+            return Err(format!("`{text}`: write minutes as 15m, or strain as 0.5%"));
+        }
+        Ok(())
+    }
+
+    /// Whether any checkpoint is asked for.
+    pub fn any(&self) -> bool {
+        self.wall.is_some() || self.strain.is_some()
+    }
+
+    /// Whether a checkpoint is due, the last one having been at `last` (time, strain).
+    pub fn due(&self, last: (Instant, f64), strain: f64) -> bool {
+        self.wall.is_some_and(|w| last.0.elapsed() >= w)
+            || self.strain.is_some_and(|s| strain - last.1 >= s)
+    }
+}

@@ -1,0 +1,585 @@
+//! A whole job: validate the scene, prepare the specimen, run one test per confining pressure
+//! in parallel, analyse, and write the outputs as it goes; checkpoint, interrupt and resume.
+
+pub mod checkpoint;
+
+use crate::analysis::{curves, mohr_coulomb};
+use crate::error::{Error, Result};
+use crate::output;
+use crate::output::CurveWriter;
+use crate::params::Params;
+use crate::protocol::{
+    self, Monitor, Observer, Packings, SpecimenReport, StopReason, TestCheckpoint, TestRun,
+    TestState,
+};
+use crate::records::Record;
+use crate::scene::{Scene, validate};
+use crate::units::to_kpa;
+use crate::world::World;
+use rayon::prelude::*;
+use serde::Serialize;
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+use std::time::Instant;
+
+/// The analysed outcome of one test.
+#[derive(Debug, Clone, Serialize)]
+pub struct TestSummary {
+    /// Confining pressure [kPa].
+    pub confining_kpa: f64,
+    /// Deviatoric stress at failure [kPa].
+    pub strength_kpa: f64,
+    /// Measured axial stress σ1 at failure [kPa] (the Mohr–Coulomb fit's σ1f).
+    pub sigma1_at_strength_kpa: f64,
+    /// Axial strain at failure.
+    pub strain_at_strength: f64,
+    /// `"softening"` or `"hardening"`.
+    pub curve_type: curves::CurveType,
+    /// Modulus of the initial linear part [kPa].
+    pub modulus_kpa: Option<f64>,
+    /// Fit window of the modulus, as fractions of the strength.
+    pub modulus_window: [f64; 2],
+    /// Disc–disc contacts when bonds were installed.
+    pub contacts_at_bonding: usize,
+    /// Bonds installed.
+    pub bonds_installed: usize,
+    /// Achieved bond rate `bonds / contacts`.
+    pub bond_rate_installed: f64,
+    /// Steps of consolidation plus shearing.
+    pub steps: u64,
+    /// Steps of consolidation.
+    pub consolidation_steps: u64,
+    /// Why consolidation ended.
+    pub consolidation_stop: StopReason,
+    /// Time step of shearing [s].
+    pub dt_s: f64,
+    /// Duration of the platens' ramp-up to the loading rate [s].
+    pub ramp_s: f64,
+    /// Neighbour list refreshes over the test.
+    pub neighbour_refreshes: u64,
+    /// Mean measured lateral stress over the shear records [kPa].
+    pub sigma3_mean_kpa: f64,
+    /// Largest relative deviation of a record's measured σ3 from the target.
+    pub sigma3_max_error: f64,
+    /// Wall-clock time of this test [s].
+    pub wall_seconds: f64,
+}
+
+/// How a job ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Status {
+    /// Every test finished.
+    Complete,
+    /// Some tests failed; the others finished.
+    Failed,
+    /// SIGINT or SIGTERM stopped it; `loess-dem resume DIR` continues it.
+    Interrupted,
+}
+
+/// `summary.json`.
+#[derive(Debug, Clone, Serialize)]
+pub struct Summary {
+    /// How the job ended.
+    pub status: Status,
+    /// Scene name.
+    pub scene: String,
+    /// Seed used.
+    pub seed: u64,
+    /// Grains in the specimen.
+    pub particles: usize,
+    /// Wall-clock time of the whole job [s].
+    pub wall_seconds: f64,
+    /// Density scaling factor used (1 = physical density).
+    pub density_scaling: f64,
+    /// Generation and bonding report.
+    pub specimen: SpecimenReport,
+    /// One entry per confining pressure that finished, in scene order.
+    pub tests: Vec<TestSummary>,
+    /// Mohr–Coulomb fit over the finished tests (≥ 3 pressures), or null.
+    pub mohr_coulomb: Option<mohr_coulomb::MohrCoulomb>,
+    /// Why there is no Mohr–Coulomb fit of a biaxial series, or null.
+    pub mohr_coulomb_note: Option<String>,
+    /// Tests that failed, with their errors.
+    pub failed: Vec<FailedTest>,
+}
+
+/// A test that stopped with an error.
+#[derive(Debug, Clone, Serialize)]
+pub struct FailedTest {
+    /// Confining pressure [kPa].
+    pub confining_kpa: f64,
+    /// The error.
+    pub error: String,
+}
+
+/// Options of a job beyond the scene.
+#[derive(Debug, Clone, Default)]
+pub struct JobOptions {
+    /// Output folder.
+    pub out_dir: PathBuf,
+    /// Worker threads (`None` = one per core).
+    pub threads: Option<usize>,
+    /// When each test writes a checkpoint (an interrupt writes one anyway).
+    pub checkpoint: checkpoint::Every,
+    /// Clear a non-empty output folder instead of refusing it.
+    pub force: bool,
+}
+
+impl JobOptions {
+    /// Options writing into `out_dir`, one thread per core, no periodic checkpoint.
+    pub fn new(out_dir: impl Into<PathBuf>) -> Self {
+        JobOptions {
+            out_dir: out_dir.into(),
+            ..JobOptions::default()
+        }
+    }
+}
+
+/// Runs `scene` (read from `scene_path`) and writes its outputs into `options.out_dir`, on a
+/// thread pool of its own. The folder must be empty or new (or `force` clears it), so that no
+/// run mixes its files with an earlier one's. A failed test is reported in the summary and
+/// makes the job return its error, after everything else is written.
+pub fn run(
+    scene: &Scene,
+    scene_path: &Path,
+    options: &JobOptions,
+    monitor: &dyn Monitor,
+) -> Result<Summary> {
+    let out = &options.out_dir;
+    prepare_folder(out, options.force)?;
+    let pool = thread_pool(options.threads, scene_path)?;
+    pool.install(|| {
+        let start = Instant::now();
+        let params = validate::validate(scene, scene_path)?;
+        let ron = write_scene(scene, out)?;
+        let job = Job::new(&params, &ron, out, options.checkpoint);
+        let (world, specimen) = protocol::prepare(&params, monitor)?;
+        job.run(world, specimen, HashMap::new(), monitor, start)
+    })
+}
+
+/// Continues the interrupted (or killed) job in `options.out_dir` from its checkpoints: the
+/// finished tests are kept, the others continue from their last checkpoint, or start from
+/// the checkpointed specimen. The result is the one the uninterrupted job gives.
+pub fn resume(options: &JobOptions, monitor: &dyn Monitor) -> Result<Summary> {
+    let out = &options.out_dir;
+    let scene_path = out.join("scene.resolved.ron");
+    let scene = Scene::load(&scene_path)?;
+    let pool = thread_pool(options.threads, &scene_path)?;
+    pool.install(|| {
+        let start = Instant::now();
+        let params = validate::validate(&scene, &scene_path)?;
+        let ron = scene.to_ron();
+        let specimen_file = checkpoint::specimen_path(out);
+        if !specimen_file.exists() {
+            return Err(Error::Input {
+                path: specimen_file,
+                reason:
+                    "no checkpoint here: the run was stopped before one was written (run it again)"
+                        .into(),
+            });
+        }
+        let saved: checkpoint::SpecimenCheckpoint = checkpoint::read(&specimen_file, &ron)?;
+        let mut tests = HashMap::new();
+        for &s3 in &params.protocol.confining {
+            let path = checkpoint::test_path(out, s3);
+            if path.exists() {
+                tests.insert(
+                    s3.to_bits(),
+                    checkpoint::read::<TestCheckpoint>(&path, &ron)?,
+                );
+            }
+        }
+        let job = Job::new(&params, &ron, out, options.checkpoint);
+        job.run(saved.world, saved.report, tests, monitor, start)
+    })
+}
+
+/// Makes `out` ready for a new run: created if missing; refused if it holds anything,
+/// unless `force` clears it.
+fn prepare_folder(out: &Path, force: bool) -> Result<()> {
+    let io = |e| Error::io(out, e);
+    let busy = std::fs::read_dir(out).is_ok_and(|mut d| d.next().is_some());
+    if busy {
+        if !force {
+            return Err(Error::Input {
+                path: out.to_path_buf(),
+                reason: "the output folder is not empty: choose another --out, add --force to clear it, or `loess-dem resume` an interrupted run there".into(),
+            });
+        }
+        std::fs::remove_dir_all(out).map_err(io)?;
+    }
+    std::fs::create_dir_all(out).map_err(io)
+}
+
+/// Writes `scene.resolved.ron` into `out`; returns its text.
+fn write_scene(scene: &Scene, out: &Path) -> Result<String> {
+    let ron = scene.to_ron();
+    output::write_text(&out.join("scene.resolved.ron"), &ron)?;
+    Ok(ron)
+}
+
+/// A rayon pool of `threads` workers (`None`: one per core).
+pub fn thread_pool(threads: Option<usize>, scene_path: &Path) -> Result<rayon::ThreadPool> {
+    if let Some(n) = threads.filter(|&n| n > crate::cli::MAX_THREADS) {
+        return Err(Error::Invalid {
+            path: scene_path.to_path_buf(),
+            field: "--threads".into(),
+            reason: format!(
+                "{n} threads: at most {} (0 = one per core)",
+                crate::cli::MAX_THREADS
+            ),
+        });
+    }
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads.unwrap_or(0))
+        .build()
+        .map_err(|e| Error::Invalid {
+            path: scene_path.to_path_buf(),
+            field: "--threads".into(),
+            reason: e.to_string(),
+        })
+}
+
+/// [`run`] on the current rayon pool (a sweep runs its cases this way, side by side, sharing
+/// their packings through `shared`).
+pub fn run_here(
+    scene: &Scene,
+    scene_path: &Path,
+    out: &Path,
+    monitor: &dyn Monitor,
+    shared: Option<&Packings>,
+) -> Result<Summary> {
+    let start = Instant::now();
+    let params = validate::validate(scene, scene_path)?;
+    std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
+    let ron = write_scene(scene, out)?;
+    let job = Job::new(&params, &ron, out, checkpoint::Every::default());
+    let (world, specimen) = protocol::prepare_shared(&params, monitor, shared)?;
+    job.run(world, specimen, HashMap::new(), monitor, start)
+}
+
+fn part_path(out: &Path, confining: f64) -> PathBuf {
+    out.join("parts")
+        .join(format!("curves_{}kpa.csv", to_kpa(confining)))
+}
+
+/// One job's settings and files, shared by its tests.
+struct Job<'a> {
+    params: &'a Params,
+    /// The resolved scene, which names the job in its checkpoints.
+    scene: &'a str,
+    out: &'a Path,
+    every: checkpoint::Every,
+}
+
+impl<'a> Job<'a> {
+    fn new(params: &'a Params, scene: &'a str, out: &'a Path, every: checkpoint::Every) -> Self {
+        Job {
+            params,
+            scene,
+            out,
+            every,
+        }
+    }
+
+    /// Runs every test from the bonded specimen `world`, or from its checkpoint in `saved`
+    /// (by the bits of σ3), then analyses and writes the summary.
+    fn run(
+        &self,
+        world: World,
+        specimen: SpecimenReport,
+        mut saved: HashMap<u64, TestCheckpoint>,
+        monitor: &dyn Monitor,
+        start: Instant,
+    ) -> Result<Summary> {
+        let params = self.params;
+        if params.output.specimen {
+            output::write_particles(&self.out.join("specimen.csv"), world.discs.grains())?;
+        }
+        let confining = &params.protocol.confining;
+        let starts: Vec<Option<TestCheckpoint>> = confining
+            .iter()
+            .map(|s| saved.remove(&s.to_bits()))
+            .collect();
+        let observer = JobObserver::new(self, monitor, &starts)?;
+        let specimen_saved = checkpoint::SpecimenCheckpoint {
+            world,
+            report: specimen,
+        };
+        if self.every.any() {
+            observer.save_specimen(&specimen_saved)?;
+        }
+        let runs: Vec<(Result<TestRun>, f64)> = confining
+            .par_iter()
+            .zip(starts)
+            .map(|(&s3, from)| {
+                let t0 = Instant::now();
+                let run = match from {
+                    Some(TestCheckpoint::Done(run)) => Ok(run),
+                    Some(TestCheckpoint::Running(state)) => state.run(params, &observer),
+                    None => TestState::start(specimen_saved.world.clone(), s3, params, &observer)
+                        .and_then(|state| state.run(params, &observer)),
+                };
+                (run, t0.elapsed().as_secs_f64())
+            })
+            .collect();
+        let interrupted = runs
+            .iter()
+            .any(|(r, _)| matches!(r, Err(Error::Interrupted { .. })));
+        if interrupted {
+            // The finished tests are kept for the resume; the specimen, if not yet written.
+            observer.save_specimen(&specimen_saved)?;
+            for (run, _) in runs.iter() {
+                if let Ok(run) = run {
+                    observer.save(&TestCheckpoint::Done(run.clone()))?;
+                }
+            }
+        }
+        self.finish(runs, specimen_saved.report, interrupted, start)
+    }
+
+    /// Joins the curves, analyses every finished test and writes `summary.json`; removes the
+    /// checkpoints of a job that completed.
+    fn finish(
+        &self,
+        runs: Vec<(Result<TestRun>, f64)>,
+        specimen: SpecimenReport,
+        interrupted: bool,
+        start: Instant,
+    ) -> Result<Summary> {
+        let params = self.params;
+        let out = self.out;
+        if params.output.curves {
+            let parts: Vec<PathBuf> = params
+                .protocol
+                .confining
+                .iter()
+                .map(|&s| part_path(out, s))
+                .collect();
+            output::join_curves(&parts, &out.join("curves.csv"))?;
+        }
+        let mut tests = Vec::new();
+        let mut failed = Vec::new();
+        let mut first_error = None;
+        for (&s3, (run, secs)) in params.protocol.confining.iter().zip(runs) {
+            match run {
+                Ok(run) => tests.push(summarise(&run, &specimen, params, secs)),
+                Err(e) => {
+                    failed.push(FailedTest {
+                        confining_kpa: to_kpa(s3),
+                        error: e.to_string(),
+                    });
+                    // An interrupt is the job's outcome; other errors come first.
+                    if !matches!(e, Error::Interrupted { .. }) || first_error.is_none() {
+                        first_error = Some(e);
+                    }
+                }
+            }
+        }
+        let points: Vec<(f64, f64)> = tests
+            .iter()
+            .map(|t| (t.confining_kpa, t.sigma1_at_strength_kpa))
+            .collect();
+        let fit = match params.protocol.test {
+            crate::scene::TestKind::Biaxial => mohr_coulomb::fit(&points).map_err(Some),
+            crate::scene::TestKind::Oedometer => Err(None),
+        };
+        let status = match (&first_error, interrupted) {
+            (_, true) => Status::Interrupted,
+            (Some(_), false) => Status::Failed,
+            (None, false) => Status::Complete,
+        };
+        let summary = Summary {
+            status,
+            scene: params.name.clone(),
+            seed: params.seed,
+            particles: specimen.particles,
+            wall_seconds: start.elapsed().as_secs_f64(),
+            density_scaling: params.numerics.density_scaling,
+            mohr_coulomb: fit.as_ref().ok().copied(),
+            mohr_coulomb_note: fit.err().flatten(),
+            specimen,
+            tests,
+            failed,
+        };
+        output::write_json(&out.join("summary.json"), &summary)?;
+        if status == Status::Complete {
+            let dir = checkpoint::dir(out);
+            if dir.exists() {
+                std::fs::remove_dir_all(&dir).map_err(|e| Error::io(&dir, e))?;
+            }
+        }
+        match first_error {
+            Some(e) => Err(e),
+            None => Ok(summary),
+        }
+    }
+}
+
+/// The job's observer: progress to the monitor, records to the part files, checkpoints to
+/// `checkpoint/`, interrupts from the signal handler.
+struct JobObserver<'a> {
+    job: &'a Job<'a>,
+    monitor: &'a dyn Monitor,
+    /// Each test's part file, by the bits of σ3 (none when no curves are asked for).
+    writers: HashMap<u64, Mutex<CurveWriter>>,
+    /// Each test's last checkpoint: wall time and strain.
+    last: Mutex<HashMap<u64, (Instant, f64)>>,
+    /// Whether the specimen's checkpoint is on disk.
+    specimen_saved: Mutex<bool>,
+}
+
+impl<'a> JobObserver<'a> {
+    /// Opens every test's part file, holding the records of a test resumed from `starts`.
+    fn new(
+        job: &'a Job<'a>,
+        monitor: &'a dyn Monitor,
+        starts: &[Option<TestCheckpoint>],
+    ) -> Result<Self> {
+        let mut writers = HashMap::new();
+        let confining = &job.params.protocol.confining;
+        if job.params.output.curves {
+            let parts_dir = job.out.join("parts");
+            std::fs::create_dir_all(&parts_dir).map_err(|e| Error::io(&parts_dir, e))?;
+            for (&s3, from) in confining.iter().zip(starts) {
+                let mut writer = CurveWriter::create(&part_path(job.out, s3))?;
+                for r in from.as_ref().map_or(&[][..], recorded) {
+                    writer.write(r)?;
+                }
+                writers.insert(s3.to_bits(), Mutex::new(writer));
+            }
+        }
+        let now = Instant::now();
+        let last = confining
+            .iter()
+            .zip(starts)
+            .map(|(s, from)| {
+                let strain = from
+                    .as_ref()
+                    .map_or(0.0, |c| recorded(c).last().map_or(0.0, |r| r.axial_strain));
+                (s.to_bits(), (now, strain))
+            })
+            .collect();
+        Ok(JobObserver {
+            job,
+            monitor,
+            writers,
+            last: Mutex::new(last),
+            specimen_saved: Mutex::new(false),
+        })
+    }
+
+    /// Writes the specimen's checkpoint, once.
+    fn save_specimen(&self, specimen: &checkpoint::SpecimenCheckpoint) -> Result<()> {
+        let mut saved = self
+            .specimen_saved
+            .lock()
+            .unwrap_or_else(|e| e.into_inner());
+        if !*saved {
+            let path = checkpoint::specimen_path(self.job.out);
+            checkpoint::write(&path, self.job.scene, specimen)?;
+            *saved = true;
+        }
+        Ok(())
+    }
+
+    /// Writes a test's checkpoint.
+    fn save(&self, state: &TestCheckpoint) -> Result<()> {
+        let path = checkpoint::test_path(self.job.out, state.confining());
+        checkpoint::write(&path, self.job.scene, state)
+    }
+}
+
+/// The records a checkpointed test has made so far.
+fn recorded(c: &TestCheckpoint) -> &[Record] {
+    match c {
+        TestCheckpoint::Done(run) => &run.records,
+        TestCheckpoint::Running(state) => match &state.stage {
+            protocol::test::Stage::Shearing(s) => &s.records,
+            protocol::test::Stage::Consolidation(_) => &[],
+        },
+    }
+}
+
+impl Monitor for JobObserver<'_> {
+    fn progress(&self, task: &str, stage: &str, fraction: f64) {
+        self.monitor.progress(task, stage, fraction);
+    }
+}
+
+impl Observer for JobObserver<'_> {
+    fn record(&self, confining: f64, record: &Record) -> Result<()> {
+        match self.writers.get(&confining.to_bits()) {
+            Some(w) => w.lock().unwrap_or_else(|e| e.into_inner()).write(record),
+            None => Ok(()),
+        }
+    }
+
+    fn checkpoint_due(&self, confining: f64, strain: f64) -> bool {
+        let last = self.last.lock().unwrap_or_else(|e| e.into_inner());
+        last.get(&confining.to_bits())
+            .is_some_and(|&l| self.job.every.due(l, strain))
+    }
+
+    fn checkpoint(&self, state: &TestCheckpoint) -> Result<()> {
+        // A test that ends is saved only when checkpoints are asked for; an interrupted job
+        // saves its finished tests itself.
+        let running = matches!(state, TestCheckpoint::Running(_));
+        if !(running || self.job.every.any()) {
+            return Ok(());
+        }
+        self.save(state)?;
+        let strain = recorded(state).last().map_or(0.0, |r| r.axial_strain);
+        self.last
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .insert(state.confining().to_bits(), (Instant::now(), strain));
+        Ok(())
+    }
+
+    fn interrupted(&self) -> bool {
+        protocol::observer::interrupt_requested()
+    }
+}
+
+fn summarise(run: &TestRun, specimen: &SpecimenReport, params: &Params, secs: f64) -> TestSummary {
+    let s = curves::strength(&run.records).expect("a test always has its first record");
+    let window = params.protocol.modulus_window;
+    let target = to_kpa(run.confining);
+    let shear = &run.records[1..];
+    let sigma3_mean_kpa =
+        shear.iter().map(|r| r.sigma3_kpa).sum::<f64>() / shear.len().max(1) as f64;
+    let sigma3_max_error = shear
+        .iter()
+        .map(|r| (r.sigma3_kpa - target).abs() / target.max(1.0))
+        .fold(0.0, f64::max);
+    let b = &specimen.bonds;
+    TestSummary {
+        confining_kpa: target,
+        strength_kpa: s.strength_kpa,
+        sigma1_at_strength_kpa: s.sigma1_kpa,
+        strain_at_strength: s.strain,
+        curve_type: s.curve_type,
+        modulus_kpa: curves::modulus(&run.records, s.strength_kpa, window),
+        modulus_window: window,
+        contacts_at_bonding: b.contacts_at_bonding,
+        bonds_installed: b.installed,
+        bond_rate_installed: if b.contacts_at_bonding > 0 {
+            b.installed as f64 / b.contacts_at_bonding as f64
+        } else {
+            0.0
+        },
+        steps: run.steps[0] + run.steps[1],
+        consolidation_steps: run.steps[0],
+        consolidation_stop: run.consolidation,
+        dt_s: run.dt,
+        ramp_s: run.ramp,
+        neighbour_refreshes: run.refreshes,
+        sigma3_mean_kpa,
+        sigma3_max_error,
+        wall_seconds: secs,
+    }
+}
