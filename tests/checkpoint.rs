@@ -1,0 +1,214 @@
+//! Checkpoint and resume: a test saved between two steps and continued gives the bits of the
+//! uninterrupted test, in consolidation and in shearing; a real SIGINT to the program writes
+//! a checkpoint, the curves so far and an interrupted summary, and `resume` then gives the
+//! uninterrupted run's files.
+
+mod common;
+use loess_dem::protocol::{self, Monitor, Observer, TestCheckpoint, TestState};
+use serde_json::Value;
+use std::path::Path;
+use std::process::{Command, Stdio};
+use std::sync::Mutex;
+use std::time::{Duration, Instant};
+
+/// Asks for one checkpoint at the first check at or past `strain`, keeps it, then interrupts.
+struct InterruptAt {
+    strain: f64,
+    kept: Mutex<Option<TestCheckpoint>>,
+}
+
+impl Monitor for InterruptAt {
+    fn progress(&self, _: &str, _: &str, _: f64) {}
+}
+
+impl Observer for InterruptAt {
+    fn checkpoint_due(&self, _: f64, strain: f64) -> bool {
+        strain >= self.strain
+    }
+
+    fn checkpoint(&self, state: &TestCheckpoint) -> loess_dem::Result<()> {
+        let mut kept = self.kept.lock().unwrap();
+        if kept.is_none() {
+            *kept = Some(state.clone());
+        }
+        Ok(())
+    }
+
+    fn interrupted(&self) -> bool {
+        self.kept.lock().unwrap().is_some()
+    }
+}
+
+#[test]
+fn a_test_resumed_from_its_checkpoint_gives_the_uninterrupted_bits() {
+    let mut scene = common::small_scene();
+    scene.protocol.final_strain = 0.0015;
+    // A coarse consolidation: this test is about bits, not equilibrium.
+    scene.protocol.consolidation_ratio = 1e-2;
+    scene.protocol.consolidation_stress_tol = 0.05;
+    let params = common::params(&scene);
+    let (world, _) = protocol::prepare(&params, &()).unwrap();
+    let whole = protocol::run_test(world.clone(), 100e3, &params, &()).unwrap();
+    // Strain 0 is due at the first check of consolidation; 0.0008 in mid-shear.
+    for at in [0.0, 0.0008] {
+        let observer = InterruptAt {
+            strain: at,
+            kept: Mutex::new(None),
+        };
+        let stopped = protocol::run_test(world.clone(), 100e3, &params, &observer);
+        assert!(
+            matches!(stopped, Err(loess_dem::Error::Interrupted { .. })),
+            "{stopped:?}"
+        );
+        let Some(TestCheckpoint::Running(state)) = observer.kept.into_inner().unwrap() else {
+            panic!("no running checkpoint at strain {at}");
+        };
+        // Through the bytes a checkpoint file holds.
+        let bytes = postcard::to_stdvec(&*state).unwrap();
+        let state: TestState = postcard::from_bytes(&bytes).unwrap();
+        let resumed = state.run(&params, &()).unwrap();
+        assert_eq!(resumed, whole, "resumed at strain {at}");
+    }
+}
+
+/// `summary.json` without the wall times, which no two runs share.
+fn summary_without_times(dir: &Path) -> Value {
+    fn strip(v: &mut Value) {
+        match v {
+            Value::Object(map) => {
+                map.retain(|k, _| !k.contains("seconds"));
+                map.values_mut().for_each(strip);
+            }
+            Value::Array(items) => items.iter_mut().for_each(strip),
+            _ => {}
+        }
+    }
+    let text = std::fs::read_to_string(dir.join("summary.json")).unwrap();
+    let mut v: Value = serde_json::from_str(&text).unwrap();
+    strip(&mut v);
+    v
+}
+
+fn loess_dem(dir: &Path, args: &[&str]) -> Command {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_loess-dem"));
+    c.current_dir(dir)
+        .args(args)
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped());
+    c
+}
+
+#[test]
+fn sigint_writes_a_checkpoint_and_resume_gives_the_uninterrupted_files() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    // The small specimen, slowly sheared so that the signal lands mid-test.
+    std::fs::write(
+        d.join("s.ron"),
+        r#"Scene(name: "small", specimen: (width_mm: 10.0, height_mm: 20.0),
+            generation: (porosity_tolerance: 0.005),
+            protocol: (confining_kpa: [100.0], final_strain: 0.004, loading_rate_m_s: 0.005,
+                consolidation_ratio: 1e-2, consolidation_stress_tol: 0.05))"#,
+    )
+    .unwrap();
+    let clean = loess_dem(d, &["run", "s.ron", "--out", "clean", "--quiet"])
+        .output()
+        .unwrap();
+    assert!(
+        clean.status.success(),
+        "{}",
+        String::from_utf8_lossy(&clean.stderr)
+    );
+
+    let mut child = loess_dem(
+        d,
+        &[
+            "run",
+            "s.ron",
+            "--out",
+            "cut",
+            "--quiet",
+            "--checkpoint-every",
+            "0.02%",
+        ],
+    )
+    .spawn()
+    .unwrap();
+    let first = d.join("cut/checkpoint/test_100kpa.bin");
+    let start = Instant::now();
+    while !first.exists() {
+        assert!(
+            start.elapsed() < Duration::from_secs(120),
+            "no checkpoint came"
+        );
+        assert!(
+            child.try_wait().unwrap().is_none(),
+            "the run ended before a checkpoint"
+        );
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    let kill = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(kill.success());
+    let out = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(130), "{stderr}");
+    assert!(stderr.contains("loess-dem resume"), "{stderr}");
+    let summary: Value =
+        serde_json::from_str(&std::fs::read_to_string(d.join("cut/summary.json")).unwrap())
+            .unwrap();
+    assert_eq!(summary["status"], "interrupted");
+    let partial = std::fs::read_to_string(d.join("cut/curves.csv")).unwrap();
+    let full = std::fs::read_to_string(d.join("clean/curves.csv")).unwrap();
+    assert!(
+        partial.lines().count() < full.lines().count() && full.starts_with(&partial),
+        "the curves so far are the start of the full ones"
+    );
+
+    // A new run into the interrupted folder is refused; resume continues it.
+    let again = loess_dem(d, &["run", "s.ron", "--out", "cut", "--quiet"])
+        .output()
+        .unwrap();
+    assert_eq!(again.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&again.stderr).contains("--force"));
+    let resumed = loess_dem(d, &["resume", "cut", "--quiet"])
+        .output()
+        .unwrap();
+    assert!(
+        resumed.status.success(),
+        "{}",
+        String::from_utf8_lossy(&resumed.stderr)
+    );
+    assert_eq!(
+        std::fs::read_to_string(d.join("cut/curves.csv")).unwrap(),
+        full,
+        "curves.csv of the resumed run"
+    );
+    assert_eq!(
+        summary_without_times(&d.join("cut")),
+        summary_without_times(&d.join("clean"))
+    );
+    assert!(
+        !d.join("cut/checkpoint").exists(),
+        "a completed run keeps no checkpoint"
+    );
+}
+
+#[test]
+fn a_checkpoint_of_another_scene_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("x.bin");
+    loess_dem::job::checkpoint::write(&path, "Scene(seed: 1)", &42u32).unwrap();
+    assert_eq!(
+        loess_dem::job::checkpoint::read::<u32>(&path, "Scene(seed: 1)").unwrap(),
+        42
+    );
+    let e = loess_dem::job::checkpoint::read::<u32>(&path, "Scene(seed: 2)")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("another scene"), "{e}");
+    std::fs::write(&path, b"not a checkpoint").unwrap();
+    assert!(loess_dem::job::checkpoint::read::<u32>(&path, "Scene(seed: 1)").is_err());
+}
