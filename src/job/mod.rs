@@ -6,7 +6,7 @@ pub mod checkpoint;
 use crate::analysis::{curves, mohr_coulomb};
 use crate::error::{Error, Result};
 use crate::output;
-use crate::output::CurveWriter;
+use crate::output::{CurveWriter, vtk};
 use crate::params::Params;
 use crate::protocol::{
     self, Monitor, Observer, Packings, SpecimenReport, StopReason, TestCheckpoint, TestRun,
@@ -304,7 +304,7 @@ impl<'a> Job<'a> {
             .iter()
             .map(|s| saved.remove(&s.to_bits()))
             .collect();
-        let observer = JobObserver::new(self, monitor, &starts)?;
+        let observer = JobObserver::new(self, monitor, &starts, &world)?;
         let specimen_saved = checkpoint::SpecimenCheckpoint {
             world,
             report: specimen,
@@ -430,6 +430,10 @@ struct JobObserver<'a> {
     last: Mutex<HashMap<u64, (Instant, f64)>>,
     /// Whether the specimen's checkpoint is on disk.
     specimen_saved: Mutex<bool>,
+    /// Each test's ParaView series and the strain of its last frame, when asked for.
+    frames: Option<Mutex<HashMap<u64, (vtk::Series, f64)>>>,
+    /// The grains' positions at bonding, the origin of the frames' displacements.
+    reference: Vec<crate::math::Vec2>,
 }
 
 impl<'a> JobObserver<'a> {
@@ -438,6 +442,7 @@ impl<'a> JobObserver<'a> {
         job: &'a Job<'a>,
         monitor: &'a dyn Monitor,
         starts: &[Option<TestCheckpoint>],
+        specimen: &World,
     ) -> Result<Self> {
         let mut writers = HashMap::new();
         let confining = &job.params.protocol.confining;
@@ -469,6 +474,8 @@ impl<'a> JobObserver<'a> {
             writers,
             last: Mutex::new(last),
             specimen_saved: Mutex::new(false),
+            frames: job.params.output.vtk.as_ref().map(|_| Mutex::default()),
+            reference: specimen.discs.grains().iter().map(|d| d.pos).collect(),
         })
     }
 
@@ -537,6 +544,40 @@ impl Observer for JobObserver<'_> {
             .lock()
             .unwrap_or_else(|e| e.into_inner())
             .insert(state.confining().to_bits(), (Instant::now(), strain));
+        Ok(())
+    }
+
+    fn frame_due(&self, confining: f64, strain: f64) -> bool {
+        let (Some(frames), Some(vtk)) = (&self.frames, &self.job.params.output.vtk) else {
+            return false;
+        };
+        let frames = frames.lock().unwrap_or_else(|e| e.into_inner());
+        frames
+            .get(&confining.to_bits())
+            .is_none_or(|(_, last)| strain - last >= vtk.every_strain)
+    }
+
+    fn frame(&self, confining: f64, strain: f64, world: &World) -> Result<()> {
+        let Some(frames) = &self.frames else {
+            return Ok(());
+        };
+        let mut frames = frames.lock().unwrap_or_else(|e| e.into_inner());
+        let slot = match frames.entry(confining.to_bits()) {
+            std::collections::hash_map::Entry::Occupied(e) => e.into_mut(),
+            std::collections::hash_map::Entry::Vacant(e) => {
+                let dir = self
+                    .job
+                    .out
+                    .join("vtk")
+                    .join(format!("test_{}kpa", to_kpa(confining)));
+                e.insert((
+                    vtk::Series::new(&dir, self.reference.clone(), strain)?,
+                    strain,
+                ))
+            }
+        };
+        slot.0.write(world, strain)?;
+        slot.1 = strain;
         Ok(())
     }
 

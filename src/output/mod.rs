@@ -3,6 +3,7 @@
 
 pub mod plot;
 pub mod progress;
+pub mod vtk;
 
 use crate::error::{Error, Result};
 use crate::records::Record;

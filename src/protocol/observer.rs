@@ -4,6 +4,7 @@
 use super::test::TestCheckpoint;
 use crate::error::Result;
 use crate::records::Record;
+use crate::world::World;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 /// Progress reports from a running job; `()` reports nothing.
@@ -32,6 +33,18 @@ pub trait Observer: Monitor {
 
     /// Writes a test's checkpoint (when due, when the test ends, and on an interrupt).
     fn checkpoint(&self, _state: &TestCheckpoint) -> Result<()> {
+        Ok(())
+    }
+
+    /// Whether the test at `confining` should write a ParaView frame now, at axial strain
+    /// `strain` (asked every [`super::CHECK_EVERY`] steps of shearing).
+    fn frame_due(&self, _confining: f64, _strain: f64) -> bool {
+        false
+    }
+
+    /// Writes a ParaView frame of a test's `world` at axial strain `strain` (when due, and at
+    /// the start and end of every stage).
+    fn frame(&self, _confining: f64, _strain: f64, _world: &World) -> Result<()> {
         Ok(())
     }
 

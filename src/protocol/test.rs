@@ -100,6 +100,7 @@ impl TestState {
                 Stage::Consolidation(Consolidation::start(&mut world, confining, lateral))
             }
         };
+        observer.frame(confining, 0.0, &world)?;
         Ok(TestState {
             confining,
             world,
@@ -129,6 +130,7 @@ impl TestState {
             match &mut self.stage {
                 Stage::Consolidation(c) => {
                     if let Some(stop) = c.step(world, &mut pipeline, &sp, params, confining)? {
+                        observer.frame(confining, 0.0, world)?;
                         let done = (stop, c.steps);
                         let shear = Shearing::start(
                             world,
@@ -143,6 +145,8 @@ impl TestState {
                 }
                 Stage::Shearing(s) => {
                     if s.step(world, &mut pipeline, &sp, params, observer)? {
+                        let strain = s.progress(world, params) * params.protocol.final_strain;
+                        observer.frame(confining, strain, world)?;
                         observer.progress(&task, "shearing", 1.0);
                         let run = self.finish();
                         observer.checkpoint(&TestCheckpoint::Done(run.clone()))?;
@@ -166,7 +170,11 @@ impl TestState {
             Stage::Shearing(s) => {
                 let f = s.progress(&self.world, params);
                 observer.progress(task, "shearing", f);
-                f * params.protocol.final_strain
+                let strain = f * params.protocol.final_strain;
+                if observer.frame_due(self.confining, strain) {
+                    observer.frame(self.confining, strain, &self.world)?;
+                }
+                strain
             }
         };
         let interrupted = observer.interrupted();

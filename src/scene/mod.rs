@@ -542,6 +542,25 @@ pub struct Output {
     pub curves: bool,
     /// Write `specimen.csv`, the bonded specimen `x_m,y_m,radius_m` before consolidation.
     pub specimen: bool,
+    /// Write ParaView frames of every test (`vtk/test_<σ3>kpa/series.pvd`); `None` writes none.
+    pub vtk: Option<VtkOutput>,
+}
+
+/// ParaView output: a frame at the start of each test, at the end of consolidation, every
+/// `every_strain` of shearing and at its end.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct VtkOutput {
+    /// Axial strain between two frames of the shearing.
+    pub every_strain: f64,
+}
+
+impl Default for VtkOutput {
+    fn default() -> Self {
+        VtkOutput {
+            every_strain: 0.005,
+        }
+    }
 }
 
 impl Default for Output {
@@ -549,6 +568,7 @@ impl Default for Output {
         Output {
             curves: true,
             specimen: false,
+            vtk: None,
         }
     }
 }

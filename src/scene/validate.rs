@@ -46,7 +46,7 @@ pub fn validate(scene: &Scene, path: &Path) -> Result<Params> {
         bonding,
         protocol: protocol(&check, &scene.protocol, &scene.limits)?,
         numerics: numerics(&check, &scene.numerics)?,
-        output: scene.output.clone(),
+        output: output(&check, &scene.output, &scene.protocol)?,
     };
     resources(&check, &params, &scene.limits)?;
     Ok(params)
@@ -496,6 +496,26 @@ fn numerics(check: &Checker, n: &super::Numerics) -> Result<NumericsParams> {
         density_scaling: n.density_scaling,
         max_overlap_ratio: n.max_overlap_ratio,
     })
+}
+
+/// Most ParaView frames of one test's shearing.
+pub const MAX_FRAMES: f64 = 1.0e4;
+
+/// The `output` section.
+fn output(check: &Checker, o: &super::Output, p: &super::Protocol) -> Result<super::Output> {
+    if let Some(v) = &o.vtk {
+        let fewest = p.final_strain / MAX_FRAMES;
+        if !(v.every_strain >= fewest && v.every_strain.is_finite()) {
+            return Err(check.invalid(
+                "output.vtk.every_strain",
+                format!(
+                    "must be at least final_strain / {MAX_FRAMES} = {fewest:e} (at most {MAX_FRAMES} frames a test), got {}",
+                    num(v.every_strain)
+                ),
+            ));
+        }
+    }
+    Ok(o.clone())
 }
 
 /// The run's estimated needs against `limits`: particles, steps, memory, and wall moves per
