@@ -94,6 +94,12 @@ pub enum Command {
         #[arg(long, default_value = "out/merged")]
         out: PathBuf,
     },
+    /// Write the grains of a run's checkpoints as particle CSVs (`x_m,y_m,radius_m`, loadable
+    /// with `FromCsv`): the bonded specimen and every running test at its last checkpoint.
+    Snapshot {
+        /// Output folder of a run with checkpoints (`--checkpoint-every`, or interrupted).
+        dir: PathBuf,
+    },
     /// Draw the stress–strain, volumetric and Mohr-circle figures (SVG and PNG) of a run's or
     /// a sweep's output folder.
     Plot {
@@ -167,6 +173,12 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Merge { dirs, out } => {
             let report = crate::sweep::merge(&dirs, &out)?;
             print_sweep(&report, &out)
+        }
+        Command::Snapshot { dir } => {
+            for (file, what) in job::snapshot(&dir)? {
+                println!("{}: {what}", file.display());
+            }
+            Ok(())
         }
         Command::Plot { dir } => {
             let files = crate::output::plot::plot(&dir)?;

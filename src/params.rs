@@ -87,6 +87,8 @@ pub struct SpecimenParams {
     pub height: f64,
     /// Explicit particles `(centre, radius)` [m], or `None` to generate.
     pub particles: Option<Vec<(Vec2, f64)>>,
+    /// Grain friction of an imported packing's relaxation.
+    pub relax_friction: f64,
 }
 
 /// Material genesis in SI (SPEC §1).

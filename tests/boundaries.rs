@@ -53,7 +53,7 @@ fn oedometer_keeps_the_width_and_gives_k0_below_one() {
 #[test]
 fn a_specimen_written_out_loads_back_from_csv() {
     let params = common::params(&common::small_scene());
-    let (world, _) = protocol::prepare(&params, &()).unwrap();
+    let (world, original) = protocol::prepare(&params, &()).unwrap();
     let dir = tempfile::tempdir().unwrap();
     let file = dir.path().join("specimen.csv");
     loess_dem::output::write_particles(&file, world.discs.grains()).unwrap();
@@ -65,6 +65,11 @@ fn a_specimen_written_out_loads_back_from_csv() {
     let (a, b) = (world.discs.grain_area(), loaded.discs.grain_area());
     assert!((a - b).abs() < 1e-12 * a, "same solid area");
     assert!(report.bonds.contacts_at_bonding > 0);
+    // Relaxed with the contact friction, the jammed packing keeps its stress: the file
+    // drops the shear history, which friction rebuilds as the grains settle.
+    let before = original.stress_kpa;
+    let kept = report.stress_kpa / before;
+    assert!((kept - 1.0).abs() < 0.02, "{before} kPa became {} kPa", report.stress_kpa);
 }
 
 #[test]

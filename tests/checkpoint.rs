@@ -167,6 +167,16 @@ fn sigint_writes_a_checkpoint_and_resume_gives_the_uninterrupted_files() {
         "the curves so far are the start of the full ones"
     );
 
+    // The checkpoints give particle files, loadable as FromCsv.
+    let snap = loess_dem(d, &["snapshot", "cut"]).output().unwrap();
+    assert!(snap.status.success(), "{}", String::from_utf8_lossy(&snap.stderr));
+    let particles = std::fs::read_to_string(d.join("cut/snapshot_100kpa.csv")).unwrap();
+    assert!(particles.starts_with("x_m,y_m,radius_m\n"));
+    assert_eq!(
+        particles.lines().count() - 1,
+        summary["particles"].as_u64().unwrap() as usize
+    );
+
     // A new run into the interrupted folder is refused; resume continues it.
     let again = loess_dem(d, &["run", "s.ron", "--out", "cut", "--quiet"])
         .output()

@@ -197,6 +197,51 @@ pub fn resume(options: &JobOptions, monitor: &dyn Monitor) -> Result<Summary> {
     })
 }
 
+/// Writes the grains of the checkpoints in `out` as particle CSVs beside them: the bonded
+/// specimen (`snapshot_specimen.csv`) and each running test (`snapshot_<σ3>kpa.csv`);
+/// returns each file with what it holds.
+pub fn snapshot(out: &Path) -> Result<Vec<(PathBuf, String)>> {
+    let scene_path = out.join("scene.resolved.ron");
+    let scene = Scene::load(&scene_path)?;
+    let params = validate::validate(&scene, &scene_path)?;
+    let ron = scene.to_ron();
+    let mut written = Vec::new();
+    let specimen = checkpoint::specimen_path(out);
+    if specimen.exists() {
+        let saved: checkpoint::SpecimenCheckpoint = checkpoint::read(&specimen, &ron)?;
+        let file = out.join("snapshot_specimen.csv");
+        output::write_particles(&file, saved.world.discs.grains())?;
+        written.push((file, "the bonded specimen".to_string()));
+    }
+    for &s3 in &params.protocol.confining {
+        let path = checkpoint::test_path(out, s3);
+        if !path.exists() {
+            continue;
+        }
+        if let TestCheckpoint::Running(state) = checkpoint::read(&path, &ron)? {
+            let file = out.join(format!("snapshot_{}kpa.csv", to_kpa(s3)));
+            output::write_particles(&file, state.world.discs.grains())?;
+            let at = match &state.stage {
+                protocol::test::Stage::Consolidation(c) => {
+                    format!("consolidation, step {}", c.steps)
+                }
+                protocol::test::Stage::Shearing(s) => format!(
+                    "shearing, axial strain {:.5}",
+                    s.meter.axial_strain(&state.world)
+                ),
+            };
+            written.push((file, format!("σ3 = {} kPa, {at}", to_kpa(s3))));
+        }
+    }
+    if written.is_empty() {
+        return Err(Error::Input {
+            path: checkpoint::dir(out),
+            reason: "no checkpoint to take a snapshot of: run with --checkpoint-every".into(),
+        });
+    }
+    Ok(written)
+}
+
 /// Makes `out` ready for a new run: created if missing; refused if it holds anything,
 /// unless `force` clears it.
 fn prepare_folder(out: &Path, force: bool) -> Result<()> {

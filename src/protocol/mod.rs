@@ -240,15 +240,16 @@ fn pack(params: &Params, monitor: &dyn Monitor) -> Result<Packing> {
     }
 }
 
-/// An imported particle list keeps its radii: it settles frictionless in its box until the
-/// unbalanced-force ratio is under the generation's tolerance.
+/// An imported particle list keeps its radii: it relaxes in its fixed box, with the grain
+/// friction `specimen.relax_friction` (the contact's by default, so that a jammed packing
+/// keeps its stress), until the unbalanced-force ratio is under the generation's tolerance.
 fn settle_imported(
     world: &mut World,
     sp: &mut StepParams,
     params: &Params,
     monitor: &dyn Monitor,
 ) -> Result<(StopReason, u64)> {
-    sp.kinds.grain_friction = 0.0;
+    sp.kinds.grain_friction = params.specimen.relax_friction;
     let floor = REFERENCE_STRESS * 2.0 * world.discs.mean_grain_radius() * THICKNESS;
     let (tol, max) = (
         params.generation.equilibrium_ratio,

@@ -210,6 +210,10 @@ pub struct Specimen {
     pub height_mm: f64,
     /// Where the particles come from.
     pub particles: Particles,
+    /// Grain friction while an imported packing (`FromCsv`) relaxes in its fixed box to
+    /// `generation.equilibrium_ratio`: `None` is the contact's `fric`, so that a jammed
+    /// packing keeps its stress; `Some(0.0)` relaxes it frictionless.
+    pub relax_friction: Option<f64>,
 }
 
 impl Default for Specimen {
@@ -218,6 +222,7 @@ impl Default for Specimen {
             width_mm: 39.1,
             height_mm: 80.0,
             particles: Particles::Generate,
+            relax_friction: None,
         }
     }
 }

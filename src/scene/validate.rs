@@ -33,8 +33,8 @@ pub fn validate(scene: &Scene, path: &Path) -> Result<Params> {
     name(&check, &scene.name)?;
     limits(&check, &scene.limits)?;
     let material = material(&check, &scene.material)?;
-    let specimen = specimen(&check, &scene.specimen, &material, &scene.limits)?;
     let (law, bonding) = contact(&check, &scene.contact)?;
+    let specimen = specimen(&check, &scene.specimen, &material, &scene.limits, law.fric)?;
     let params = Params {
         name: scene.name.clone(),
         seed: scene.seed,
@@ -186,6 +186,7 @@ fn specimen(
     s: &super::Specimen,
     material: &MaterialParams,
     limits: &Limits,
+    fric: f64,
 ) -> Result<SpecimenParams> {
     let width = check.positive_si("specimen.width_mm", s.width_mm, MM)?;
     let height = check.positive_si("specimen.height_mm", s.height_mm, MM)?;
@@ -227,10 +228,14 @@ fn specimen(
             ),
         ));
     }
+    if let Some(f) = s.relax_friction {
+        check.non_negative("specimen.relax_friction", f)?;
+    }
     Ok(SpecimenParams {
         width,
         height,
         particles,
+        relax_friction: s.relax_friction.unwrap_or(fric),
     })
 }
 
