@@ -203,6 +203,8 @@ pub struct ProtocolParams {
     pub confining: Vec<f64>,
     /// Platen speed [m/s].
     pub loading_rate: f64,
+    /// Whether only the top platen moves while shearing.
+    pub top_only: bool,
     /// Platen ramp-up as elastic wave transits of the specimen height.
     pub loading_ramp_transits: f64,
     /// Final axial strain.

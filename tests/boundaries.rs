@@ -115,3 +115,22 @@ impl protocol::Observer for Last {
         Ok(())
     }
 }
+
+#[test]
+fn the_top_platen_alone_takes_twice_the_time_to_the_same_strain() {
+    let mut scene = common::small_scene();
+    scene.protocol.final_strain = 0.002;
+    scene.protocol.loading_ramp_transits = 0.0;
+    let both = common::params(&scene);
+    scene.protocol.platen_motion = Some(loess_dem::scene::PlatenMotion::Top);
+    let top = common::params(&scene);
+    let (world, _) = protocol::prepare(&both, &()).unwrap();
+    let time_to_end = |params| {
+        let run = protocol::run_test(world.clone(), 100e3, params, &()).unwrap();
+        let last = run.records.last().unwrap().clone();
+        last.time_s / last.axial_strain
+    };
+    // One platen at the loading rate closes the height at half the rate of two.
+    let ratio = time_to_end(&top) / time_to_end(&both);
+    assert!((ratio - 2.0).abs() < 0.02, "time ratio {ratio}");
+}

@@ -7,7 +7,6 @@ use super::observer::Observer;
 use crate::error::Result;
 use crate::params::Params;
 use crate::records::{Record, StressMeter};
-use crate::scene::TestKind;
 use crate::step::{StepParams, StepPipeline};
 use crate::world::{LateralDrive, PlatenDrive, World};
 use serde::{Deserialize, Serialize};
@@ -78,8 +77,10 @@ impl Shearing {
         } else {
             p.loading_rate * elapsed / self.ramp
         };
-        let top_only = p.test == TestKind::Oedometer;
-        world.control.platens = PlatenDrive::Velocity { speed, top_only };
+        world.control.platens = PlatenDrive::Velocity {
+            speed,
+            top_only: p.top_only,
+        };
         pipeline.step(world, sp)?;
         self.steps += 1;
         self.meter.accumulate(world);

@@ -3,7 +3,6 @@
 //! prints it.
 
 use crate::params::{LateralParams, Params, THICKNESS};
-use crate::scene::TestKind;
 use crate::step::law::linear;
 
 /// Core time of one disc for one step [s], measured on the reference biaxial test (6,811
@@ -76,9 +75,10 @@ impl Estimate {
             .numerics
             .fixed_dt
             .unwrap_or(p.numerics.dt_safety * dt_crit);
-        let travel = match p.protocol.test {
-            TestKind::Biaxial => 0.5 * p.protocol.final_strain * h,
-            TestKind::Oedometer => p.protocol.final_strain * h,
+        // Each moving platen covers its share of the height change.
+        let travel = match p.protocol.top_only {
+            false => 0.5 * p.protocol.final_strain * h,
+            true => p.protocol.final_strain * h,
         };
         let shear_steps = travel / p.protocol.loading_rate / dt;
         let tests = p.protocol.confining.len() as f64;

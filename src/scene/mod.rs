@@ -451,8 +451,11 @@ pub struct Protocol {
     pub test: TestKind,
     /// Confining pressures σ3 [kPa]; one biaxial test each, run in parallel.
     pub confining_kpa: Vec<f64>,
-    /// Speed of each platen toward the specimen centre during shearing [m/s].
+    /// Speed of each moving platen toward the specimen centre during shearing [m/s].
     pub loading_rate_m_s: f64,
+    /// Which platens move while shearing; `None` is the test's convention (both for
+    /// `Biaxial`, the top one for `Oedometer`).
+    pub platen_motion: Option<PlatenMotion>,
     /// The platens ramp up to the loading rate over this many elastic wave transits of the
     /// specimen height (0 = start at full speed); peaks count after the ramp.
     pub loading_ramp_transits: f64,
@@ -486,6 +489,7 @@ impl Default for Protocol {
             test: TestKind::Biaxial,
             confining_kpa: vec![100.0, 200.0, 300.0, 400.0],
             loading_rate_m_s: 0.02,
+            platen_motion: None,
             loading_ramp_transits: 3.0,
             final_strain: 0.15,
             post_peak_stop: None,
@@ -498,6 +502,15 @@ impl Default for Protocol {
             modulus_window: [0.1, 0.5],
         }
     }
+}
+
+/// Which platens move while shearing.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum PlatenMotion {
+    /// Both platens toward the centre, each at the loading rate.
+    Both,
+    /// The top platen down at the loading rate, the bottom one fixed (most codes and labs).
+    Top,
 }
 
 /// Kind of laboratory test.

@@ -453,6 +453,10 @@ fn protocol(check: &Checker, p: &super::Protocol, limits: &Limits) -> Result<Pro
         test: p.test,
         confining,
         loading_rate: p.loading_rate_m_s,
+        top_only: match p.platen_motion {
+            Some(m) => m == super::PlatenMotion::Top,
+            None => p.test == super::TestKind::Oedometer,
+        },
         loading_ramp_transits: p.loading_ramp_transits,
         final_strain: p.final_strain,
         post_peak_stop: p.post_peak_stop,
