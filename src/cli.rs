@@ -276,6 +276,20 @@ fn report(
             mc.cohesion_kpa, mc.friction_angle_deg, mc.r2
         );
     }
+    if let Some(k0) = &summary.oedometer {
+        for p in &k0.points {
+            println!(
+                "  ε_a = {:.4}: σ1 {:.1} kPa (top {:.1}, bottom {:.1}), σ3 {:.1} kPa, K0 {:.3}, M {:.0} kPa",
+                p.axial_strain,
+                p.sigma1_kpa,
+                p.sigma_top_kpa,
+                p.sigma_bottom_kpa,
+                p.sigma3_kpa,
+                p.k0,
+                p.constrained_modulus_kpa
+            );
+        }
+    }
     if let Some(note) = &summary.mohr_coulomb_note {
         println!("  Mohr–Coulomb: none, {note}");
     }

@@ -56,6 +56,8 @@ fn curve(points: &[(f64, f64)]) -> Vec<Record> {
             sigma1_kpa: q + 100.0,
             sigma3_kpa: 100.0,
             deviatoric_kpa: q,
+            sigma_top_kpa: q + 100.0,
+            sigma_bottom_kpa: q + 100.0,
             bonds_intact: 0,
             bonds_broken_tension: 0,
             bonds_broken_shear: 0,

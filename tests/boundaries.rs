@@ -69,7 +69,11 @@ fn a_specimen_written_out_loads_back_from_csv() {
     // drops the shear history, which friction rebuilds as the grains settle.
     let before = original.stress_kpa;
     let kept = report.stress_kpa / before;
-    assert!((kept - 1.0).abs() < 0.02, "{before} kPa became {} kPa", report.stress_kpa);
+    assert!(
+        (kept - 1.0).abs() < 0.02,
+        "{before} kPa became {} kPa",
+        report.stress_kpa
+    );
 }
 
 #[test]
@@ -133,4 +137,39 @@ fn the_top_platen_alone_takes_twice_the_time_to_the_same_strain() {
     // One platen at the loading rate closes the height at half the rate of two.
     let ratio = time_to_end(&top) / time_to_end(&both);
     assert!((ratio - 2.0).abs() < 0.02, "time ratio {ratio}");
+}
+
+#[test]
+fn the_oedometer_is_one_k0_test_and_its_frictional_walls_carry_load() {
+    let mut scene = common::small_scene();
+    scene.protocol.test = TestKind::Oedometer;
+    scene.protocol.confining_kpa = vec![100.0, 200.0];
+    scene.protocol.final_strain = 0.004;
+    scene.contact.bond.bond_rate = 0.0;
+    scene.boundary.lateral = loess_dem::scene::Lateral::RigidWalls { friction: 0.5 };
+    let tmp = tempfile::tempdir().unwrap();
+    let options = loess_dem::job::JobOptions {
+        threads: Some(1),
+        ..loess_dem::job::JobOptions::new(tmp.path().join("out"))
+    };
+    let summary =
+        loess_dem::job::run(&scene, std::path::Path::new("<test>"), &options, &()).unwrap();
+    assert!(summary.tests.is_empty() && summary.mohr_coulomb.is_none());
+    let k0 = summary.oedometer.expect("an oedometer summary");
+    let end = k0.points.last().unwrap();
+    assert!((end.axial_strain - 0.004).abs() < 1e-4, "{end:?}");
+    assert!(end.k0 > 0.0 && end.k0 < 1.0, "{end:?}");
+    assert!(end.constrained_modulus_kpa > 0.0, "{end:?}");
+    // Wall friction holds part of the load up: the moving top platen reads more than the
+    // fixed bottom one.
+    assert!(end.sigma_top_kpa > end.sigma_bottom_kpa, "{end:?}");
+    let curves = std::fs::read_to_string(tmp.path().join("out/curves.csv")).unwrap();
+    let rows: Vec<&str> = curves.lines().skip(1).collect();
+    let confining = |r: &str| r.split(',').next().unwrap().parse::<f64>().unwrap();
+    assert!(
+        rows.iter().all(|r| confining(r) == 0.0),
+        "one test, no confining pressure"
+    );
+    let contacts_at_start: usize = rows[0].rsplit(',').next().unwrap().parse().unwrap();
+    assert!(contacts_at_start > 0, "record 0 counts the contacts");
 }

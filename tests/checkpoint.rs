@@ -169,7 +169,11 @@ fn sigint_writes_a_checkpoint_and_resume_gives_the_uninterrupted_files() {
 
     // The checkpoints give particle files, loadable as FromCsv.
     let snap = loess_dem(d, &["snapshot", "cut"]).output().unwrap();
-    assert!(snap.status.success(), "{}", String::from_utf8_lossy(&snap.stderr));
+    assert!(
+        snap.status.success(),
+        "{}",
+        String::from_utf8_lossy(&snap.stderr)
+    );
     let particles = std::fs::read_to_string(d.join("cut/snapshot_100kpa.csv")).unwrap();
     assert!(particles.starts_with("x_m,y_m,radius_m\n"));
     assert_eq!(

@@ -66,6 +66,71 @@ pub struct TestSummary {
     pub wall_seconds: f64,
 }
 
+/// Axial strains at which an oedometer test is summarised (those up to its final strain,
+/// and the final strain).
+pub const OEDOMETER_STRAINS: [f64; 6] = [0.0025, 0.005, 0.01, 0.02, 0.05, 0.1];
+
+/// An oedometer (K0) test at one axial strain.
+#[derive(Debug, Clone, Serialize)]
+pub struct OedometerPoint {
+    /// Axial strain of the record.
+    pub axial_strain: f64,
+    /// Mean axial stress of the two platens [kPa].
+    pub sigma1_kpa: f64,
+    /// Axial stress on the top platen [kPa].
+    pub sigma_top_kpa: f64,
+    /// Axial stress on the bottom platen [kPa].
+    pub sigma_bottom_kpa: f64,
+    /// Lateral stress on the fixed walls [kPa].
+    pub sigma3_kpa: f64,
+    /// K0 = σ3 / σ1.
+    pub k0: f64,
+    /// Constrained modulus, the secant `(σ1 − σ1,0) / ε_a` from the start [kPa].
+    pub constrained_modulus_kpa: f64,
+}
+
+/// The oedometer test's summary: the points of [`OEDOMETER_STRAINS`], steps and time.
+#[derive(Debug, Clone, Serialize)]
+pub struct OedometerSummary {
+    /// The test at each summary strain reached (the first record at or past it).
+    pub points: Vec<OedometerPoint>,
+    /// Steps of the loading.
+    pub steps: u64,
+    /// Time step [s].
+    pub dt_s: f64,
+    /// Wall-clock time of the test [s].
+    pub wall_seconds: f64,
+}
+
+impl OedometerSummary {
+    fn of(run: &TestRun, secs: f64, final_strain: f64) -> Self {
+        let start = &run.records[0];
+        let targets = OEDOMETER_STRAINS
+            .iter()
+            .copied()
+            .filter(|&e| e < final_strain)
+            .chain([final_strain]);
+        let points = targets
+            .filter_map(|e| run.records.iter().find(|r| r.axial_strain + 1e-12 >= e))
+            .map(|r| OedometerPoint {
+                axial_strain: r.axial_strain,
+                sigma1_kpa: r.sigma1_kpa,
+                sigma_top_kpa: r.sigma_top_kpa,
+                sigma_bottom_kpa: r.sigma_bottom_kpa,
+                sigma3_kpa: r.sigma3_kpa,
+                k0: r.sigma3_kpa / r.sigma1_kpa,
+                constrained_modulus_kpa: (r.sigma1_kpa - start.sigma1_kpa) / r.axial_strain,
+            })
+            .collect();
+        OedometerSummary {
+            points,
+            steps: run.steps[1],
+            dt_s: run.dt,
+            wall_seconds: secs,
+        }
+    }
+}
+
 /// How a job ended.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "lowercase")]
@@ -95,8 +160,10 @@ pub struct Summary {
     pub density_scaling: f64,
     /// Generation and bonding report.
     pub specimen: SpecimenReport,
-    /// One entry per confining pressure that finished, in scene order.
+    /// One entry per confining pressure that finished, in scene order (biaxial tests).
     pub tests: Vec<TestSummary>,
+    /// The oedometer test, when the scene's test is one.
+    pub oedometer: Option<OedometerSummary>,
     /// Mohr–Coulomb fit over the finished tests (≥ 3 pressures), or null.
     pub mohr_coulomb: Option<mohr_coulomb::MohrCoulomb>,
     /// Why there is no Mohr–Coulomb fit of a biaxial series, or null.
@@ -407,10 +474,19 @@ impl<'a> Job<'a> {
             output::join_curves(&parts, &out.join("curves.csv"))?;
         }
         let mut tests = Vec::new();
+        let mut oedometer = None;
         let mut failed = Vec::new();
         let mut first_error = None;
+        let k0 = params.protocol.test == crate::scene::TestKind::Oedometer;
         for (&s3, (run, secs)) in params.protocol.confining.iter().zip(runs) {
             match run {
+                Ok(run) if k0 => {
+                    oedometer = Some(OedometerSummary::of(
+                        &run,
+                        secs,
+                        params.protocol.final_strain,
+                    ))
+                }
                 Ok(run) => tests.push(summarise(&run, &specimen, params, secs)),
                 Err(e) => {
                     failed.push(FailedTest {
@@ -448,6 +524,7 @@ impl<'a> Job<'a> {
             mohr_coulomb_note: fit.err().flatten(),
             specimen,
             tests,
+            oedometer,
             failed,
         };
         output::write_json(&out.join("summary.json"), &summary)?;

@@ -336,6 +336,12 @@ fn set_boundaries(
     grain_friction: f64,
 ) -> LateralDrive {
     let lateral = if params.protocol.test == TestKind::Oedometer {
+        // Fixed lateral walls, with the scene's wall friction when it gives rigid walls.
+        if let LateralParams::RigidWalls { friction } = params.boundary.lateral {
+            for role in [WallRole::Left, WallRole::Right] {
+                world.walls.get_mut(role).friction = friction;
+            }
+        }
         LateralDrive::Fixed
     } else {
         match params.boundary.lateral {

@@ -2,6 +2,17 @@
 
 use crate::units::to_kpa;
 use crate::world::World;
+use crate::world::walls::WallRole;
+
+/// The stresses a record averages: σ1, σ3, and the top and bottom platens' [Pa].
+fn stresses(world: &World) -> [f64; 4] {
+    [
+        world.axial_stress(),
+        world.lateral_stress(),
+        world.platen_stress(WallRole::Top),
+        world.platen_stress(WallRole::Bottom),
+    ]
+}
 use serde::{Deserialize, Serialize};
 
 /// One row of `curves.csv` (SPEC §4); column names are the field names.
@@ -23,6 +34,13 @@ pub struct Record {
     pub sigma3_kpa: f64,
     /// Deviatoric stress `σ1 − σ3` [kPa].
     pub deviatoric_kpa: f64,
+    /// Axial stress on the top platen alone [kPa], mean over the same steps (0 when read
+    /// from a file written before the column existed).
+    #[serde(default)]
+    pub sigma_top_kpa: f64,
+    /// Axial stress on the bottom platen alone [kPa], mean over the same steps.
+    #[serde(default)]
+    pub sigma_bottom_kpa: f64,
     /// Bonds still intact.
     pub bonds_intact: usize,
     /// Bonds broken in tension so far.
@@ -41,7 +59,8 @@ pub struct StressMeter {
     height0: f64,
     area0: f64,
     time0: f64,
-    sum: [f64; 2],
+    /// Running sums of σ1, σ3, σ_top and σ_bottom [Pa].
+    sum: [f64; 4],
     samples: usize,
 }
 
@@ -53,7 +72,7 @@ impl StressMeter {
             height0: world.height(),
             area0: world.enclosed_area(),
             time0: world.clock.time,
-            sum: [0.0; 2],
+            sum: [0.0; 4],
             samples: 0,
         }
     }
@@ -65,8 +84,9 @@ impl StressMeter {
 
     /// Adds the current stresses to the running means.
     pub fn accumulate(&mut self, world: &World) {
-        self.sum[0] += world.axial_stress();
-        self.sum[1] += world.lateral_stress();
+        for (sum, s) in self.sum.iter_mut().zip(stresses(world)) {
+            *sum += s;
+        }
         self.samples += 1;
     }
 
@@ -78,12 +98,12 @@ impl StressMeter {
     /// A record of the current state with the stresses averaged since the last record
     /// (the current values when nothing was accumulated), then restarts the means.
     pub fn record(&mut self, world: &World) -> Record {
-        let [s1, s3] = if self.samples == 0 {
-            [world.axial_stress(), world.lateral_stress()]
+        let [s1, s3, top, bottom] = if self.samples == 0 {
+            stresses(world)
         } else {
             self.sum.map(|s| s / self.samples as f64)
         };
-        self.sum = [0.0; 2];
+        self.sum = [0.0; 4];
         self.samples = 0;
         let b = &world.bonds;
         Record {
@@ -95,6 +115,8 @@ impl StressMeter {
             sigma1_kpa: to_kpa(s1),
             sigma3_kpa: to_kpa(s3),
             deviatoric_kpa: to_kpa(s1 - s3),
+            sigma_top_kpa: to_kpa(top),
+            sigma_bottom_kpa: to_kpa(bottom),
             bonds_intact: b.intact(),
             bonds_broken_tension: b.broken_tension,
             bonds_broken_shear: b.broken_shear,

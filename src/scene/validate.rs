@@ -449,6 +449,10 @@ fn protocol(check: &Checker, p: &super::Protocol, limits: &Limits) -> Result<Pro
             format!("needs 0 <= low < high <= 1, got [{lo}, {hi}]"),
         ));
     }
+    // The oedometer has no confining pressure: one test, its lateral stress measured.
+    if p.test == super::TestKind::Oedometer {
+        confining = vec![0.0];
+    }
     Ok(ProtocolParams {
         test: p.test,
         confining,

@@ -188,10 +188,13 @@ impl World {
 
     /// Axial stress σ1 [Pa]: mean platen reaction over the current width (SPEC §4).
     pub fn axial_stress(&self) -> f64 {
-        let f = 0.5
-            * (self.walls.get(WallRole::Bottom).normal_force()
-                + self.walls.get(WallRole::Top).normal_force());
-        f / (self.width() * THICKNESS)
+        0.5 * (self.platen_stress(WallRole::Bottom) + self.platen_stress(WallRole::Top))
+    }
+
+    /// The axial stress on one platen [Pa]: its reaction over the current width (with
+    /// frictional lateral walls the top and bottom ones differ).
+    pub fn platen_stress(&self, role: WallRole) -> f64 {
+        self.walls.get(role).normal_force() / (self.width() * THICKNESS)
     }
 
     /// Lateral stress σ3 measured on the boundary [Pa]: the grains' push on the membrane chains
@@ -212,11 +215,14 @@ impl World {
         c.force_n != 0.0 || c.force_s != 0.0
     }
 
-    /// Force-carrying grain–grain contacts in the last step.
+    /// Grain–grain contacts that carried force in the last step or hold a bond (a bond
+    /// installed stress-free is a contact before it carries anything).
     pub fn grain_contacts(&self) -> usize {
         self.contacts
             .iter()
-            .filter(|c| self.discs.is_grain(c.j as usize) && Self::carries_force(c))
+            .filter(|c| {
+                self.discs.is_grain(c.j as usize) && (Self::carries_force(c) || c.is_bonded())
+            })
             .count()
     }
 
