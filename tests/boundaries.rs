@@ -173,3 +173,35 @@ fn the_oedometer_is_one_k0_test_and_its_frictional_walls_carry_load() {
     let contacts_at_start: usize = rows[0].rsplit(',').next().unwrap().parse().unwrap();
     assert!(contacts_at_start > 0, "record 0 counts the contacts");
 }
+
+#[test]
+fn the_rigid_wall_servo_holds_sigma3_while_the_specimen_dilates_with_dashpots_on() {
+    let mut scene = common::small_scene();
+    scene.boundary.lateral = loess_dem::scene::Lateral::RigidWalls { friction: 0.0 };
+    scene.contact.bond.bond_rate = 0.5;
+    scene.contact.damping.viscous_normal = 0.3;
+    scene.protocol.final_strain = 0.02;
+    let params = common::params(&scene);
+    let (world, _) = protocol::prepare(&params, &()).unwrap();
+    let run = protocol::run_test(world, 100e3, &params, &()).unwrap();
+    let r = &run.records;
+    // Dilating: the volume grows from record to record over the second half.
+    let dilating: Vec<_> = r
+        .windows(2)
+        .filter(|w| w[1].volumetric_strain < w[0].volumetric_strain)
+        .map(|w| &w[1])
+        .collect();
+    assert!(dilating.len() >= r.len() / 2, "the specimen dilates");
+    let mean = dilating.iter().map(|r| r.sigma3_kpa).sum::<f64>() / dilating.len() as f64;
+    // A proportional servo lagged 14 % here; the integral holds the mean to 0.5 %. Single
+    // records of this 435-disc specimen jump by a few % when bonds break in a burst.
+    assert!(
+        (mean / 100.0 - 1.0).abs() < 0.005,
+        "mean σ3 {mean} kPa while dilating"
+    );
+    let worst = r
+        .iter()
+        .map(|r| (r.sigma3_kpa / 100.0 - 1.0).abs())
+        .fold(0.0, f64::max);
+    assert!(worst < 0.04, "a record's σ3 is {:.1} % off", 100.0 * worst);
+}

@@ -358,7 +358,10 @@ fn set_boundaries(
                 for role in [WallRole::Left, WallRole::Right] {
                     world.walls.get_mut(role).friction = friction;
                 }
-                LateralDrive::Servo { target: confining }
+                LateralDrive::Servo {
+                    target: confining,
+                    integral: 0.0,
+                }
             }
         }
     };

@@ -218,6 +218,7 @@ pub fn wall_pass(
     for w in &mut walls.walls {
         w.force = Vec2::zeros();
         w.stiffness = 0.0;
+        w.damping = 0.0;
     }
     for c in contacts.iter_mut() {
         let wall = &mut walls.walls[c.i as usize];
@@ -235,5 +236,6 @@ pub fn wall_pass(
         forces[j].torque -= p.torque_b;
         wall.force -= p.force;
         wall.stiffness += c.kn;
+        wall.damping += c.cn;
     }
 }

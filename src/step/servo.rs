@@ -30,14 +30,12 @@ pub fn drive(world: &mut World, servo: &ServoParams, dt: f64) {
         }
     };
     let lateral_speed = match control.lateral {
-        LateralDrive::Servo { target } => servo_speed(
-            world,
-            [WallRole::Left, WallRole::Right],
-            target,
-            height,
-            servo,
-            dt,
-        ),
+        LateralDrive::Servo { target, integral } => {
+            let pair = [WallRole::Left, WallRole::Right];
+            let (speed, integral) = pi_speed(world, pair, target, integral, height, servo, dt);
+            world.control.lateral = LateralDrive::Servo { target, integral };
+            speed
+        }
         LateralDrive::Fixed | LateralDrive::Membrane => 0.0,
     };
     let speeds = [
@@ -56,8 +54,13 @@ pub fn drive(world: &mut World, servo: &ServoParams, dt: f64) {
     }
 }
 
+/// Steps of the lateral servo's integral time: long beside the proportional response (one
+/// step at α = 1), short beside a test (10⁵–10⁶ steps).
+pub const INTEGRAL_STEPS: f64 = 10.0;
+
 /// Inward speed of both walls of a pair, `G (σ_target − σ)`, with the stable gain
-/// `G = α A / (k Δt)` (k: mean contact stiffness on the two walls), capped.
+/// `G = α A / (k Δt + c)` (k, c: mean contact stiffness and dashpot on the two walls: a
+/// wall step `v Δt` changes the force by `k v Δt + c v`), capped.
 fn servo_speed(
     world: &World,
     pair: [WallRole; 2],
@@ -66,16 +69,61 @@ fn servo_speed(
     servo: &ServoParams,
     dt: f64,
 ) -> f64 {
-    let [a, b] = pair.map(|r| world.walls.get(r));
-    let area = length * THICKNESS;
-    let stress = 0.5 * (a.normal_force() + b.normal_force()) / area;
-    let stiffness = 0.5 * (a.stiffness + b.stiffness);
-    let speed = if stiffness > 0.0 {
-        servo.gain * area * (target - stress) / (stiffness * dt)
-    } else if target > stress {
+    let (error, area, response) = error_and_response(world, pair, target, length, dt);
+    let speed = if response > 0.0 {
+        servo.gain * area * error / response
+    } else if error > 0.0 {
         servo.max_velocity
     } else {
         0.0
     };
     speed.clamp(-servo.max_velocity, servo.max_velocity)
+}
+
+/// [`servo_speed`] with an integral term, `G (e + I)`, `I += e / INTEGRAL_STEPS` each step,
+/// so that σ3 holds its target while the specimen dilates (a proportional servo lags by
+/// `v / G`). The integral stops growing while the speed is capped (no wind-up). Returns the
+/// speed and the new integral.
+fn pi_speed(
+    world: &World,
+    pair: [WallRole; 2],
+    target: f64,
+    integral: f64,
+    length: f64,
+    servo: &ServoParams,
+    dt: f64,
+) -> (f64, f64) {
+    let (error, area, response) = error_and_response(world, pair, target, length, dt);
+    if response <= 0.0 {
+        return (
+            servo_speed(world, pair, target, length, servo, dt),
+            integral,
+        );
+    }
+    let next = integral + error / INTEGRAL_STEPS;
+    let speed = servo.gain * area * (error + next) / response;
+    if speed.abs() > servo.max_velocity {
+        (
+            speed.clamp(-servo.max_velocity, servo.max_velocity),
+            integral,
+        )
+    } else {
+        (speed, next)
+    }
+}
+
+/// The stress error `σ_target − σ` of a wall pair [Pa], its area, and its force response to
+/// a unit speed over a step, `k Δt + c` [N s/m] (0 without a contact).
+fn error_and_response(
+    world: &World,
+    pair: [WallRole; 2],
+    target: f64,
+    length: f64,
+    dt: f64,
+) -> (f64, f64, f64) {
+    let [a, b] = pair.map(|r| world.walls.get(r));
+    let area = length * THICKNESS;
+    let stress = 0.5 * (a.normal_force() + b.normal_force()) / area;
+    let response = 0.5 * (a.stiffness + b.stiffness) * dt + 0.5 * (a.damping + b.damping);
+    (target - stress, area, response)
 }

@@ -61,10 +61,13 @@ pub enum PlatenDrive {
 pub enum LateralDrive {
     /// Rigid walls at rest.
     Fixed,
-    /// Rigid walls under a stress servo [Pa].
+    /// Rigid walls under a proportional–integral stress servo.
     Servo {
         /// Target stress [Pa].
         target: f64,
+        /// The servo's integral: the sum of the stress errors over the steps, divided by the
+        /// integral time in steps [Pa].
+        integral: f64,
     },
     /// The membrane, loaded by its own pressure.
     Membrane,

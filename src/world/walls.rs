@@ -35,6 +35,9 @@ pub struct Wall {
     pub force: Vec2,
     /// Sum of the normal stiffnesses of its contacts in the last step [N/m] (servo gain).
     pub stiffness: f64,
+    /// Sum of the normal dashpot coefficients of its contacts in the last step [N s/m]
+    /// (servo gain).
+    pub damping: f64,
 }
 
 impl Wall {
@@ -82,6 +85,7 @@ impl WallSet {
             active: true,
             force: Vec2::zeros(),
             stiffness: 0.0,
+            damping: 0.0,
         };
         let platen = Vec2::new(2.0 * width, h);
         let lateral = Vec2::new(h, 2.0 * height);
