@@ -583,7 +583,8 @@ fn resources(check: &Checker, p: &Params, limits: &Limits) -> Result<()> {
             return Err(check.invalid(
                 field,
                 format!(
-                    "{v} m/s moves a wall by more than {MAX_WALL_STEP} of the smallest radius in one step of {:.3e} s; at most {reach:.3e} m/s",
+                    "{} m/s moves a wall by more than {MAX_WALL_STEP} of the smallest radius in one step of {:.3e} s; at most {reach:.3e} m/s",
+                    num(v),
                     e.dt
                 ),
             ));

@@ -191,7 +191,10 @@ impl World {
 
     /// Axial stress σ1 [Pa]: mean platen reaction over the current width (SPEC §4).
     pub fn axial_stress(&self) -> f64 {
-        0.5 * (self.platen_stress(WallRole::Bottom) + self.platen_stress(WallRole::Top))
+        let f = 0.5
+            * (self.walls.get(WallRole::Bottom).normal_force()
+                + self.walls.get(WallRole::Top).normal_force());
+        f / (self.width() * THICKNESS)
     }
 
     /// The axial stress on one platen [Pa]: its reaction over the current width (with
