@@ -1,7 +1,6 @@
 //! Bond installation (SPEC §2, Eq. 6) and the neighbour lists it relies on, against brute force.
 
 mod common;
-use loess_dem::protocol;
 use loess_dem::specimen::bonds;
 use loess_dem::world::World;
 use loess_dem::world::contacts::Bond;
@@ -23,7 +22,7 @@ fn brute_force_pairs(world: &World, gap: f64) -> Vec<(u32, u32)> {
 #[test]
 fn installed_bond_rate_is_exact_for_every_target() {
     let params = common::params(&common::small_scene());
-    let (world, report) = protocol::prepare(&params, &()).expect("small specimen prepares");
+    let (world, report) = common::prepare(&params);
     let gap = params.bonding.gap_ratio * world.discs.mean_grain_radius();
     let expected = brute_force_pairs(&world, gap);
     assert_eq!(
@@ -63,7 +62,7 @@ fn installed_bond_rate_is_exact_for_every_target() {
 #[test]
 fn verlet_list_holds_every_pair_within_the_skin() {
     let params = common::params(&common::small_scene());
-    let (world, _) = protocol::prepare(&params, &()).expect("small specimen prepares");
+    let (world, _) = common::prepare(&params);
     let skin = params.numerics.skin_ratio * world.discs.mean_grain_radius();
     let listed: Vec<(u32, u32)> = world.contacts.iter().map(|c| (c.i, c.j)).collect();
     assert!(

@@ -12,7 +12,7 @@ fn rigid_servo_walls_hold_the_confining_pressure() {
     let mut scene = common::small_scene();
     scene.boundary.lateral = Lateral::RigidWalls { friction: 0.0 };
     let params = common::params(&scene);
-    let (world, _) = protocol::prepare(&params, &()).unwrap();
+    let (world, _) = common::prepare(&params);
     let run = protocol::run_test(world, 150.0e3, &params, &()).unwrap();
     let shear = &run.records[1..];
     let mean = shear.iter().map(|r| r.sigma3_kpa).sum::<f64>() / shear.len() as f64;
@@ -32,7 +32,7 @@ fn oedometer_keeps_the_width_and_gives_k0_below_one() {
     scene.contact.bond.bond_rate = 0.0;
     scene.protocol.final_strain = 0.004;
     let params = common::params(&scene);
-    let (world, _) = protocol::prepare(&params, &()).unwrap();
+    let (world, _) = common::prepare(&params);
     let width = world.width();
     let last = Last(std::sync::Mutex::new(None));
     let run = protocol::run_test(world, 0.0, &params, &last).unwrap();
@@ -53,14 +53,14 @@ fn oedometer_keeps_the_width_and_gives_k0_below_one() {
 #[test]
 fn a_specimen_written_out_loads_back_from_csv() {
     let params = common::params(&common::small_scene());
-    let (world, original) = protocol::prepare(&params, &()).unwrap();
+    let (world, original) = common::prepare(&params);
     let dir = tempfile::tempdir().unwrap();
     let file = dir.path().join("specimen.csv");
     loess_dem::output::write_particles(&file, world.discs.grains()).unwrap();
     let mut scene = common::small_scene();
     scene.specimen.particles = Particles::FromCsv(file);
     let params = common::params(&scene);
-    let (loaded, report) = protocol::prepare(&params, &()).unwrap();
+    let (loaded, report) = common::prepare(&params);
     assert_eq!(loaded.discs.grains, world.discs.grains);
     let (a, b) = (world.discs.grain_area(), loaded.discs.grain_area());
     assert!((a - b).abs() < 1e-12 * a, "same solid area");
@@ -79,7 +79,7 @@ fn a_specimen_written_out_loads_back_from_csv() {
 #[test]
 fn a_snapshot_continues_bit_for_bit_with_a_fresh_pipeline() {
     let params = common::params(&common::small_scene());
-    let (mut world, _) = protocol::prepare(&params, &()).unwrap();
+    let (mut world, _) = common::prepare(&params);
     world.control.platens = loess_dem::world::PlatenDrive::Velocity {
         speed: 0.05,
         top_only: false,
@@ -128,7 +128,7 @@ fn the_top_platen_alone_takes_twice_the_time_to_the_same_strain() {
     let both = common::params(&scene);
     scene.protocol.platen_motion = Some(loess_dem::scene::PlatenMotion::Top);
     let top = common::params(&scene);
-    let (world, _) = protocol::prepare(&both, &()).unwrap();
+    let (world, _) = common::prepare(&both);
     let time_to_end = |params| {
         let run = protocol::run_test(world.clone(), 100e3, params, &()).unwrap();
         let last = run.records.last().unwrap().clone();
@@ -182,7 +182,7 @@ fn the_rigid_wall_servo_holds_sigma3_while_the_specimen_dilates_with_dashpots_on
     scene.contact.damping.viscous_normal = 0.3;
     scene.protocol.final_strain = 0.02;
     let params = common::params(&scene);
-    let (world, _) = protocol::prepare(&params, &()).unwrap();
+    let (world, _) = common::prepare(&params);
     let run = protocol::run_test(world, 100e3, &params, &()).unwrap();
     let r = &run.records;
     // Dilating: the volume grows from record to record over the second half.

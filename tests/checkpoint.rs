@@ -47,7 +47,7 @@ fn a_test_resumed_from_its_checkpoint_gives_the_uninterrupted_bits() {
     scene.protocol.consolidation_ratio = 1e-2;
     scene.protocol.consolidation_stress_tol = 0.05;
     let params = common::params(&scene);
-    let (world, _) = protocol::prepare(&params, &()).unwrap();
+    let (world, _) = common::prepare(&params);
     let whole = protocol::run_test(world.clone(), 100e3, &params, &()).unwrap();
     // Strain 0 is due at the first check of consolidation; 0.0008 in mid-shear.
     for at in [0.0, 0.0008] {

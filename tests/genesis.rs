@@ -19,7 +19,7 @@ fn every_table1_density_reaches_its_porosity_with_a_contact_network() {
     for rho in [1.4, 1.5, 1.6, 1.7] {
         let params = common::params(&scene(rho));
         let g = &params.generation;
-        let (world, report) = protocol::prepare(&params, &()).expect("Table 1 densities generate");
+        let (world, report) = common::prepare(&params);
         let genesis = report.genesis.as_ref().expect("a generated specimen");
         let target = params.material.porosity_2d;
         // The tolerance is the scene's own (SPEC §1: ± 0.002 by default).
@@ -57,7 +57,7 @@ fn every_table1_density_reaches_its_porosity_with_a_contact_network() {
 #[test]
 fn bonds_sit_on_contacts_and_start_stress_free() {
     let params = common::params(&scene(1.7));
-    let (mut world, report) = protocol::prepare(&params, &()).unwrap();
+    let (mut world, report) = common::prepare(&params);
     let bonds = report.bonds;
     assert_eq!(
         bonds.installed, bonds.contacts_at_bonding,
@@ -133,7 +133,7 @@ fn a_target_looser_than_the_start_friction_reaches_is_refused_with_a_way_out() {
 #[test]
 fn mechanical_coordination_leaves_out_floaters() {
     let params = common::params(&scene(1.7));
-    let (world, _) = protocol::prepare(&params, &()).unwrap();
+    let (world, _) = common::prepare(&params);
     let n = genesis::contacts_per_grain(&world);
     let raw = n.iter().sum::<u32>() as f64 / n.len() as f64;
     let floaters = genesis::floater_fraction(&world);

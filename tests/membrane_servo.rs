@@ -11,7 +11,7 @@ fn frictionless_unbonded_specimen_consolidates_to_sigma3_within_two_percent() {
     scene.protocol.final_strain = 0.002;
     scene.protocol.record_strain_interval = 0.001;
     let params = common::params(&scene);
-    let (world, _) = protocol::prepare(&params, &()).unwrap();
+    let (world, _) = common::prepare(&params);
     let run = protocol::run_test(world, 100.0e3, &params, &()).unwrap();
     assert!(
         matches!(run.consolidation, StopReason::Equilibrium { .. }),
@@ -35,7 +35,7 @@ fn frictionless_unbonded_specimen_consolidates_to_sigma3_within_two_percent() {
 #[test]
 fn measured_lateral_stress_stays_on_target_while_shearing() {
     let params = common::params(&common::small_scene());
-    let (world, _) = protocol::prepare(&params, &()).unwrap();
+    let (world, _) = common::prepare(&params);
     let run = protocol::run_test(world, 200.0e3, &params, &()).unwrap();
     let shear = &run.records[1..];
     let mean = shear.iter().map(|r| r.sigma3_kpa).sum::<f64>() / shear.len() as f64;

@@ -2,6 +2,9 @@
 #![allow(dead_code)]
 
 use loess_dem::params::Params;
+use loess_dem::protocol::{self, Packings, SpecimenReport};
+use loess_dem::world::World;
+use std::sync::LazyLock;
 use loess_dem::scene::{Lateral, MembraneSpec, Scene, validate};
 use std::path::Path;
 
@@ -97,4 +100,12 @@ pub fn column(c: &loess_dem::paper::Comparison, k: usize) -> (Vec<f64>, Vec<Opti
         .map(|r| r.ours[k].expect("every case has the value"))
         .collect();
     (ours, c.rows.iter().map(|r| r.paper[k]).collect())
+}
+
+/// The bonded specimen of `params`. Tests of one binary whose genesis inputs agree share one
+/// genesis, which gives the same bits as their own (`protocol::Packings`): the small
+/// specimen's genesis is most of a test's time.
+pub fn prepare(params: &Params) -> (World, SpecimenReport) {
+    static PACKINGS: LazyLock<Packings> = LazyLock::new(Packings::default);
+    protocol::prepare_shared(params, &(), Some(&PACKINGS)).expect("test specimens prepare")
 }
