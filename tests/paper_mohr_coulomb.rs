@@ -50,11 +50,12 @@ fn table6_cohesion_stays_across_fric() {
     assert!(hi / lo < 1.25, "c spans {lo:.1}-{hi:.1} kPa across fric");
 }
 
-/// Table 6's other claim, φ rising with fric at every step. A known departure: our peaks are
-/// carried by bonds across gaps, so grain friction acts only after they break and φ stays
-/// small (3-10°) and not monotonic (`docs/reproduction.md`, §3.3).
+/// Table 6's other claim, φ rising with fric at every step. At full size it does (1.5, 4.5,
+/// 8.1, 10.1° for fric 0.2–0.8), far below the paper's 24–34°: the bonds carry the peak. On
+/// this reduced specimen the rise is lost in the run-to-run scatter of φ (11.7, 13.1, 12.6,
+/// 20.1° in `docs/reproduction.md`, §3.3).
 #[test]
-#[ignore = "known departure: φ does not rise at every step of fric, see docs/reproduction.md §3.3"]
+#[ignore = "monotone at full size, not on the reduced specimen: see docs/reproduction.md §3.3"]
 fn table6_friction_angle_rises_with_fric() {
     let c = common::run_study("sec3_3_friction", &quick_3());
     let rows = cohesion_and_phi(&c);
