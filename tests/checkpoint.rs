@@ -187,6 +187,36 @@ fn sigint_writes_a_checkpoint_and_resume_gives_the_uninterrupted_files() {
         .unwrap();
     assert_eq!(again.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&again.stderr).contains("--force"));
+    // A resume killed outright (SIGKILL: no handler runs) after its next checkpoint leaves
+    // whole CSV lines and that checkpoint; resuming again continues from it.
+    let mut child = loess_dem(
+        d,
+        &["resume", "cut", "--quiet", "--checkpoint-every", "0.02%"],
+    )
+    .spawn()
+    .unwrap();
+    let written = |p: &Path| std::fs::metadata(p).and_then(|m| m.modified()).ok();
+    let before = written(&first);
+    let start = Instant::now();
+    while written(&first) == before {
+        assert!(
+            start.elapsed() < Duration::from_secs(120),
+            "no new checkpoint came"
+        );
+        assert!(
+            child.try_wait().unwrap().is_none(),
+            "the resume ended before a checkpoint"
+        );
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    child.kill().unwrap();
+    child.wait().unwrap();
+    let part = std::fs::read_to_string(d.join("cut/parts/curves_100kpa.csv")).unwrap();
+    let columns = part.lines().next().unwrap().split(',').count();
+    assert!(
+        part.ends_with('\n') && part.lines().all(|l| l.split(',').count() == columns),
+        "a killed run leaves whole lines"
+    );
     let resumed = loess_dem(d, &["resume", "cut", "--quiet"])
         .output()
         .unwrap();

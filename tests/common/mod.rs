@@ -3,10 +3,10 @@
 
 use loess_dem::params::Params;
 use loess_dem::protocol::{self, Packings, SpecimenReport};
-use loess_dem::world::World;
-use std::sync::LazyLock;
 use loess_dem::scene::{Lateral, MembraneSpec, Scene, validate};
+use loess_dem::world::World;
 use std::path::Path;
+use std::sync::LazyLock;
 
 /// A small bonded specimen: 10 × 20 mm at the paper's size factor (about 400 discs),
 /// one confining pressure, a short shear.
