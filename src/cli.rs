@@ -84,6 +84,10 @@ pub enum Command {
         /// No progress bars.
         #[arg(long, short)]
         quiet: bool,
+        /// Continue an unfinished sweep in the output folder: completed cases are kept,
+        /// interrupted ones continue from their checkpoints, the others run again.
+        #[arg(long)]
+        resume: bool,
     },
     /// Join the sweep.json of shard folders into one sweep.csv and sweep.json.
     Merge {
@@ -162,13 +166,30 @@ pub fn run(cli: Cli) -> Result<()> {
             overrides,
             shard,
             quiet,
+            resume,
         } => {
             let s = load(&scene, &overrides)?;
             let out_dir = out.unwrap_or_else(|| Path::new("out").join(&s.name));
+            install_interrupt_handler();
             let bars = Bars::new(quiet);
-            let result = crate::sweep::run(&s, &scene, &out_dir, threads, shard, &bars);
+            let sweep = if resume {
+                crate::sweep::resume
+            } else {
+                crate::sweep::run
+            };
+            let result = sweep(&s, &scene, &out_dir, threads, shard, &bars);
             bars.clear();
-            print_sweep(&result?, &out_dir)
+            let report = result?;
+            if crate::protocol::observer::interrupt_requested() {
+                print_sweep(&report, &out_dir).ok();
+                eprintln!(
+                    "interrupted; continue with:\n  loess-dem sweep {} --out {} --resume",
+                    scene.display(),
+                    out_dir.display()
+                );
+                return Err(crate::Error::Interrupted { step: 0 });
+            }
+            print_sweep(&report, &out_dir)
         }
         Command::Merge { dirs, out } => {
             let report = crate::sweep::merge(&dirs, &out)?;
@@ -236,10 +257,7 @@ fn report(
     quiet: bool,
     job: impl FnOnce(&Bars) -> Result<job::Summary>,
 ) -> Result<()> {
-    // Without the handler a Ctrl-C still stops the run, only without its checkpoint.
-    if let Err(e) = crate::protocol::observer::install_interrupt_handler() {
-        eprintln!("warning: no interrupt handler ({e}): Ctrl-C will not write a checkpoint");
-    }
+    install_interrupt_handler();
     let bars = Bars::new(quiet);
     let result = job(&bars);
     bars.clear();
@@ -294,6 +312,14 @@ fn report(
         println!("  Mohr–Coulomb: none, {note}");
     }
     Ok(())
+}
+
+/// Installs the SIGINT/SIGTERM handler; without it a Ctrl-C still stops the run, only
+/// without its checkpoint.
+fn install_interrupt_handler() {
+    if let Err(e) = crate::protocol::observer::install_interrupt_handler() {
+        eprintln!("warning: no interrupt handler ({e}): Ctrl-C will not write a checkpoint");
+    }
 }
 
 /// The checkpoint cadence of `--checkpoint-every` values.

@@ -222,6 +222,33 @@ pub fn run(
     shard: Option<Shard>,
     monitor: &dyn Monitor,
 ) -> Result<SweepReport> {
+    execute(scene, path, out, threads, shard, monitor, false)
+}
+
+/// [`run`] into the folder of an earlier, unfinished run of the same sweep: a case whose
+/// `summary.json` says it completed is kept, a case with a checkpoint continues from it
+/// (the same bits as an uninterrupted case), and the others run again.
+pub fn resume(
+    scene: &Scene,
+    path: &Path,
+    out: &Path,
+    threads: Option<usize>,
+    shard: Option<Shard>,
+    monitor: &dyn Monitor,
+) -> Result<SweepReport> {
+    execute(scene, path, out, threads, shard, monitor, true)
+}
+
+/// [`run`] or [`resume`].
+fn execute(
+    scene: &Scene,
+    path: &Path,
+    out: &Path,
+    threads: Option<usize>,
+    shard: Option<Shard>,
+    monitor: &dyn Monitor,
+    resume: bool,
+) -> Result<SweepReport> {
     let all = cases(scene, path)?;
     let total_cases = all.len();
     let mine: Vec<Case> = all
@@ -241,8 +268,16 @@ pub fn run(
             .zip(&scenes)
             .map(|(case, s)| {
                 let folder = format!("case_{:03}", case.index);
+                let dir = out.join(&folder);
+                if resume && let Some(done) = CaseResult::completed(case, &folder, &dir) {
+                    return done;
+                }
                 let start = std::time::Instant::now();
-                let result = job::run_here(s, path, &out.join(&folder), monitor, Some(&packings));
+                let result = if resume && job::checkpoint::specimen_path(&dir).exists() {
+                    job::resume_here(&dir, job::checkpoint::Every::default(), monitor)
+                } else {
+                    job::run_here(s, path, &dir, monitor, Some(&packings))
+                };
                 CaseResult::from_run(case.clone(), folder, result, start.elapsed().as_secs_f64())
             })
             .collect()
@@ -258,6 +293,35 @@ pub fn run(
 }
 
 impl CaseResult {
+    /// The row of a case that an earlier run completed, read from its `summary.json`.
+    fn completed(case: &Case, folder: &str, dir: &Path) -> Option<Self> {
+        let text = std::fs::read_to_string(dir.join("summary.json")).ok()?;
+        let s: serde_json::Value = serde_json::from_str(&text).ok()?;
+        if s["status"] != "complete" {
+            return None;
+        }
+        let tests = s["tests"].as_array()?;
+        let each = |key: &str| {
+            tests
+                .iter()
+                .map(|t| t[key].as_f64())
+                .collect::<Option<Vec<_>>>()
+        };
+        let mc = &s["mohr_coulomb"];
+        Some(CaseResult {
+            case: case.clone(),
+            folder: folder.to_string(),
+            confining_kpa: each("confining_kpa")?,
+            strength_kpa: each("strength_kpa")?,
+            modulus_kpa: tests.first().and_then(|t| t["modulus_kpa"].as_f64()),
+            cohesion_kpa: mc["cohesion_kpa"].as_f64(),
+            friction_angle_deg: mc["friction_angle_deg"].as_f64(),
+            r2: mc["r2"].as_f64(),
+            wall_seconds: s["wall_seconds"].as_f64()?,
+            error: None,
+        })
+    }
+
     /// The row of `case`, run into `folder` in `secs`, from the run's summary or its error.
     pub fn from_run(case: Case, folder: String, result: Result<job::Summary>, secs: f64) -> Self {
         match result {

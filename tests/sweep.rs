@@ -119,6 +119,27 @@ fn shards_merge_into_the_single_machine_table_and_failures_are_kept() {
         table_without_time(&tmp.path().join("whole")),
         table_without_time(&tmp.path().join("merged"))
     );
+
+    // Resume: a completed case is read back, not rerun (its time is kept); a case that
+    // never finished (no summary) runs again; the table is the same.
+    let whole = tmp.path().join("whole");
+    let table = table_without_time(&whole);
+    let summary = whole.join("case_002/summary.json");
+    let mut kept: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&summary).unwrap()).unwrap();
+    kept["wall_seconds"] = 12345.0.into();
+    std::fs::write(&summary, kept.to_string()).unwrap();
+    std::fs::remove_file(whole.join("case_000/summary.json")).unwrap();
+    let resumed = sweep::resume(&s, p, &whole, Some(2), None, &()).unwrap();
+    assert_eq!(
+        resumed.cases[2].wall_seconds, 12345.0,
+        "case 2 was not rerun"
+    );
+    assert!(
+        whole.join("case_000/summary.json").exists(),
+        "case 0 ran again"
+    );
+    assert_eq!(table_without_time(&whole), table);
 }
 
 #[test]

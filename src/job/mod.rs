@@ -231,37 +231,39 @@ pub fn run(
 /// finished tests are kept, the others continue from their last checkpoint, or start from
 /// the checkpointed specimen. The result is the one the uninterrupted job gives.
 pub fn resume(options: &JobOptions, monitor: &dyn Monitor) -> Result<Summary> {
-    let out = &options.out_dir;
+    let scene_path = options.out_dir.join("scene.resolved.ron");
+    let pool = thread_pool(options.threads, &scene_path)?;
+    pool.install(|| resume_here(&options.out_dir, options.checkpoint, monitor))
+}
+
+/// [`resume`] on the current rayon pool (a sweep resumes its cases this way).
+pub fn resume_here(out: &Path, every: checkpoint::Every, monitor: &dyn Monitor) -> Result<Summary> {
+    let start = Instant::now();
     let scene_path = out.join("scene.resolved.ron");
     let scene = Scene::load(&scene_path)?;
-    let pool = thread_pool(options.threads, &scene_path)?;
-    pool.install(|| {
-        let start = Instant::now();
-        let params = validate::validate(&scene, &scene_path)?;
-        let ron = scene.to_ron();
-        let specimen_file = checkpoint::specimen_path(out);
-        if !specimen_file.exists() {
-            return Err(Error::Input {
-                path: specimen_file,
-                reason:
-                    "no checkpoint here: the run was stopped before one was written (run it again)"
-                        .into(),
-            });
+    let params = validate::validate(&scene, &scene_path)?;
+    let ron = scene.to_ron();
+    let specimen_file = checkpoint::specimen_path(out);
+    if !specimen_file.exists() {
+        return Err(Error::Input {
+            path: specimen_file,
+            reason: "no checkpoint here: the run was stopped before one was written (run it again)"
+                .into(),
+        });
+    }
+    let saved: checkpoint::SpecimenCheckpoint = checkpoint::read(&specimen_file, &ron)?;
+    let mut tests = HashMap::new();
+    for &s3 in &params.protocol.confining {
+        let path = checkpoint::test_path(out, s3);
+        if path.exists() {
+            tests.insert(
+                s3.to_bits(),
+                checkpoint::read::<TestCheckpoint>(&path, &ron)?,
+            );
         }
-        let saved: checkpoint::SpecimenCheckpoint = checkpoint::read(&specimen_file, &ron)?;
-        let mut tests = HashMap::new();
-        for &s3 in &params.protocol.confining {
-            let path = checkpoint::test_path(out, s3);
-            if path.exists() {
-                tests.insert(
-                    s3.to_bits(),
-                    checkpoint::read::<TestCheckpoint>(&path, &ron)?,
-                );
-            }
-        }
-        let job = Job::new(&params, &ron, out, options.checkpoint);
-        job.run(saved.world, saved.report, tests, monitor, start)
-    })
+    }
+    let job = Job::new(&params, &ron, out, every);
+    job.run(saved.world, saved.report, tests, monitor, start)
 }
 
 /// Writes the grains of the checkpoints in `out` as particle CSVs beside them: the bonded
