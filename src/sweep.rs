@@ -296,30 +296,10 @@ impl CaseResult {
     /// The row of a case that an earlier run completed, read from its `summary.json`.
     fn completed(case: &Case, folder: &str, dir: &Path) -> Option<Self> {
         let text = std::fs::read_to_string(dir.join("summary.json")).ok()?;
-        let s: serde_json::Value = serde_json::from_str(&text).ok()?;
-        if s["status"] != "complete" {
-            return None;
-        }
-        let tests = s["tests"].as_array()?;
-        let each = |key: &str| {
-            tests
-                .iter()
-                .map(|t| t[key].as_f64())
-                .collect::<Option<Vec<_>>>()
-        };
-        let mc = &s["mohr_coulomb"];
-        Some(CaseResult {
-            case: case.clone(),
-            folder: folder.to_string(),
-            confining_kpa: each("confining_kpa")?,
-            strength_kpa: each("strength_kpa")?,
-            modulus_kpa: tests.first().and_then(|t| t["modulus_kpa"].as_f64()),
-            cohesion_kpa: mc["cohesion_kpa"].as_f64(),
-            friction_angle_deg: mc["friction_angle_deg"].as_f64(),
-            r2: mc["r2"].as_f64(),
-            wall_seconds: s["wall_seconds"].as_f64()?,
-            error: None,
-        })
+        let summary: job::Summary = serde_json::from_str(&text).ok()?;
+        let secs = summary.wall_seconds;
+        (summary.status == job::Status::Complete)
+            .then(|| CaseResult::from_run(case.clone(), folder.to_string(), Ok(summary), secs))
     }
 
     /// The row of `case`, run into `folder` in `secs`, from the run's summary or its error.

@@ -2,10 +2,10 @@
 
 use super::fit_line;
 use crate::records::Record;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// Shape of a stress–strain curve.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum CurveType {
     /// A peak before the final strain: the strength is the peak.

@@ -1,10 +1,10 @@
 //! Mohr–Coulomb strength parameters from several confining pressures (SPEC §4).
 
 use super::fit_line;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// Cohesion and friction angle of a least-squares envelope.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct MohrCoulomb {
     /// Cohesion c [kPa].
     pub cohesion_kpa: f64,

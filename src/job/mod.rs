@@ -17,14 +17,14 @@ use crate::scene::{Scene, validate};
 use crate::units::to_kpa;
 use crate::world::World;
 use rayon::prelude::*;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 use std::time::Instant;
 
 /// The analysed outcome of one test.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct TestSummary {
     /// Confining pressure [kPa].
     pub confining_kpa: f64,
@@ -71,7 +71,7 @@ pub struct TestSummary {
 pub const OEDOMETER_STRAINS: [f64; 6] = [0.0025, 0.005, 0.01, 0.02, 0.05, 0.1];
 
 /// An oedometer (K0) test at one axial strain.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct OedometerPoint {
     /// Axial strain of the record.
     pub axial_strain: f64,
@@ -90,7 +90,7 @@ pub struct OedometerPoint {
 }
 
 /// The oedometer test's summary: the points of [`OEDOMETER_STRAINS`], steps and time.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct OedometerSummary {
     /// The test at each summary strain reached (the first record at or past it).
     pub points: Vec<OedometerPoint>,
@@ -132,7 +132,7 @@ impl OedometerSummary {
 }
 
 /// How a job ended.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Status {
     /// Every test finished.
@@ -144,7 +144,7 @@ pub enum Status {
 }
 
 /// `summary.json`.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Summary {
     /// How the job ended.
     pub status: Status,
@@ -173,7 +173,7 @@ pub struct Summary {
 }
 
 /// A test that stopped with an error.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct FailedTest {
     /// Confining pressure [kPa].
     pub confining_kpa: f64,
@@ -217,14 +217,7 @@ pub fn run(
     let out = &options.out_dir;
     prepare_folder(out, options.force)?;
     let pool = thread_pool(options.threads, scene_path)?;
-    pool.install(|| {
-        let start = Instant::now();
-        let params = validate::validate(scene, scene_path)?;
-        let ron = write_scene(scene, out)?;
-        let job = Job::new(&params, &ron, out, options.checkpoint);
-        let (world, specimen) = protocol::prepare(&params, monitor)?;
-        job.run(world, specimen, HashMap::new(), monitor, start)
-    })
+    pool.install(|| run_in(scene, scene_path, out, options.checkpoint, monitor, None))
 }
 
 /// Continues the interrupted (or killed) job in `options.out_dir` from its checkpoints: the
@@ -239,56 +232,73 @@ pub fn resume(options: &JobOptions, monitor: &dyn Monitor) -> Result<Summary> {
 /// [`resume`] on the current rayon pool (a sweep resumes its cases this way).
 pub fn resume_here(out: &Path, every: checkpoint::Every, monitor: &dyn Monitor) -> Result<Summary> {
     let start = Instant::now();
-    let scene_path = out.join("scene.resolved.ron");
-    let scene = Scene::load(&scene_path)?;
-    let params = validate::validate(&scene, &scene_path)?;
-    let ron = scene.to_ron();
-    let specimen_file = checkpoint::specimen_path(out);
-    if !specimen_file.exists() {
-        return Err(Error::Input {
-            path: specimen_file,
-            reason: "no checkpoint here: the run was stopped before one was written (run it again)"
-                .into(),
-        });
-    }
-    let saved: checkpoint::SpecimenCheckpoint = checkpoint::read(&specimen_file, &ron)?;
-    let mut tests = HashMap::new();
-    for &s3 in &params.protocol.confining {
-        let path = checkpoint::test_path(out, s3);
-        if path.exists() {
-            tests.insert(
-                s3.to_bits(),
-                checkpoint::read::<TestCheckpoint>(&path, &ron)?,
-            );
+    let saved = Saved::read(out)?;
+    let specimen = saved.specimen.ok_or_else(|| Error::Input {
+        path: checkpoint::specimen_path(out),
+        reason: "no checkpoint here: the run was stopped before one was written (run it again)"
+            .into(),
+    })?;
+    let tests = saved
+        .tests
+        .into_iter()
+        .map(|(s3, t)| (s3.to_bits(), t))
+        .collect();
+    let job = Job::new(&saved.params, &saved.scene, out, every);
+    job.run(specimen.world, specimen.report, tests, monitor, start)
+}
+
+/// What a run's folder holds for a resume or a snapshot: its scene and the checkpoints.
+struct Saved {
+    params: Params,
+    /// The resolved scene, as the checkpoints were written for it.
+    scene: String,
+    specimen: Option<checkpoint::SpecimenCheckpoint>,
+    /// Each test's checkpoint, with its σ3 [Pa], in the scene's order.
+    tests: Vec<(f64, TestCheckpoint)>,
+}
+
+impl Saved {
+    /// Reads `out/scene.resolved.ron` and every checkpoint written for it.
+    fn read(out: &Path) -> Result<Self> {
+        let scene_path = out.join("scene.resolved.ron");
+        let scene = Scene::load(&scene_path)?;
+        let params = validate::validate(&scene, &scene_path)?;
+        let ron = scene.to_ron();
+        let specimen_file = checkpoint::specimen_path(out);
+        let specimen = match specimen_file.exists() {
+            true => Some(checkpoint::read(&specimen_file, &ron)?),
+            false => None,
+        };
+        let mut tests = Vec::new();
+        for &s3 in &params.protocol.confining {
+            let path = checkpoint::test_path(out, s3);
+            if path.exists() {
+                tests.push((s3, checkpoint::read(&path, &ron)?));
+            }
         }
+        Ok(Saved {
+            params,
+            scene: ron,
+            specimen,
+            tests,
+        })
     }
-    let job = Job::new(&params, &ron, out, every);
-    job.run(saved.world, saved.report, tests, monitor, start)
 }
 
 /// Writes the grains of the checkpoints in `out` as particle CSVs beside them: the bonded
 /// specimen (`snapshot_specimen.csv`) and each running test (`snapshot_<σ3>kpa.csv`);
 /// returns each file with what it holds.
 pub fn snapshot(out: &Path) -> Result<Vec<(PathBuf, String)>> {
-    let scene_path = out.join("scene.resolved.ron");
-    let scene = Scene::load(&scene_path)?;
-    let params = validate::validate(&scene, &scene_path)?;
-    let ron = scene.to_ron();
+    let saved = Saved::read(out)?;
     let mut written = Vec::new();
-    let specimen = checkpoint::specimen_path(out);
-    if specimen.exists() {
-        let saved: checkpoint::SpecimenCheckpoint = checkpoint::read(&specimen, &ron)?;
+    if let Some(specimen) = &saved.specimen {
         let file = out.join("snapshot_specimen.csv");
-        output::write_particles(&file, saved.world.discs.grains())?;
+        output::write_particles(&file, specimen.world.discs.grains())?;
         written.push((file, "the bonded specimen".to_string()));
     }
-    for &s3 in &params.protocol.confining {
-        let path = checkpoint::test_path(out, s3);
-        if !path.exists() {
-            continue;
-        }
-        if let TestCheckpoint::Running(state) = checkpoint::read(&path, &ron)? {
-            let file = out.join(format!("snapshot_{}kpa.csv", to_kpa(s3)));
+    for (s3, test) in &saved.tests {
+        if let TestCheckpoint::Running(state) = test {
+            let file = out.join(format!("snapshot_{}kpa.csv", to_kpa(*s3)));
             output::write_particles(&file, state.world.discs.grains())?;
             let at = match &state.stage {
                 protocol::test::Stage::Consolidation(c) => {
@@ -299,7 +309,7 @@ pub fn snapshot(out: &Path) -> Result<Vec<(PathBuf, String)>> {
                     s.meter.axial_strain(&state.world)
                 ),
             };
-            written.push((file, format!("σ3 = {} kPa, {at}", to_kpa(s3))));
+            written.push((file, format!("σ3 = {} kPa, {at}", to_kpa(*s3))));
         }
     }
     if written.is_empty() {
@@ -366,11 +376,30 @@ pub fn run_here(
     monitor: &dyn Monitor,
     shared: Option<&Packings>,
 ) -> Result<Summary> {
+    std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
+    run_in(
+        scene,
+        scene_path,
+        out,
+        checkpoint::Every::default(),
+        monitor,
+        shared,
+    )
+}
+
+/// The body of [`run`] and [`run_here`], into the existing folder `out`.
+fn run_in(
+    scene: &Scene,
+    scene_path: &Path,
+    out: &Path,
+    every: checkpoint::Every,
+    monitor: &dyn Monitor,
+    shared: Option<&Packings>,
+) -> Result<Summary> {
     let start = Instant::now();
     let params = validate::validate(scene, scene_path)?;
-    std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
     let ron = write_scene(scene, out)?;
-    let job = Job::new(&params, &ron, out, checkpoint::Every::default());
+    let job = Job::new(&params, &ron, out, every);
     let (world, specimen) = protocol::prepare_shared(&params, monitor, shared)?;
     job.run(world, specimen, HashMap::new(), monitor, start)
 }

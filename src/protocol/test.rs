@@ -145,7 +145,7 @@ impl TestState {
                 }
                 Stage::Shearing(s) => {
                     if s.step(world, &mut pipeline, &sp, params, observer)? {
-                        let strain = s.progress(world, params) * params.protocol.final_strain;
+                        let strain = s.meter.axial_strain(world);
                         observer.frame(confining, strain, world)?;
                         observer.progress(&task, "shearing", 1.0);
                         let run = self.finish();
@@ -168,9 +168,8 @@ impl TestState {
                 0.0
             }
             Stage::Shearing(s) => {
-                let f = s.progress(&self.world, params);
-                observer.progress(task, "shearing", f);
-                let strain = f * params.protocol.final_strain;
+                observer.progress(task, "shearing", s.progress(&self.world, params));
+                let strain = s.meter.axial_strain(&self.world);
                 if observer.frame_due(self.confining, strain) {
                     observer.frame(self.confining, strain, &self.world)?;
                 }
