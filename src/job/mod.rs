@@ -493,8 +493,7 @@ impl<'a> Job<'a> {
         interrupted: bool,
         start: Instant,
     ) -> Result<Summary> {
-        let params = self.params;
-        let out = self.out;
+        let (params, out) = (self.params, self.out);
         if params.output.curves {
             let parts: Vec<PathBuf> = params
                 .protocol
@@ -504,62 +503,13 @@ impl<'a> Job<'a> {
                 .collect();
             output::join_curves(&parts, &out.join("curves.csv"))?;
         }
-        let mut tests = Vec::new();
-        let mut oedometer = None;
-        let mut failed = Vec::new();
-        let mut first_error = None;
-        let k0 = params.protocol.test == crate::scene::TestKind::Oedometer;
-        for (&s3, (run, secs)) in params.protocol.confining.iter().zip(runs) {
-            match run {
-                Ok(run) if k0 => {
-                    oedometer = Some(OedometerSummary::of(
-                        &run,
-                        secs,
-                        params.protocol.final_strain,
-                    ))
-                }
-                Ok(run) => tests.push(summarise(&run, &specimen, params, secs)),
-                Err(e) => {
-                    failed.push(FailedTest {
-                        confining_kpa: to_kpa(s3),
-                        error: e.to_string(),
-                    });
-                    // An interrupt is the job's outcome; other errors come first.
-                    if !matches!(e, Error::Interrupted { .. }) || first_error.is_none() {
-                        first_error = Some(e);
-                    }
-                }
-            }
-        }
-        let points: Vec<(f64, f64)> = tests
-            .iter()
-            .map(|t| (t.confining_kpa, t.sigma1_at_strength_kpa))
+        let runs = runs
+            .into_iter()
+            .map(|(r, secs)| r.map(|r| (r, secs)))
             .collect();
-        let fit = match params.protocol.test {
-            crate::scene::TestKind::Biaxial => mohr_coulomb::fit(&points).map_err(Some),
-            crate::scene::TestKind::Oedometer => Err(None),
-        };
-        let status = match (&first_error, interrupted) {
-            (_, true) => Status::Interrupted,
-            (Some(_), false) => Status::Failed,
-            (None, false) => Status::Complete,
-        };
-        let summary = Summary {
-            status,
-            scene: params.name.clone(),
-            seed: params.seed,
-            particles: specimen.particles,
-            wall_seconds: start.elapsed().as_secs_f64(),
-            density_scaling: params.numerics.density_scaling,
-            mohr_coulomb: fit.as_ref().ok().copied(),
-            mohr_coulomb_note: fit.err().flatten(),
-            specimen,
-            tests,
-            oedometer,
-            failed,
-        };
+        let (summary, _, first_error) = analyse(params, runs, specimen, interrupted, start);
         output::write_json(&out.join("summary.json"), &summary)?;
-        if status == Status::Complete {
+        if summary.status == Status::Complete {
             let dir = checkpoint::dir(out);
             if dir.exists() {
                 std::fs::remove_dir_all(&dir).map_err(|e| Error::io(&dir, e))?;
@@ -569,6 +519,133 @@ impl<'a> Job<'a> {
             Some(e) => Err(e),
             None => Ok(summary),
         }
+    }
+}
+
+/// Analyses the tests of a job (each finished one with its wall time [s], in the scene's
+/// order of σ3) into its summary; returns the finished tests' records beside it, and the
+/// error that decides the job's outcome (an interrupt only when nothing else failed).
+fn analyse(
+    params: &Params,
+    runs: Vec<Result<(TestRun, f64)>>,
+    specimen: SpecimenReport,
+    interrupted: bool,
+    start: Instant,
+) -> (Summary, Vec<TestRun>, Option<Error>) {
+    let mut tests = Vec::new();
+    let mut oedometer = None;
+    let mut failed = Vec::new();
+    let mut first_error = None;
+    let mut finished = Vec::new();
+    let k0 = params.protocol.test == crate::scene::TestKind::Oedometer;
+    for (&s3, run) in params.protocol.confining.iter().zip(runs) {
+        match run {
+            Ok((run, secs)) => {
+                if k0 {
+                    let e = params.protocol.final_strain;
+                    oedometer = Some(OedometerSummary::of(&run, secs, e));
+                } else {
+                    tests.push(summarise(&run, &specimen, params, secs));
+                }
+                finished.push(run);
+            }
+            Err(e) => {
+                failed.push(FailedTest {
+                    confining_kpa: to_kpa(s3),
+                    error: e.to_string(),
+                });
+                // An interrupt is the job's outcome; other errors come first.
+                if !matches!(e, Error::Interrupted { .. }) || first_error.is_none() {
+                    first_error = Some(e);
+                }
+            }
+        }
+    }
+    let points: Vec<(f64, f64)> = tests
+        .iter()
+        .map(|t| (t.confining_kpa, t.sigma1_at_strength_kpa))
+        .collect();
+    let fit = match params.protocol.test {
+        crate::scene::TestKind::Biaxial => mohr_coulomb::fit(&points).map_err(Some),
+        crate::scene::TestKind::Oedometer => Err(None),
+    };
+    let status = match (&first_error, interrupted) {
+        (_, true) => Status::Interrupted,
+        (Some(_), false) => Status::Failed,
+        (None, false) => Status::Complete,
+    };
+    let summary = Summary {
+        status,
+        scene: params.name.clone(),
+        seed: params.seed,
+        particles: specimen.particles,
+        wall_seconds: start.elapsed().as_secs_f64(),
+        density_scaling: params.numerics.density_scaling,
+        mohr_coulomb: fit.as_ref().ok().copied(),
+        mohr_coulomb_note: fit.err().flatten(),
+        specimen,
+        tests,
+        oedometer,
+        failed,
+    };
+    (summary, finished, first_error)
+}
+
+/// A job run in memory: its summary and every finished test's records.
+#[derive(Debug, Clone)]
+pub struct Simulation {
+    /// What `summary.json` would hold.
+    pub summary: Summary,
+    /// Each finished test's records (what `curves.csv` would hold), in the scene's order.
+    pub curves: Vec<Vec<Record>>,
+}
+
+/// Runs `scene` in memory on the current rayon pool: no files, tests side by side, the
+/// packing taken from `shared` when an earlier simulation of the same genesis made it. The
+/// result is the one [`run`] writes; a test's error is returned (an interrupt as
+/// [`Error::Interrupted`]).
+pub fn simulate(
+    scene: &Scene,
+    scene_path: &Path,
+    monitor: &dyn Monitor,
+    shared: Option<&Packings>,
+) -> Result<Simulation> {
+    let start = Instant::now();
+    let params = validate::validate(scene, scene_path)?;
+    let (world, specimen) = protocol::prepare_shared(&params, monitor, shared)?;
+    let observer = InMemory(monitor);
+    let runs: Vec<Result<(TestRun, f64)>> = params
+        .protocol
+        .confining
+        .par_iter()
+        .map(|&s3| {
+            let t0 = Instant::now();
+            let run = protocol::run_test(world.clone(), s3, &params, &observer)?;
+            Ok((run, t0.elapsed().as_secs_f64()))
+        })
+        .collect();
+    let (summary, finished, error) = analyse(&params, runs, specimen, false, start);
+    match error {
+        Some(e) => Err(e),
+        None => Ok(Simulation {
+            summary,
+            curves: finished.into_iter().map(|r| r.records).collect(),
+        }),
+    }
+}
+
+/// The observer of [`simulate`]: progress to the monitor, interrupts from the signal handler.
+struct InMemory<'a>(&'a dyn Monitor);
+
+impl Monitor for InMemory<'_> {
+    fn progress(&self, task: &str, stage: &str, fraction: f64) {
+        self.0.progress(task, stage, fraction);
+    }
+}
+
+impl Observer for InMemory<'_> {
+    fn interrupted(&self) -> bool {
+        protocol::observer::interrupt_requested()
     }
 }
 
