@@ -1,6 +1,8 @@
-//! Paper study `sec3_1_1_emod` (SPEC §6): see `loess_dem::paper`.
+//! Paper study `sec3_1_1_emod` (SPEC §6): see `loess_dem::paper` and `common`.
 //! `cargo run --release --example sec3_1_1_emod [-- --quick]`
 
+mod common;
+
 fn main() -> std::process::ExitCode {
-    loess_dem::paper::example::main("sec3_1_1_emod")
+    common::main("sec3_1_1_emod")
 }

@@ -1,6 +1,8 @@
-//! Paper study `sec3_2_1_proportional_strength` (SPEC §6): see `loess_dem::paper`.
+//! Paper study `sec3_2_1_proportional_strength` (SPEC §6): see `loess_dem::paper` and `common`.
 //! `cargo run --release --example sec3_2_1_proportional_strength [-- --quick]`
 
+mod common;
+
 fn main() -> std::process::ExitCode {
-    loess_dem::paper::example::main("sec3_2_1_proportional_strength")
+    common::main("sec3_2_1_proportional_strength")
 }

@@ -1,6 +1,8 @@
-//! Paper study `sec3_2_2_relative_strength` (SPEC §6): see `loess_dem::paper`.
+//! Paper study `sec3_2_2_relative_strength` (SPEC §6): see `loess_dem::paper` and `common`.
 //! `cargo run --release --example sec3_2_2_relative_strength [-- --quick]`
 
+mod common;
+
 fn main() -> std::process::ExitCode {
-    loess_dem::paper::example::main("sec3_2_2_relative_strength")
+    common::main("sec3_2_2_relative_strength")
 }

@@ -80,7 +80,7 @@ fn run() -> Result<()> {
     let path = &args.scene;
     let mut base = Scene::load(path)?;
     let quick: &[&str] = if args.quick {
-        loess_dem::paper::example::QUICK
+        loess_dem::paper::figures::QUICK
     } else {
         &[]
     };

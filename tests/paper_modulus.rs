@@ -9,7 +9,7 @@ mod common;
 use loess_dem::analysis::fit_line;
 use loess_dem::paper::Comparison;
 
-use loess_dem::paper::example::QUICK as REDUCED;
+use loess_dem::paper::figures::QUICK as REDUCED;
 
 /// (Emod, our modulus, the paper's) of the cases at one bond rate, by Emod.
 fn modulus_against_emod(c: &Comparison, bond_rate: f64) -> Vec<(f64, f64, Option<f64>)> {

@@ -7,7 +7,7 @@
 
 mod common;
 
-use loess_dem::paper::{Comparison, Quantity, example::QUICK};
+use loess_dem::paper::{Comparison, Quantity, figures::QUICK};
 
 /// The halved box for Table 9.
 const HALVED: &[&str] = &["width_mm=19.55", "height_mm=40"];

@@ -4,7 +4,7 @@
 mod common;
 use loess_dem::analysis::fit_line;
 
-use loess_dem::paper::example::QUICK as REDUCED;
+use loess_dem::paper::figures::QUICK as REDUCED;
 
 #[test]
 fn table5_peak_strength_linear_in_proportional_bond_strength() {

@@ -6,7 +6,7 @@
 //! tables (`tests/reference/*.csv`), so a study can be compared again without rerunning it.
 
 pub mod compare;
-pub mod example;
+pub mod figures;
 pub mod reference;
 
 pub use compare::Comparison;

@@ -70,9 +70,9 @@ pub fn run_study_with(
     overrides: &[&str],
     edit: impl FnOnce(&mut Scene),
 ) -> loess_dem::paper::Comparison {
-    use loess_dem::paper::{self, compare, example, reference};
+    use loess_dem::paper::{self, compare, figures, reference};
     let study = paper::study(id).expect("a study of SPEC §6");
-    let path = example::scene_path(study);
+    let path = figures::scene_path(study);
     let mut scene = Scene::load(&path).expect("paper scenes load");
     for o in overrides {
         loess_dem::scene::overrides::apply(&mut scene, o, &path).expect("valid override");

@@ -1,0 +1,122 @@
+//! What every `examples/sec*.rs` program shares: its options, and the run of a study's sweep
+//! (full size, or reduced with `--quick`) with our values printed beside the paper's.
+
+use clap::Parser;
+use loess_dem::error::{Error, Result};
+use loess_dem::output::progress::Bars;
+use loess_dem::paper::{self, Study, compare, figures, reference};
+use loess_dem::scene::{Scene, overrides};
+use loess_dem::sweep;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+/// Options of a paper example.
+#[derive(Debug, Parser)]
+pub struct Args {
+    /// Reduced specimen for a fast look: grains 2.1 times larger, about 1,550 discs.
+    #[arg(long)]
+    pub quick: bool,
+    /// Output folder [default: out/paper/<study>, with `_quick` for --quick].
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Worker threads (cases and pressures run in parallel), 1 to 256 [default, or 0: all cores].
+    #[arg(long, value_parser = loess_dem::cli::threads_arg)]
+    pub threads: Option<usize>,
+    /// Extra `key=value` scene overrides, applied after --quick.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub overrides: Vec<String>,
+    /// No progress bars.
+    #[arg(long)]
+    pub quiet: bool,
+    /// Do not run: compare the sweep already in the output folder (its `sweep.json`, from an
+    /// earlier run, `loess-dem sweep` or `loess-dem merge`).
+    #[arg(long)]
+    pub compare_only: bool,
+}
+
+impl Args {
+    /// The scene at `path` with --quick and the --set overrides applied.
+    pub fn scene(&self, path: &Path) -> Result<Scene> {
+        let mut scene = Scene::load(path)?;
+        let quick = if self.quick {
+            paper::figures::QUICK
+        } else {
+            &[]
+        };
+        for a in quick
+            .iter()
+            .copied()
+            .chain(self.overrides.iter().map(String::as_str))
+        {
+            overrides::apply(&mut scene, a, path)?;
+        }
+        Ok(scene)
+    }
+
+    /// The output folder of the study `id`.
+    pub fn out(&self, id: &str) -> PathBuf {
+        let suffix = if self.quick { "_quick" } else { "" };
+        self.out
+            .clone()
+            .unwrap_or_else(|| Path::new("out/paper").join(format!("{id}{suffix}")))
+    }
+
+    /// Runs the sweep of `scene` (read from `path`) into `out`, or reads it with
+    /// --compare-only.
+    pub fn sweep(&self, scene: &Scene, path: &Path, out: &Path) -> Result<sweep::SweepReport> {
+        if self.compare_only {
+            return sweep::read(out);
+        }
+        let bars = Bars::new(self.quiet);
+        let result = sweep::run(scene, path, out, self.threads, None, &bars);
+        bars.clear();
+        result
+    }
+}
+
+/// Runs the example of the study `id` with the command-line arguments; prints errors.
+#[allow(dead_code)] // not every example program is a §3 study
+pub fn main(id: &str) -> ExitCode {
+    let args = Args::parse();
+    let Some(study) = paper::study(id) else {
+        eprintln!("error: no study named {id}");
+        return ExitCode::FAILURE;
+    };
+    loess_dem::cli::exit_code(run(study, &args))
+}
+
+/// Runs `study` as `args` ask, prints our values beside the paper's and writes the outputs:
+/// the sweep (`sweep.csv`, a folder per case), `paper_table.csv`, `paper_figure.{svg,png}`,
+/// the stress–strain curves of every case.
+#[allow(dead_code)]
+fn run(study: &'static Study, args: &Args) -> Result<()> {
+    let path = figures::scene_path(study);
+    let scene = args.scene(&path)?;
+    let out = args.out(study.id);
+    let start = std::time::Instant::now();
+    let report = args.sweep(&scene, &path, &out)?;
+    let comparison = compare::compare(study, &report, reference::default_dir())?;
+    print!("{}", comparison.text());
+    for dir in figures::write(&comparison, &report, &out)? {
+        println!("{}: no curves here, no figures for it", dir.display());
+    }
+    let verb = if args.compare_only { "compared" } else { "ran" };
+    println!(
+        "{verb} {} cases in {:.1} min; outputs in {}",
+        report.cases.len(),
+        start.elapsed().as_secs_f64() / 60.0,
+        out.display()
+    );
+    failures(&report)
+}
+
+/// The sweep's outcome: an error when some cases failed.
+pub fn failures(report: &sweep::SweepReport) -> Result<()> {
+    match report.cases.iter().filter(|c| c.error.is_some()).count() {
+        0 => Ok(()),
+        failed => Err(Error::CasesFailed {
+            failed,
+            total: report.cases.len(),
+        }),
+    }
+}

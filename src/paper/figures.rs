@@ -1,0 +1,68 @@
+//! The outputs of a paper study beside its sweep: the comparison table, its figure, each
+//! case's figures and, for a study at one confining pressure, every case's stress–strain
+//! curve in one figure. (The programs that run the studies are `examples/sec*.rs`.)
+
+use super::{Comparison, Study};
+use crate::error::Result;
+use crate::output::plot::{Series, Style};
+use crate::output::{self, plot};
+use crate::sweep::SweepReport;
+use std::path::{Path, PathBuf};
+
+/// What `--quick` changes: grains 40/19.1 ≈ 2.1 times larger, so about 4.4 times fewer of them
+/// (1,553 instead of 6,811) and a 2.1 times longer time step.
+pub const QUICK: &[&str] = &["size_factor=40"];
+
+/// The scene file of `study` in this source tree.
+pub fn scene_path(study: &Study) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("scenes/paper")
+        .join(format!("{}.ron", study.id))
+}
+
+/// Writes `paper_table.csv`, `paper_figure.{svg,png}`, the per-case figures and, for a study
+/// at one confining pressure, every case's stress–strain curve in one figure. Returns the
+/// case folders without curves (a merged sweep keeps them in the shards' folders), which get
+/// no figures.
+pub fn write(comparison: &Comparison, report: &SweepReport, out: &Path) -> Result<Vec<PathBuf>> {
+    output::write_text(&out.join("paper_table.csv"), &comparison.csv())?;
+    plot::draw_charts(&out.join("paper_figure"), &comparison.charts())?;
+    let mut curves = Vec::new();
+    let mut missing = Vec::new();
+    for c in report.cases.iter().filter(|c| c.error.is_none()) {
+        let dir = out.join(&c.folder);
+        if !dir.join("curves.csv").exists() {
+            missing.push(dir);
+            continue;
+        }
+        plot::plot(&dir)?;
+        let records = plot::read_curves(&dir.join("curves.csv"))?;
+        if c.confining_kpa.len() == 1 {
+            let name = report
+                .keys
+                .iter()
+                .zip(&c.case.values)
+                .map(|(k, v)| format!("{k} {v}"))
+                .collect::<Vec<_>>()
+                .join(", ");
+            let points = records
+                .iter()
+                .map(|r| (100.0 * r.axial_strain, r.deviatoric_kpa))
+                .collect();
+            curves.push(Series {
+                name,
+                points,
+                style: Style::Line,
+                colour: curves.len(),
+            });
+        }
+    }
+    if !curves.is_empty() {
+        plot::stress_strain(
+            &out.join("stress_strain_cases"),
+            comparison.study.title,
+            curves,
+        )?;
+    }
+    Ok(missing)
+}
