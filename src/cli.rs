@@ -110,6 +110,66 @@ pub enum Command {
         /// Output folder of `run` (with curves.csv) or of `sweep` (with case folders).
         dir: PathBuf,
     },
+    /// Fit scene parameters (bond rate, strengths, ...) to lab stress–strain curves: a
+    /// space-filling start, then Brent or Nelder–Mead (docs/calibration.md). Running the same
+    /// command again continues from `evaluations.csv`.
+    Calibrate {
+        /// Calibration file (RON).
+        calibration: PathBuf,
+        /// Output folder [default: out/calibration/<file name>/].
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Worker threads, 1 to 256 (0 or none: one per core); results do not depend on it.
+        #[arg(long, value_parser = threads_arg)]
+        threads: Option<usize>,
+        /// No progress bar.
+        #[arg(long, short)]
+        quiet: bool,
+        /// Clear an output folder that holds another calibration.
+        #[arg(long)]
+        force: bool,
+        /// Write the start (every start point at every seed) as a sweep scene to this file
+        /// and stop: run it with `loess-dem sweep --shard K/N`, then pass its folders with
+        /// --from-sweep.
+        #[arg(long, value_name = "FILE")]
+        write_start: Option<PathBuf>,
+        /// Read the finished cases of a start sweep's folder into the log first (repeatable:
+        /// one per shard).
+        #[arg(long, value_name = "DIR")]
+        from_sweep: Vec<PathBuf>,
+    },
+    /// The bond rate of a compacted loess after wet–dry cycles, from the laws fitted to the
+    /// paper's Table 10, and the biaxial series run at it (paper §4).
+    Predict {
+        /// Dry density [g/cm³], from 1.4 to 1.7 (between the table's densities, the laws and
+        /// Table 1's porosity are interpolated linearly).
+        #[arg(long)]
+        density: f64,
+        /// Wet–dry cycles (0: intact; beyond 12 the law is extrapolated).
+        #[arg(long)]
+        cycles: f64,
+        /// Scene of the specimen and test [default: the §4 scene, Table 8's parameters,
+        /// scenes/paper/sec4_wet_dry.ron].
+        scene: Option<PathBuf>,
+        /// Print the bond rate only; do not run the series.
+        #[arg(long)]
+        bond_rate_only: bool,
+        /// Override a scene field, as for `run` (repeatable).
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        overrides: Vec<String>,
+        /// Output folder [default: out/predict_rho<ρd>_n<N>/].
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Worker threads, 1 to 256 (0 or none: one per core); results do not depend on it.
+        #[arg(long, value_parser = threads_arg)]
+        threads: Option<usize>,
+        /// No progress bars.
+        #[arg(long, short)]
+        quiet: bool,
+        /// Clear a non-empty output folder first.
+        #[arg(long)]
+        force: bool,
+    },
     /// Validate a scene and print what it derives, without running it.
     Check {
         /// Scene file (RON).
@@ -205,6 +265,114 @@ pub fn run(cli: Cli) -> Result<()> {
             let files = crate::output::plot::plot(&dir)?;
             println!("{} figures in {}", files.len(), dir.display());
             Ok(())
+        }
+        Command::Calibrate {
+            calibration,
+            out,
+            threads,
+            quiet,
+            force,
+            write_start,
+            from_sweep,
+        } => {
+            let problem = crate::calibrate::Problem::load(&calibration)?;
+            if let Some(file) = write_start {
+                let sweep = problem.start_sweep();
+                crate::output::write_text(&file, &sweep.to_ron())?;
+                println!(
+                    "{}: {} cases (start points × seeds); run them with\n  loess-dem sweep {} --shard K/N --out DIR_K\nthen continue with\n  loess-dem calibrate {} --from-sweep DIR_0 --from-sweep DIR_1 ...",
+                    file.display(),
+                    crate::sweep::cases(&sweep, &file)?.len(),
+                    file.display(),
+                    calibration.display()
+                );
+                return Ok(());
+            }
+            let stem = calibration.file_stem().unwrap_or_default();
+            let options = crate::calibrate::Options {
+                out: out.unwrap_or_else(|| Path::new("out/calibration").join(stem)),
+                force,
+                from_sweeps: from_sweep,
+            };
+            install_interrupt_handler();
+            let pool = job::thread_pool(threads, &calibration)?;
+            let bars = Bars::new(quiet);
+            let result = pool.install(|| crate::calibrate::run(&problem, &options, &bars));
+            bars.clear();
+            if let Err(crate::Error::Interrupted { .. }) = &result {
+                eprintln!(
+                    "the evaluations so far are in {}; continue with the same command",
+                    options.out.join("evaluations.csv").display()
+                );
+            }
+            print_calibration(&result?, &options.out);
+            Ok(())
+        }
+        Command::Predict {
+            density,
+            cycles,
+            scene,
+            bond_rate_only,
+            overrides,
+            out,
+            threads,
+            quiet,
+            force,
+        } => {
+            use crate::calibrate::wet_dry;
+            let laws = wet_dry::WetDry::paper();
+            let flags = Path::new("--density/--cycles");
+            let invalid = |reason: String| crate::Error::Invalid {
+                path: flags.to_path_buf(),
+                field: "predict".into(),
+                reason,
+            };
+            let rate = laws.bond_rate(density, cycles).map_err(invalid)?;
+            println!("bond rate after {cycles} wet–dry cycles at ρd {density} g/cm³: {rate:.4}");
+            for d in &laws.densities {
+                let law = d.law;
+                println!(
+                    "  law of ρd {}: BR∞ {:.3}, N₀ {:.2} cycles, R² {:.3}",
+                    d.dry_density_g_cm3, law.br_inf, law.n0, law.r2
+                );
+            }
+            if cycles > wet_dry::TABLE10_CYCLES {
+                println!(
+                    "  note: beyond Table 10's {} cycles, the law is extrapolated",
+                    wet_dry::TABLE10_CYCLES
+                );
+            }
+            if bond_rate_only {
+                return Ok(());
+            }
+            let (mut s, path) = match &scene {
+                Some(p) => (load(p, &[])?, p.clone()),
+                None => {
+                    let path = PathBuf::from("<built-in scenes/paper/sec4_wet_dry.ron>");
+                    let text = include_str!("../scenes/paper/sec4_wet_dry.ron");
+                    (Scene::parse(text, &path)?, path)
+                }
+            };
+            overrides::set_number(&mut s, "dry_density_g_cm3", density, &path)?;
+            overrides::set_number(&mut s, "bond_rate", rate, &path)?;
+            let listed = crate::specimen::porosity::table1_porosity_2d(density).is_some();
+            if s.material.porosity_2d == crate::scene::Porosity2d::Table1 && !listed {
+                let n = wet_dry::porosity_2d(density)
+                    .ok_or_else(|| invalid(format!("no Table 1 porosity at {density} g/cm³")))?;
+                println!("  porosity n2d {n:.4}, linear between Table 1's densities");
+                s.material.porosity_2d = crate::scene::Porosity2d::Value(n);
+            }
+            for o in &overrides {
+                overrides::apply(&mut s, o, &path)?;
+            }
+            s.name = format!("predict_rho{density}_n{cycles}");
+            let out_dir = out.unwrap_or_else(|| Path::new("out").join(&s.name));
+            let options = JobOptions {
+                threads,
+                force,
+                ..JobOptions::new(out_dir)
+            };
+            report(&options, quiet, |bars| job::run(&s, &path, &options, bars))
         }
         Command::Check { scene, overrides } => {
             let s = load(&scene, &overrides)?;
@@ -312,6 +480,29 @@ fn report(
         println!("  Mohr–Coulomb: none, {note}");
     }
     Ok(())
+}
+
+/// Prints a calibration's result.
+fn print_calibration(r: &crate::calibrate::Report, out: &Path) {
+    for p in &r.parameters {
+        println!(
+            "{} = {:.4} (in [{}, {}]; best per seed {:?}, spread {:.4})",
+            p.key, p.value, p.bounds[0], p.bounds[1], p.per_seed, p.spread
+        );
+    }
+    println!(
+        "misfit {:.4} (per seed {:?}); {} points, {} simulations ({} failed), stop: {:?}, {:.1} s",
+        r.misfit, r.misfit_per_seed, r.evaluations, r.simulations, r.failed, r.stop, r.wall_seconds
+    );
+    for ((s3, lab), ours) in r
+        .confining_kpa
+        .iter()
+        .zip(&r.lab_peak_kpa)
+        .zip(&r.strength_kpa)
+    {
+        println!("  σ3 = {s3:>6.1} kPa: lab peak {lab:>8.1} kPa, fitted strength {ours:>8.1} kPa");
+    }
+    println!("outputs in {}", out.display());
 }
 
 /// Installs the SIGINT/SIGTERM handler; without it a Ctrl-C still stops the run, only

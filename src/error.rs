@@ -73,6 +73,9 @@ pub enum Error {
         /// World step at which the test stopped.
         step: u64,
     },
+    /// A calibration's search could not go on.
+    #[error("calibration: {0}")]
+    Calibration(String),
     /// Some cases of a sweep failed; the others and the table were written.
     #[error("{failed} of {total} sweep cases failed (see sweep.csv)")]
     CasesFailed {
@@ -106,7 +109,9 @@ impl Error {
             | Error::Invalid { .. }
             | Error::Input { .. }
             | Error::CsvFile { .. } => EXIT_BAD_INPUT,
-            Error::Generation(_) | Error::Instability { .. } => EXIT_SIMULATION,
+            Error::Generation(_) | Error::Instability { .. } | Error::Calibration(_) => {
+                EXIT_SIMULATION
+            }
             Error::CasesFailed { .. } => EXIT_PARTIAL,
             Error::Io { .. } => EXIT_IO,
             Error::Interrupted { .. } => EXIT_INTERRUPTED,

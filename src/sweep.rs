@@ -141,13 +141,7 @@ pub fn case_scene(scene: &Scene, case: &Case, path: &Path) -> Result<Scene> {
     s.sweep = None;
     s.name = format!("{}_case{:03}", scene.name, case.index);
     for (key, &value) in keys.iter().zip(&case.values) {
-        // Whole numbers without a decimal point, so that integer fields (seed) take them too.
-        let text = if value.fract() == 0.0 && value.abs() < 1e15 {
-            format!("{}", value as i64)
-        } else {
-            format!("{value:?}")
-        };
-        overrides::apply(&mut s, &format!("{key}={text}"), path)?;
+        overrides::set_number(&mut s, key, value, path)?;
     }
     Ok(s)
 }

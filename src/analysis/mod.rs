@@ -1,6 +1,7 @@
 //! After the run: pure functions from records to numbers.
 
 pub mod curves;
+pub mod degradation;
 pub mod mohr_coulomb;
 
 /// Least-squares line `y = a x + b` through the points; returns `(a, b, R²)`, or `None` with

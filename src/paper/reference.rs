@@ -16,12 +16,18 @@ pub struct Table {
 impl Table {
     /// Reads a CSV of numbers; every cell must parse.
     pub fn read(path: &Path) -> Result<Table> {
+        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        Table::parse(&text, path)
+    }
+
+    /// Parses a CSV of numbers; `path` names it in errors.
+    pub fn parse(text: &str, path: &Path) -> Result<Table> {
         let bad = |line: usize, reason: String| Error::CsvFile {
             path: path.to_path_buf(),
             line,
             reason,
         };
-        let mut reader = csv::Reader::from_path(path).map_err(|e| bad(1, e.to_string()))?;
+        let mut reader = csv::Reader::from_reader(text.as_bytes());
         let columns = reader
             .headers()
             .map_err(|e| bad(1, e.to_string()))?

@@ -602,21 +602,7 @@ impl Scene {
 
     /// Parses scene text; `path` is only used in error messages.
     pub fn parse(text: &str, path: &Path) -> Result<Scene> {
-        ron::Options::default()
-            .from_str::<Scene>(text)
-            .map_err(|e| Error::SceneSyntax {
-                path: path.to_path_buf(),
-                line: e.span.start.line,
-                column: e.span.start.col,
-                message: match e.code {
-                    // RON's own advice here ("try the raw identifier") misleads: a struct was
-                    // written as a tuple.
-                    ron::error::Error::SuggestRawIdentifier(found) => format!(
-                        "expected `field: value`, found `{found}`: write this struct's fields by name (see docs/scene.md)"
-                    ),
-                    code => code.to_string(),
-                },
-            })
+        parse_ron(text, path)
     }
 
     /// The scene as pretty RON, every default filled in.
@@ -624,6 +610,26 @@ impl Scene {
         let config = ron::ser::PrettyConfig::new().struct_names(true);
         ron::ser::to_string_pretty(self, config).expect("a Scene always serialises")
     }
+}
+
+/// Parses a RON input file's text (a scene, a calibration); syntax errors carry
+/// `file:line:column`, and `path` is only used in them.
+pub fn parse_ron<T: serde::de::DeserializeOwned>(text: &str, path: &Path) -> Result<T> {
+    ron::Options::default()
+        .from_str::<T>(text)
+        .map_err(|e| Error::SceneSyntax {
+            path: path.to_path_buf(),
+            line: e.span.start.line,
+            column: e.span.start.col,
+            message: match e.code {
+                // RON's own advice here ("try the raw identifier") misleads: a struct was
+                // written as a tuple.
+                ron::error::Error::SuggestRawIdentifier(found) => format!(
+                    "expected `field: value`, found `{found}`: write this struct's fields by name (see docs/scene.md)"
+                ),
+                code => code.to_string(),
+            },
+        })
 }
 
 /// Reads a text input of at most `max_bytes`: a regular file, in UTF-8. Refuses before reading

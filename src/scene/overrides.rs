@@ -38,6 +38,17 @@ pub fn apply(scene: &mut Scene, assignment: &str, path: &Path) -> Result<()> {
     Ok(())
 }
 
+/// Sets the field `key` of `scene` to the number `value`: a whole number without a decimal
+/// point, so that integer fields (`seed`) take it too; any other exactly (`{:?}` round-trips).
+pub fn set_number(scene: &mut Scene, key: &str, value: f64, path: &Path) -> Result<()> {
+    let text = if value.fract() == 0.0 && value.abs() < 1e15 {
+        format!("{}", value as i64)
+    } else {
+        format!("{value:?}")
+    };
+    apply(scene, &format!("{key}={text}"), path)
+}
+
 /// The full dotted path that `key` sets in `scene` (itself, or the one field it names).
 pub fn resolve_key(scene: &Scene, key: &str, path: &Path) -> Result<String> {
     let tree = tree_of(scene, path)?;

@@ -1,0 +1,115 @@
+//! The calibration's objective: how far a simulated q(ε) lies from the lab's (docs/calibration.md).
+//!
+//! For one confining pressure, with the lab points `(ε_i, q_i)`, `i = 1..n`, and the lab peak
+//! `q_peak`:
+//!
+//! ```text
+//! e_curve = sqrt( Σ (q_sim(ε_i) − q_i)² / n ) / q_peak      q_sim linear between records
+//! e_peak  = | max q_sim(ε ≤ ε_n) − q_peak | / q_peak
+//! e_mod   = | E_sim − E_lab | / E_lab                          both by analysis::curves::modulus
+//! misfit  = e_curve + w_peak · e_peak + w_mod · e_mod
+//! ```
+//!
+//! and a point's misfit is the mean over its pressures and seeds.
+
+use super::lab::LabCurve;
+use crate::analysis::curves;
+use crate::records::Record;
+use serde::{Deserialize, Serialize};
+
+/// The misfit given to a simulation that failed (unstable, not generated): far above any
+/// curve that ran (a simulated curve at zero everywhere scores about 0.7), yet finite, so the
+/// search goes on.
+pub const FAILED: f64 = 10.0;
+
+/// The weights of the objective's terms beyond the whole curve.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Objective {
+    /// Weight of the relative error in peak strength.
+    pub peak_weight: f64,
+    /// Weight of the relative error in the initial modulus.
+    pub modulus_weight: f64,
+}
+
+impl Default for Objective {
+    fn default() -> Self {
+        Objective {
+            peak_weight: 0.0,
+            modulus_weight: 0.0,
+        }
+    }
+}
+
+/// The simulated deviatoric stress at `strain`, linear between records (held at the last one
+/// past the end).
+fn q_at(records: &[Record], strain: f64) -> f64 {
+    let k = records.partition_point(|r| r.axial_strain < strain);
+    match (k.checked_sub(1).map(|j| &records[j]), records.get(k)) {
+        (Some(a), Some(b)) => {
+            let t = (strain - a.axial_strain) / (b.axial_strain - a.axial_strain);
+            a.deviatoric_kpa + t * (b.deviatoric_kpa - a.deviatoric_kpa)
+        }
+        (None, Some(b)) => b.deviatoric_kpa,
+        (Some(a), None) => a.deviatoric_kpa,
+        (None, None) => 0.0,
+    }
+}
+
+/// The lab curve's initial modulus [kPa], fitted in the same window as the simulation's.
+pub fn lab_modulus(lab: &LabCurve, window: [f64; 2]) -> Option<f64> {
+    let records: Vec<Record> = lab
+        .points
+        .iter()
+        .map(|&(e, q)| Record {
+            confining_kpa: lab.confining_kpa,
+            step: 0,
+            time_s: 0.0,
+            axial_strain: e,
+            volumetric_strain: 0.0,
+            sigma1_kpa: q + lab.confining_kpa,
+            sigma3_kpa: lab.confining_kpa,
+            deviatoric_kpa: q,
+            sigma_top_kpa: 0.0,
+            sigma_bottom_kpa: 0.0,
+            bonds_intact: 0,
+            bonds_broken_tension: 0,
+            bonds_broken_shear: 0,
+            contacts: 0,
+        })
+        .collect();
+    curves::modulus(&records, lab.peak_kpa(), window)
+}
+
+impl Objective {
+    /// The misfit of one simulated test's `records` against its `lab` curve; `window` is the
+    /// modulus fit window (the scene's `protocol.modulus_window`).
+    pub fn misfit(&self, lab: &LabCurve, records: &[Record], window: [f64; 2]) -> f64 {
+        let peak = lab.peak_kpa();
+        let n = lab.points.len() as f64;
+        let squares: f64 = lab
+            .points
+            .iter()
+            .map(|&(e, q)| (q_at(records, e) - q).powi(2))
+            .sum();
+        let mut misfit = (squares / n).sqrt() / peak;
+        if self.peak_weight > 0.0 {
+            let sim_peak = records
+                .iter()
+                .filter(|r| r.axial_strain <= lab.final_strain())
+                .map(|r| r.deviatoric_kpa)
+                .fold(0.0, f64::max);
+            misfit += self.peak_weight * (sim_peak - peak).abs() / peak;
+        }
+        if self.modulus_weight > 0.0 {
+            let sim = curves::strength(records)
+                .and_then(|s| curves::modulus(records, s.strength_kpa, window));
+            misfit += match (sim, lab_modulus(lab, window)) {
+                (Some(s), Some(l)) => self.modulus_weight * (s - l).abs() / l,
+                // A simulated curve without a linear start is as wrong as a failed one.
+                _ => self.modulus_weight * FAILED,
+            };
+        }
+        misfit
+    }
+}

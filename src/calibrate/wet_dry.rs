@@ -1,0 +1,109 @@
+//! Wet–dry damage (paper §4): the calibrated bond rates of Table 10 against the number of
+//! wet–dry cycles at four dry densities, one degradation law per density
+//! ([`crate::analysis::degradation`]), and the bond rate they predict for any density between
+//! and any number of cycles.
+
+use crate::analysis::degradation::{self, Degradation};
+use crate::error::{Error, Result};
+use crate::paper::reference::Table;
+use crate::specimen::porosity::TABLE1_POROSITY_2D;
+use std::path::Path;
+
+/// The paper's Table 10, shipped with the program.
+pub const TABLE10: &str = include_str!("../../tests/reference/table10_bond_rate_calibration.csv");
+
+/// Cycles of the table's last column: a prediction beyond them extrapolates the law.
+pub const TABLE10_CYCLES: f64 = 12.0;
+
+/// One dry density's calibrated bond rates and their law.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Density {
+    /// Dry density [g/cm³].
+    pub dry_density_g_cm3: f64,
+    /// `(wet–dry cycles, calibrated bond rate)`.
+    pub points: Vec<(f64, f64)>,
+    /// The fitted law.
+    pub law: Degradation,
+}
+
+/// The laws of every density of a table, by increasing density.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WetDry {
+    /// One entry per density column.
+    pub densities: Vec<Density>,
+}
+
+impl WetDry {
+    /// The laws of the paper's Table 10.
+    pub fn paper() -> WetDry {
+        WetDry::parse(TABLE10, Path::new("table10_bond_rate_calibration.csv"))
+            .expect("the shipped Table 10 is well formed")
+    }
+
+    /// Reads a table of `wet_dry_cycles` and one `br_rho_<a>_<b>` column per dry density
+    /// `a.b` g/cm³, and fits each column's law.
+    pub fn parse(text: &str, path: &Path) -> Result<WetDry> {
+        let table = Table::parse(text, path)?;
+        let cycles = table.column("wet_dry_cycles", path)?;
+        let mut densities = Vec::new();
+        for name in table.columns.iter().filter(|c| c.starts_with("br_rho_")) {
+            let rho: f64 = name["br_rho_".len()..]
+                .replace('_', ".")
+                .parse()
+                .map_err(|_| Error::Invalid {
+                    path: path.to_path_buf(),
+                    field: name.clone(),
+                    reason: "a density column is named br_rho_<a>_<b> for a.b g/cm³".into(),
+                })?;
+            let points: Vec<(f64, f64)> = cycles
+                .iter()
+                .copied()
+                .zip(table.column(name, path)?)
+                .collect();
+            let law = degradation::fit(&points).ok_or_else(|| Error::Invalid {
+                path: path.to_path_buf(),
+                field: name.clone(),
+                reason: "needs at least two cycles with different bond rates".into(),
+            })?;
+            densities.push(Density {
+                dry_density_g_cm3: rho,
+                points,
+                law,
+            });
+        }
+        densities.sort_by(|a, b| a.dry_density_g_cm3.total_cmp(&b.dry_density_g_cm3));
+        Ok(WetDry { densities })
+    }
+
+    /// The bond rate after `cycles` at `density`: the law of that density, or linear between
+    /// the laws of the two densities around it; an error outside the table's densities.
+    pub fn bond_rate(&self, density: f64, cycles: f64) -> std::result::Result<f64, String> {
+        if !(cycles.is_finite() && cycles >= 0.0) {
+            return Err(format!(
+                "--cycles must be a finite number ≥ 0, got {cycles}"
+            ));
+        }
+        let rho: Vec<f64> = self.densities.iter().map(|d| d.dry_density_g_cm3).collect();
+        let rates: Vec<f64> = self.densities.iter().map(|d| d.law.at(cycles)).collect();
+        between(&rho, &rates, density).ok_or_else(|| {
+            format!(
+                "--density {density}: the calibrated laws cover {} to {} g/cm³",
+                rho[0],
+                rho[rho.len() - 1]
+            )
+        })
+    }
+}
+
+/// The 2D porosity of Table 1 at `density`, linear between its densities.
+pub fn porosity_2d(density: f64) -> Option<f64> {
+    let (rho, n): (Vec<f64>, Vec<f64>) = TABLE1_POROSITY_2D.iter().copied().unzip();
+    between(&rho, &n, density)
+}
+
+/// `y` at `x`, linear between the points `(xs, ys)` (`xs` increasing); `None` outside them.
+fn between(xs: &[f64], ys: &[f64], x: f64) -> Option<f64> {
+    let k = xs.windows(2).position(|w| w[0] <= x && x <= w[1])?;
+    let t = (x - xs[k]) / (xs[k + 1] - xs[k]);
+    Some(ys[k] + t * (ys[k + 1] - ys[k]))
+}
