@@ -289,8 +289,7 @@ fn execute(
 impl CaseResult {
     /// The row of a case that an earlier run completed, read from its `summary.json`.
     fn completed(case: &Case, folder: &str, dir: &Path) -> Option<Self> {
-        let text = std::fs::read_to_string(dir.join("summary.json")).ok()?;
-        let summary: job::Summary = serde_json::from_str(&text).ok()?;
+        let summary = job::Summary::read(&dir.join("summary.json")).ok()?;
         let secs = summary.wall_seconds;
         (summary.status == job::Status::Complete)
             .then(|| CaseResult::from_run(case.clone(), folder.to_string(), Ok(summary), secs))

@@ -172,6 +172,17 @@ pub struct Summary {
     pub failed: Vec<FailedTest>,
 }
 
+impl Summary {
+    /// Reads a `summary.json`.
+    pub fn read(path: &Path) -> Result<Summary> {
+        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        serde_json::from_str(&text).map_err(|e| Error::Input {
+            path: path.to_path_buf(),
+            reason: format!("not a summary.json of this version: {e}"),
+        })
+    }
+}
+
 /// A test that stopped with an error.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct FailedTest {

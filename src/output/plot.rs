@@ -239,36 +239,18 @@ struct Envelope {
 }
 
 fn read_envelope(path: &Path) -> Result<Option<Envelope>> {
-    let Ok(text) = std::fs::read_to_string(path) else {
+    if !path.exists() {
         return Ok(None);
-    };
-    let v: serde_json::Value = serde_json::from_str(&text).map_err(|e| Error::Invalid {
-        path: path.to_path_buf(),
-        field: "summary.json".into(),
-        reason: e.to_string(),
-    })?;
-    let mc = &v["mohr_coulomb"];
-    let (Some(cohesion), Some(phi_deg)) = (
-        mc["cohesion_kpa"].as_f64(),
-        mc["friction_angle_deg"].as_f64(),
-    ) else {
-        return Ok(None);
-    };
-    let circles = v["tests"]
-        .as_array()
-        .into_iter()
-        .flatten()
-        .filter_map(|t| {
-            Some((
-                t["confining_kpa"].as_f64()?,
-                t["sigma1_at_strength_kpa"].as_f64()?,
-            ))
-        })
-        .collect();
-    Ok(Some(Envelope {
-        circles,
-        cohesion,
-        phi_deg,
+    }
+    let summary = crate::job::Summary::read(path)?;
+    Ok(summary.mohr_coulomb.map(|mc| Envelope {
+        circles: summary
+            .tests
+            .iter()
+            .map(|t| (t.confining_kpa, t.sigma1_at_strength_kpa))
+            .collect(),
+        cohesion: mc.cohesion_kpa,
+        phi_deg: mc.friction_angle_deg,
     }))
 }
 
