@@ -13,6 +13,9 @@
 //!                                                    │  membrane pressure, servos
 //!                                                    └  integrate (central differences, local damping)
 //! ```
+//!
+//! Around it: [`sweep`] runs a study's cases, [`job::simulate`] a scene in memory, and
+//! [`calibrate`] fits a scene's parameters to lab curves with it.
 #![warn(missing_docs)]
 
 pub mod analysis;

@@ -159,17 +159,23 @@ pub fn read(path: &Path) -> Result<Vec<LabCurve>> {
     Ok(curves)
 }
 
-/// Writes curves in the lab format (`confining_kpa,axial_strain,deviatoric_kpa,
-/// volumetric_strain`), e.g. a simulation's records as synthetic lab data.
+/// Writes curves in the lab format (`confining_kpa,axial_strain,deviatoric_kpa`, and
+/// `volumetric_strain` when every curve has it), e.g. a simulation's as synthetic lab data.
 pub fn to_csv(curves: &[LabCurve]) -> String {
-    let mut text = COLUMNS.join(",") + "\n";
+    let volumetric = curves.iter().all(|c| c.volumetric.is_some());
+    let columns = if volumetric {
+        &COLUMNS[..]
+    } else {
+        &COLUMNS[..3]
+    };
+    let mut text = columns.join(",") + "\n";
     for c in curves {
         for (k, (e, q)) in c.points.iter().enumerate() {
-            let v = c
-                .volumetric
-                .as_ref()
-                .map_or(String::new(), |v| v[k].to_string());
-            text += &format!("{},{e},{q},{v}\n", c.confining_kpa);
+            text += &format!("{},{e},{q}", c.confining_kpa);
+            if let Some(v) = c.volumetric.as_ref().filter(|_| volumetric) {
+                text += &format!(",{}", v[k]);
+            }
+            text += "\n";
         }
     }
     text

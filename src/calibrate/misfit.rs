@@ -61,22 +61,7 @@ pub fn lab_modulus(lab: &LabCurve, window: [f64; 2]) -> Option<f64> {
     let records: Vec<Record> = lab
         .points
         .iter()
-        .map(|&(e, q)| Record {
-            confining_kpa: lab.confining_kpa,
-            step: 0,
-            time_s: 0.0,
-            axial_strain: e,
-            volumetric_strain: 0.0,
-            sigma1_kpa: q + lab.confining_kpa,
-            sigma3_kpa: lab.confining_kpa,
-            deviatoric_kpa: q,
-            sigma_top_kpa: 0.0,
-            sigma_bottom_kpa: 0.0,
-            bonds_intact: 0,
-            bonds_broken_tension: 0,
-            bonds_broken_shear: 0,
-            contacts: 0,
-        })
+        .map(|&(e, q)| Record::point(lab.confining_kpa, e, q))
         .collect();
     curves::modulus(&records, lab.peak_kpa(), window)
 }

@@ -433,8 +433,13 @@ pub fn run(problem: &Problem, options: &Options, monitor: &dyn Monitor) -> Resul
     let settings = problem.settings();
     let stop = search::run(&settings, &evaluator)?;
     let report = evaluator.report(&settings, stop, start)?;
+    // An earlier invocation that reached the same estimate wrote its curves already.
+    let earlier = std::fs::read_to_string(options.out.join("calibration.json"))
+        .ok()
+        .and_then(|t| serde_json::from_str::<Report>(&t).ok())
+        .filter(|r| estimate_of(r) == estimate_of(&report));
     output::write_json(&options.out.join("calibration.json"), &report)?;
-    evaluator.draw(&report, &options.out)?;
+    evaluator.draw(&report, &options.out, earlier.is_some())?;
     Ok(report)
 }
 
@@ -749,9 +754,22 @@ impl Evaluator<'_> {
         })
     }
 
-    /// The best point's curves at `seed`: kept from this invocation, or simulated again
-    /// (a point read from the log of an earlier one).
-    fn best_curves(&self, best: &[f64], seed: u64) -> Result<Vec<Vec<Record>>> {
+    /// The best point's curves at `seed`: kept from this invocation, read from the `file` an
+    /// earlier one wrote for it (`written`), or simulated again.
+    fn best_curves(
+        &self,
+        best: &[f64],
+        seed: u64,
+        file: &Path,
+        written: bool,
+    ) -> Result<Vec<Vec<Record>>> {
+        if written && file.exists() {
+            let records = plot::read_curves(file)?;
+            let tests = plot::by_test(&records).into_iter();
+            return Ok(tests
+                .map(|(_, r)| r.into_iter().cloned().collect())
+                .collect());
+        }
         let key = evaluations::key(best, seed);
         if let Some(c) = self
             .curves
@@ -768,7 +786,7 @@ impl Evaluator<'_> {
 
     /// Writes `best_curves_seed<S>.csv` and draws `fit` (lab against the best point's curves)
     /// and `misfit` (every evaluation's misfit, and the best so far).
-    fn draw(&self, report: &Report, out: &Path) -> Result<()> {
+    fn draw(&self, report: &Report, out: &Path, written: bool) -> Result<()> {
         let best: Vec<f64> = report.parameters.iter().map(|p| p.value).collect();
         let mut series = Vec::new();
         for (j, lab) in self.problem.lab.iter().enumerate() {
@@ -780,8 +798,9 @@ impl Evaluator<'_> {
             });
         }
         for (k, &seed) in report.seeds.iter().enumerate() {
-            let curves = self.best_curves(&best, seed)?;
-            let mut writer = CurveWriter::create(&out.join(format!("best_curves_seed{seed}.csv")))?;
+            let file = out.join(format!("best_curves_seed{seed}.csv"));
+            let curves = self.best_curves(&best, seed, &file, written)?;
+            let mut writer = CurveWriter::create(&file)?;
             for (j, records) in curves.iter().enumerate() {
                 for r in records {
                     writer.write(r)?;
@@ -848,6 +867,15 @@ impl Evaluator<'_> {
         plot::draw_charts(&out.join("misfit"), &[chart])?;
         Ok(())
     }
+}
+
+/// The estimated values of a report, by their bits.
+fn estimate_of(report: &Report) -> Vec<u64> {
+    report
+        .parameters
+        .iter()
+        .map(|p| p.value.to_bits())
+        .collect()
 }
 
 /// The sample standard deviation (0 for fewer than two values).

@@ -51,6 +51,30 @@ pub struct Record {
     pub contacts: usize,
 }
 
+impl Record {
+    /// A point `(ε_a, q)` of a curve at `confining_kpa`, e.g. a lab curve's, as a record
+    /// (σ1 = q + σ3 on both platens; steps, time, volume and counts zero).
+    pub fn point(confining_kpa: f64, axial_strain: f64, deviatoric_kpa: f64) -> Record {
+        let sigma1_kpa = deviatoric_kpa + confining_kpa;
+        Record {
+            confining_kpa,
+            step: 0,
+            time_s: 0.0,
+            axial_strain,
+            volumetric_strain: 0.0,
+            sigma1_kpa,
+            sigma3_kpa: confining_kpa,
+            deviatoric_kpa,
+            sigma_top_kpa: sigma1_kpa,
+            sigma_bottom_kpa: sigma1_kpa,
+            bonds_intact: 0,
+            bonds_broken_tension: 0,
+            bonds_broken_shear: 0,
+            contacts: 0,
+        }
+    }
+}
+
 /// Measures the shearing stage: reference height and area, and stresses averaged between
 /// records (a transducer's low-pass, so one noisy step does not stand for the interval).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

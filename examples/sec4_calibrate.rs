@@ -1,0 +1,151 @@
+//! Paper §4, the calibration itself: synthetic lab curves made by our own model at a known
+//! bond rate (0.65) on one specimen (seed 7) are fitted back on two others (seeds 1 and 2):
+//! the bond rate alone, then the bond rate and the bond shear strength together (truth
+//! 500 kPa). Prints the recovered values against the truth; writes each calibration's folder
+//! (`calibration.json`, `evaluations.csv`, figures) and the calibration files, which
+//! `loess-dem calibrate` runs again as they are.
+//! `cargo run --release --example sec4_calibrate [-- --quick] [-- --one]`
+
+use clap::Parser;
+use loess_dem::calibrate::lab::{self, LabCurve};
+use loess_dem::calibrate::{self, Calibration, Parameter, Problem};
+use loess_dem::error::Result;
+use loess_dem::output::progress::Bars;
+use loess_dem::output::write_text;
+use loess_dem::scene::{Scene, overrides};
+use std::path::{Path, PathBuf};
+
+/// Options.
+#[derive(Debug, Parser)]
+struct Args {
+    /// Reduced specimen (about 1,550 discs instead of 6,800).
+    #[arg(long)]
+    quick: bool,
+    /// Only the one-parameter calibration.
+    #[arg(long)]
+    one: bool,
+    /// Output folder [default: out/paper/sec4_calibrate, with `_quick` for --quick].
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Worker threads, 1 to 256 [default, or 0: all cores].
+    #[arg(long, value_parser = loess_dem::cli::threads_arg)]
+    threads: Option<usize>,
+    /// No progress bars.
+    #[arg(long)]
+    quiet: bool,
+}
+
+/// The truth.
+const BOND_RATE: f64 = 0.65;
+const SHEAR_STRENGTH_KPA: f64 = 500.0;
+const LAB_SEED: u64 = 7;
+
+fn main() -> std::process::ExitCode {
+    loess_dem::cli::exit_code(run(&Args::parse()))
+}
+
+fn run(args: &Args) -> Result<()> {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let base_path = root.join("scenes/quickstart.ron");
+    let size = if args.quick {
+        "size_factor=40"
+    } else {
+        "size_factor=19.1"
+    };
+    let set: Vec<String> = [
+        size,
+        "protocol.confining_kpa=[100, 300]",
+        "final_strain=0.03",
+    ]
+    .map(String::from)
+    .to_vec();
+    let out = args.out.clone().unwrap_or_else(|| {
+        let suffix = if args.quick { "_quick" } else { "" };
+        PathBuf::from(format!("out/paper/sec4_calibrate{suffix}"))
+    });
+    std::fs::create_dir_all(&out).map_err(|e| loess_dem::Error::io(&out, e))?;
+    let pool = loess_dem::job::thread_pool(args.threads, &base_path)?;
+    pool.install(|| {
+        let lab_path = out.join("lab.csv");
+        let mut truth = Scene::load(&base_path)?;
+        for s in &set {
+            overrides::apply(&mut truth, s, &base_path)?;
+        }
+        truth.seed = LAB_SEED;
+        overrides::set_number(&mut truth, "bond_rate", BOND_RATE, &base_path)?;
+        overrides::set_number(&mut truth, "cb_shears_kpa", SHEAR_STRENGTH_KPA, &base_path)?;
+        if !lab_path.exists() {
+            let t0 = std::time::Instant::now();
+            let sim = loess_dem::job::simulate(&truth, &base_path, &(), None)?;
+            let curves: Vec<LabCurve> = sim
+                .curves
+                .iter()
+                .zip(&truth.protocol.confining_kpa)
+                .map(|(records, &s3)| LabCurve {
+                    confining_kpa: s3,
+                    points: records.iter().map(|r| (r.axial_strain, r.deviatoric_kpa)).collect(),
+                    volumetric: Some(records.iter().map(|r| r.volumetric_strain).collect()),
+                })
+                .collect();
+            write_text(&lab_path, &lab::to_csv(&curves))?;
+            println!(
+                "synthetic lab curves: BR {BOND_RATE}, cb_shears {SHEAR_STRENGTH_KPA} kPa, seed {LAB_SEED}, {} discs, {:.0} s",
+                sim.summary.particles,
+                t0.elapsed().as_secs_f64()
+            );
+        }
+        let bond_rate = Parameter {
+            key: "bond_rate".into(),
+            min: 0.2,
+            max: 1.0,
+        };
+        let strength = Parameter {
+            key: "cb_shears_kpa".into(),
+            min: 200.0,
+            max: 1000.0,
+        };
+        let mut runs = vec![("bond_rate", vec![bond_rate.clone()], 20)];
+        if !args.one {
+            runs.push(("bond_rate_and_strength", vec![bond_rate, strength], 40));
+        }
+        for (name, parameters, budget) in runs {
+            let calibration = Calibration {
+                scene: base_path.clone(),
+                set: set.clone(),
+                lab: std::path::absolute(&lab_path).map_err(|e| loess_dem::Error::io(&lab_path, e))?,
+                parameters,
+                seeds: vec![1, 2],
+                budget,
+                resolution: 0.005,
+                ..Calibration::default()
+            };
+            let file = out.join(format!("{name}.cal.ron"));
+            let text = ron::ser::to_string_pretty(&calibration, Default::default())
+                .expect("a calibration serialises");
+            write_text(&file, &text)?;
+            let problem = Problem::new(calibration, &file)?;
+            let options = calibrate::Options {
+                out: out.join(name),
+                ..calibrate::Options::default()
+            };
+            let bars = Bars::new(args.quiet);
+            let report = calibrate::run(&problem, &options, &bars);
+            bars.clear();
+            let report = report?;
+            println!("\n{name}: {:?} estimate, misfit {:.4}, {} points, {} simulations, {:.1} min", report.estimate, report.misfit, report.evaluations, report.simulations, report.wall_seconds / 60.0);
+            for p in &report.parameters {
+                let truth = if p.key == "bond_rate" { BOND_RATE } else { SHEAR_STRENGTH_KPA };
+                println!(
+                    "  {:<14} recovered {:>9.4} (truth {truth}, error {:+.1} %; per seed {:?}, spread {:.4})",
+                    p.key,
+                    p.value,
+                    100.0 * (p.value - truth) / truth,
+                    p.per_seed,
+                    p.spread
+                );
+            }
+            println!("  calibration file: {} (loess-dem calibrate runs it again)", file.display());
+        }
+        Ok(())
+    })
+}

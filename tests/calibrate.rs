@@ -1,0 +1,370 @@
+//! Calibration (paper §4): the lab file, the log, the search's pieces, the wet–dry law, and
+//! the proof that it calibrates: synthetic lab curves made by our own model at a known bond
+//! rate on another specimen are fitted back.
+
+mod common;
+
+use loess_dem::analysis::degradation;
+use loess_dem::calibrate::evaluations::{Evaluation, Log, key};
+use loess_dem::calibrate::lab::{self, LabCurve};
+use loess_dem::calibrate::wet_dry::WetDry;
+use loess_dem::calibrate::{self, Calibration, Parameter, Problem, search, surrogate};
+use loess_dem::scene::{Lateral, MembraneSpec, Scene};
+use std::path::Path;
+
+fn write(dir: &Path, name: &str, text: &str) -> std::path::PathBuf {
+    let path = dir.join(name);
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+#[test]
+fn lab_files_with_errors_name_the_line_and_column() {
+    let dir = tempfile::tempdir().unwrap();
+    let head = "confining_kpa,axial_strain,deviatoric_kpa\n";
+    let cases = [
+        (
+            "confining_kpa,deviatoric_kpa\n100,0.1\n",
+            ":1:",
+            "axial_strain",
+        ),
+        (
+            &format!("{head}100,0,0\n100,0.01,x\n"),
+            ":3:",
+            "column 3 (`deviatoric_kpa`)",
+        ),
+        (
+            &format!("{head}100,0,0\n100,0.02,50\n100,0.01,60\n"),
+            ":4:",
+            "does not increase",
+        ),
+        (&format!("{head}100,5,0\n"), ":2:", "write 0.05, not 5 %"),
+        (&format!("{head}100,0,0\n100,0.01,5\n"), "", "at least 3"),
+        (&format!("{head}-1,0,0\n"), ":2:", "< 0"),
+        (head, "", "no data rows"),
+    ];
+    for (k, (text, at, what)) in cases.iter().enumerate() {
+        let path = write(dir.path(), &format!("bad{k}.csv"), text);
+        let e = lab::read(&path).unwrap_err().to_string();
+        assert!(e.contains(&format!("bad{k}.csv{at}")), "{e}");
+        assert!(e.contains(what), "{e}");
+    }
+}
+
+#[test]
+fn lab_files_group_curves_by_pressure_in_any_column_order() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = "# a comment\naxial_strain,deviatoric_kpa,confining_kpa\n0,0,300\n0,0,100\n0.01,50,100\n0.01,80,300\n0.02,70,100\n0.02,90,300\n";
+    let curves = lab::read(&write(dir.path(), "lab.csv", text)).unwrap();
+    assert_eq!(curves.len(), 2);
+    assert_eq!(curves[0].confining_kpa, 100.0);
+    assert_eq!(
+        curves[1].points,
+        vec![(0.0, 0.0), (0.01, 80.0), (0.02, 90.0)]
+    );
+    assert_eq!(curves[0].peak_kpa(), 70.0);
+    // What we write reads back the same.
+    let again = lab::read(&write(dir.path(), "again.csv", &lab::to_csv(&curves))).unwrap();
+    assert_eq!(again, curves);
+}
+
+#[test]
+fn the_misfit_is_zero_on_the_lab_curve_and_the_relative_rms_off_it() {
+    use loess_dem::calibrate::misfit::Objective;
+    use loess_dem::records::Record;
+    let lab = LabCurve {
+        confining_kpa: 100.0,
+        points: vec![(0.0, 0.0), (0.01, 100.0), (0.02, 200.0)],
+        volumetric: None,
+    };
+    let record = |e: f64, q: f64| Record::point(100.0, e, q);
+    // Records at other strains, on the same line: the interpolation finds the lab values.
+    let same: Vec<Record> = [0.0, 0.005, 0.015, 0.025]
+        .iter()
+        .map(|&e| record(e, 1e4 * e))
+        .collect();
+    let o = Objective::default();
+    assert!(o.misfit(&lab, &same, [0.1, 0.5]).abs() < 1e-12);
+    // 10 % low everywhere: an RMS of 10 % of the points' values, over the peak.
+    let low: Vec<Record> = same
+        .iter()
+        .map(|r| record(r.axial_strain, 0.9 * r.deviatoric_kpa))
+        .collect();
+    let expected = ((10f64.powi(2) + 20f64.powi(2)) / 3.0).sqrt() / 200.0;
+    assert!((o.misfit(&lab, &low, [0.1, 0.5]) - expected).abs() < 1e-12);
+}
+
+#[test]
+fn the_degradation_law_is_recovered_from_its_own_points() {
+    let truth = degradation::Degradation {
+        br_inf: 0.55,
+        n0: 2.5,
+        r2: 1.0,
+    };
+    let points: Vec<(f64, f64)> = [0.0, 1.0, 3.0, 6.0, 9.0, 12.0]
+        .iter()
+        .map(|&n| (n, truth.at(n)))
+        .collect();
+    let fit = degradation::fit(&points).unwrap();
+    assert!((fit.br_inf - 0.55).abs() < 1e-6, "{fit:?}");
+    assert!((fit.n0 - 2.5).abs() < 1e-5, "{fit:?}");
+    assert!(fit.r2 > 1.0 - 1e-9);
+}
+
+#[test]
+fn table_10_laws_follow_the_table_and_low_density_degrades_most() {
+    let laws = WetDry::paper();
+    assert_eq!(laws.densities.len(), 4);
+    for d in &laws.densities {
+        for &(n, br) in &d.points {
+            // Table 10 is not monotone (ρd 1.6 rises from 0.767 at 3 cycles to 0.857 at 9),
+            // so a monotone law misses some of its points by up to that rise, 0.09.
+            let miss = (d.law.at(n) - br).abs();
+            assert!(
+                miss <= 0.1,
+                "ρd {}: {n} cycles {br} against {}",
+                d.dry_density_g_cm3,
+                d.law.at(n)
+            );
+        }
+        assert!(d.law.at(0.0) == 1.0, "intact at 0 cycles");
+    }
+    // The paper: the loosest loess loses the most bonds.
+    let after = |k: usize| laws.densities[k].law.at(12.0);
+    assert!(
+        (1..4).all(|k| after(0) < after(k) - 0.1),
+        "{:?}",
+        (0..4).map(after).collect::<Vec<_>>()
+    );
+    // Between densities the rate is interpolated; outside them refused.
+    let mid = laws.bond_rate(1.45, 6.0).unwrap();
+    let (a, b) = (laws.densities[0].law.at(6.0), laws.densities[1].law.at(6.0));
+    assert!((mid - 0.5 * (a + b)).abs() < 1e-12);
+    assert!(laws.bond_rate(1.3, 6.0).is_err());
+    assert!(laws.bond_rate(1.5, -1.0).is_err());
+}
+
+#[test]
+fn the_response_surface_finds_a_quadratic_vertex_and_refuses_a_saddle() {
+    let bowl = |x: &[f64]| {
+        0.3 + (x[0] - 0.4).powi(2) + 2.0 * (x[1] - 0.7).powi(2) + 0.5 * (x[0] - 0.4) * (x[1] - 0.7)
+    };
+    let saddle = |x: &[f64]| (x[0] - 0.4).powi(2) - (x[1] - 0.7).powi(2);
+    let grid: Vec<Vec<f64>> = (0..5)
+        .flat_map(|i| (0..5).map(move |j| vec![0.2 * i as f64, 0.25 * j as f64]))
+        .collect();
+    let of = |f: &dyn Fn(&[f64]) -> f64| grid.iter().map(|x| (x.clone(), f(x))).collect::<Vec<_>>();
+    let v = surrogate::vertex(&of(&bowl)).unwrap();
+    assert!(
+        (v[0] - 0.4).abs() < 1e-9 && (v[1] - 0.7).abs() < 1e-9,
+        "{v:?}"
+    );
+    assert!(surrogate::vertex(&of(&saddle)).is_none());
+}
+
+#[test]
+fn the_latin_hypercube_uses_every_stratum_of_every_axis_once() {
+    let n = 7;
+    let points = search::latin_hypercube(n, 3, 5);
+    for d in 0..3 {
+        let mut strata: Vec<usize> = points.iter().map(|p| (p[d] * n as f64) as usize).collect();
+        strata.sort_unstable();
+        assert_eq!(strata, (0..n).collect::<Vec<_>>());
+    }
+    assert_eq!(points, search::latin_hypercube(n, 3, 5), "seeded");
+}
+
+#[test]
+fn the_log_reads_back_and_drops_a_line_cut_by_a_kill() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("evaluations.csv");
+    let keys = vec!["bond_rate".to_string()];
+    let e = |v: f64, seed: u64, error: Option<&str>| Evaluation {
+        values: vec![v],
+        seed,
+        misfit: 0.1 * v,
+        strength_kpa: vec![Some(100.0 * v), None],
+        wall_seconds: 1.5,
+        error: error.map(str::to_string),
+    };
+    {
+        let log = Log::open(&path, &keys, &[100.0, 300.0]).unwrap();
+        log.push(e(0.1 + 0.2, 1, None)).unwrap();
+        log.push(e(
+            0.5,
+            2,
+            Some("instability at step 3: \"disc 4\",\nnon-finite"),
+        ))
+        .unwrap();
+    }
+    // A kill in the middle of a third line.
+    let mut text = std::fs::read_to_string(&path).unwrap();
+    text.push_str("0.7,1,0.0");
+    std::fs::write(&path, text).unwrap();
+    let log = Log::open(&path, &keys, &[100.0, 300.0]).unwrap();
+    assert_eq!(log.all().len(), 2);
+    let back = log.get(&key(&[0.1 + 0.2], 1)).unwrap();
+    assert_eq!(back, e(0.1 + 0.2, 1, None), "values round-trip bit for bit");
+    assert!(
+        log.get(&key(&[0.5], 2))
+            .unwrap()
+            .error
+            .unwrap()
+            .contains("\"disc 4\"")
+    );
+    log.push(e(0.7, 1, None)).unwrap();
+    let reread = Log::open(&path, &keys, &[100.0, 300.0]).unwrap();
+    assert_eq!(reread.all().len(), 3);
+    // Another calibration's parameters are refused.
+    let other = Log::open(&path, &["fric".to_string()], &[100.0, 300.0]);
+    assert!(other.err().unwrap().to_string().contains("--force"));
+}
+
+/// A calibration of `bond_rate` over `base` against `lab`, files in `dir`.
+fn calibration(dir: &Path, base: &Scene, lab: &[LabCurve]) -> Calibration {
+    write(dir, "base.ron", &base.to_ron());
+    write(dir, "lab.csv", &lab::to_csv(lab));
+    Calibration {
+        scene: "base.ron".into(),
+        lab: "lab.csv".into(),
+        parameters: vec![Parameter {
+            key: "bond_rate".into(),
+            min: 0.2,
+            max: 1.0,
+        }],
+        ..Calibration::default()
+    }
+}
+
+#[test]
+fn calibration_files_with_errors_are_refused_with_the_field() {
+    let dir = tempfile::tempdir().unwrap();
+    let lab = vec![LabCurve {
+        confining_kpa: 100.0,
+        points: vec![(0.0, 0.0), (0.01, 50.0), (0.02, 60.0)],
+        volumetric: None,
+    }];
+    let good = calibration(dir.path(), &common::small_scene(), &lab);
+    let path = dir.path().join("cal.ron");
+    Problem::new(good.clone(), &path).expect("the good one is valid");
+    let mut bad: Vec<(Calibration, &str)> = Vec::new();
+    let mut c = good.clone();
+    c.parameters[0].key = "no_such_field".into();
+    bad.push((c, "no_such_field"));
+    let mut c = good.clone();
+    c.parameters[0].max = 0.1;
+    bad.push((c, "parameters[0]"));
+    let mut c = good.clone();
+    c.parameters[0].max = 1.5;
+    bad.push((c, "bond_rate"));
+    let mut c = good.clone();
+    c.method = search::Method::Brent;
+    c.parameters.push(Parameter {
+        key: "fric".into(),
+        min: 0.1,
+        max: 0.9,
+    });
+    bad.push((c, "Brent fits one parameter"));
+    let mut c = good.clone();
+    c.seeds = vec![1, 1];
+    bad.push((c, "seeds"));
+    let mut c = good.clone();
+    c.budget = 0;
+    bad.push((c, "budget"));
+    let mut c = good.clone();
+    c.lab = "missing.csv".into();
+    bad.push((c, "missing.csv"));
+    for (c, what) in bad {
+        let e = Problem::new(c, &path).unwrap_err().to_string();
+        assert!(e.contains(what), "{what}: {e}");
+    }
+    let text = "Calibration(scene: \"base.ron\", lab: \"lab.csv\", parameters: [(key: \"bond_rate\", min: 0.2)])";
+    let file = write(dir.path(), "syntax.ron", text);
+    let e = Problem::load(&file).unwrap_err().to_string();
+    assert!(e.contains("syntax.ron:1:"), "{e}");
+}
+
+/// The reduced specimen (about 1,550 discs) of the paper's size, at two pressures.
+fn reduced_scene() -> Scene {
+    let mut s = Scene {
+        name: "recovery".into(),
+        ..Scene::default()
+    };
+    s.material.size_factor = 40.0;
+    s.contact.bond.cb_tens_kpa = 500.0;
+    s.contact.bond.cb_shears_kpa = 500.0;
+    s.contact.fric = 0.6;
+    s.boundary.lateral = Lateral::Membrane(MembraneSpec::default());
+    s.protocol.confining_kpa = vec![100.0, 300.0];
+    s.protocol.loading_rate_m_s = 0.05;
+    s.protocol.final_strain = 0.02;
+    s
+}
+
+/// Lab curves made by our model on `scene` (its seed and bond rate).
+fn synthetic_lab(scene: &Scene) -> Vec<LabCurve> {
+    let sim = loess_dem::job::simulate(scene, Path::new("<test>"), &(), None).unwrap();
+    sim.curves
+        .iter()
+        .zip(&scene.protocol.confining_kpa)
+        .map(|(records, &s3)| LabCurve {
+            confining_kpa: s3,
+            points: records
+                .iter()
+                .map(|r| (r.axial_strain, r.deviatoric_kpa))
+                .collect(),
+            volumetric: None,
+        })
+        .collect()
+}
+
+#[test]
+fn a_bond_rate_is_recovered_from_synthetic_lab_curves_of_another_specimen() {
+    // The truth: BR 0.65 on the specimen of seed 7; the calibration sees seeds 1 and 2 only,
+    // starting from an even grid of five rates over [0.2, 1.0].
+    let mut truth = reduced_scene();
+    truth.seed = 7;
+    truth.contact.bond.bond_rate = 0.65;
+    let lab = synthetic_lab(&truth);
+    let dir = tempfile::tempdir().unwrap();
+    let mut c = calibration(dir.path(), &reduced_scene(), &lab);
+    c.seeds = vec![1, 2];
+    c.budget = 12;
+    c.resolution = 0.01;
+    let problem = Problem::new(c, &dir.path().join("cal.ron")).unwrap();
+    let options = calibrate::Options {
+        out: dir.path().join("out"),
+        ..calibrate::Options::default()
+    };
+    let report = calibrate::run(&problem, &options, &()).unwrap();
+    let br = report.parameters[0].value;
+    // ± 0.05: the bound. Specimens of other seeds differ by a few percent in
+    // strength at this size, which is ±0.03–0.05 in bond rate.
+    assert!((br - 0.65).abs() <= 0.05, "recovered {br}: {report:?}");
+    assert!(
+        report.evaluations <= 13,
+        "budget 12 and the estimate itself"
+    );
+    assert_eq!(report.failed, 0);
+    for name in [
+        "calibration.json",
+        "evaluations.csv",
+        "fit.svg",
+        "misfit.png",
+        "best_curves_seed1.csv",
+    ] {
+        assert!(options.out.join(name).exists(), "{name}");
+    }
+    // Run again: everything comes from the log, nothing is simulated twice.
+    let rows = std::fs::read_to_string(options.out.join("evaluations.csv"))
+        .unwrap()
+        .lines()
+        .count();
+    let again = calibrate::run(&problem, &options, &()).unwrap();
+    assert_eq!(again.parameters, report.parameters);
+    let after = std::fs::read_to_string(options.out.join("evaluations.csv"))
+        .unwrap()
+        .lines()
+        .count();
+    assert_eq!(rows, after, "a rerun simulates nothing new");
+}
