@@ -151,6 +151,8 @@ pub struct ContactLaw {
     pub viscous_normal: f64,
     /// Shear dashpot, fraction of critical damping (0 = off).
     pub viscous_shear: f64,
+    /// Mass-proportional normal dashpot γn [1/s] (0 = off).
+    pub normal_gamma: f64,
     /// Local damping coefficient α.
     pub local_damping: f64,
 }

@@ -25,6 +25,7 @@ fn law() -> ContactLaw {
         cb_shears: 400.0e3,
         viscous_normal: 0.0,
         viscous_shear: 0.0,
+        normal_gamma: 0.0,
         local_damping: 0.0,
     }
 }

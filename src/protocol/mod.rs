@@ -179,7 +179,7 @@ impl Packings {
     fn key(params: &Params) -> String {
         let (law, p) = (&params.law, &params.protocol);
         format!(
-            "{} {:?} {:?} {:?} {:?} {:?} {} {} {} {}",
+            "{} {:?} {:?} {:?} {:?} {:?} {} {} {} {} {}",
             params.seed,
             params.material,
             params.specimen,
@@ -189,6 +189,7 @@ impl Packings {
             law.local_damping,
             law.viscous_normal,
             law.viscous_shear,
+            law.normal_gamma,
             p.max_stage_steps,
         )
     }

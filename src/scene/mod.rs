@@ -369,6 +369,9 @@ pub struct Damping {
     pub viscous_normal: f64,
     /// Shear viscous dashpot as a fraction of critical damping (0 = off).
     pub viscous_shear: f64,
+    /// Mass-proportional normal dashpot `γn` [1/s]: a coefficient `m_eff γn` on top of
+    /// `viscous_normal`'s (LAMMPS `gran/hooke/history`'s damping, for comparisons; 0 = off).
+    pub normal_gamma_per_s: f64,
 }
 
 impl Default for Damping {
@@ -377,6 +380,7 @@ impl Default for Damping {
             local: 0.7,
             viscous_normal: 0.0,
             viscous_shear: 0.0,
+            normal_gamma_per_s: 0.0,
         }
     }
 }

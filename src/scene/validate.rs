@@ -311,6 +311,11 @@ fn contact(check: &Checker, c: &super::Contact) -> Result<(ContactLaw, BondingPa
     let d = &c.damping;
     check.range_closed("contact.damping.viscous_normal", d.viscous_normal, 0.0, 1.0)?;
     check.range_closed("contact.damping.viscous_shear", d.viscous_shear, 0.0, 1.0)?;
+    let normal_gamma = check.non_negative_si(
+        "contact.damping.normal_gamma_per_s",
+        d.normal_gamma_per_s,
+        1.0,
+    )?;
     let law = ContactLaw {
         stiffness,
         fric: c.fric,
@@ -318,6 +323,7 @@ fn contact(check: &Checker, c: &super::Contact) -> Result<(ContactLaw, BondingPa
         cb_shears,
         viscous_normal: d.viscous_normal,
         viscous_shear: d.viscous_shear,
+        normal_gamma,
         local_damping: d.local,
     };
     let bonding = BondingParams {

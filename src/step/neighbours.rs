@@ -152,6 +152,7 @@ pub fn refresh(
     // Grain–membrane contacts carry the membrane's normal dashpot.
     let membrane_law = ContactLaw {
         viscous_normal: kinds.membrane_damping,
+        normal_gamma: 0.0,
         ..*law
     };
     for &(a, b) in &bp.pairs {

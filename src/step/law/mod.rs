@@ -43,7 +43,7 @@ fn record(law: &ContactLaw, i: u32, j: u32, kn: f64, ks: f64, mu: f64, mass: f64
         kn,
         ks,
         mu,
-        cn: viscous::coefficient(law.viscous_normal, mass, kn),
+        cn: viscous::coefficient(law.viscous_normal, mass, kn) + mass * law.normal_gamma,
         cs: viscous::coefficient(law.viscous_shear, mass, ks),
         force_n: 0.0,
         force_s: 0.0,
