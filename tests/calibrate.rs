@@ -368,3 +368,68 @@ fn a_bond_rate_is_recovered_from_synthetic_lab_curves_of_another_specimen() {
         .count();
     assert_eq!(rows, after, "a rerun simulates nothing new");
 }
+
+#[test]
+fn the_bundled_calibration_is_valid() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/calibration/bond_rate.cal.ron");
+    let problem = Problem::load(&path).unwrap();
+    assert_eq!(problem.confining_kpa(), vec![100.0, 300.0]);
+    let last = problem
+        .lab
+        .iter()
+        .map(LabCurve::final_strain)
+        .fold(0.0, f64::max);
+    assert_eq!(
+        problem.scene.protocol.final_strain, last,
+        "sheared as far as the lab"
+    );
+}
+
+#[test]
+fn a_start_run_as_a_sweep_is_read_back_as_the_cache() {
+    // A made-up lab curve: the check is the bookkeeping, not the fit.
+    let lab = vec![LabCurve {
+        confining_kpa: 100.0,
+        points: vec![(0.0, 0.0), (0.004, 150.0), (0.008, 200.0)],
+        volumetric: None,
+    }];
+    let dir = tempfile::tempdir().unwrap();
+    let mut scene = common::small_scene();
+    scene.protocol.final_strain = 0.008;
+    let mut c = calibration(dir.path(), &scene, &lab);
+    c.method = search::Method::StartOnly;
+    c.start_points = Some(2);
+    let path = dir.path().join("cal.ron");
+    let problem = Problem::new(c, &path).unwrap();
+    let start = problem.start_sweep();
+    let sweep_dir = dir.path().join("start");
+    let start_path = dir.path().join("start.ron");
+    std::fs::write(&start_path, start.to_ron()).unwrap();
+    let report = loess_dem::sweep::run(&start, &start_path, &sweep_dir, None, None, &()).unwrap();
+    assert_eq!(report.cases.len(), 2);
+    let options = calibrate::Options {
+        out: dir.path().join("out"),
+        from_sweeps: vec![sweep_dir],
+        ..calibrate::Options::default()
+    };
+    let fitted = calibrate::run(&problem, &options, &()).unwrap();
+    let log = std::fs::read_to_string(options.out.join("evaluations.csv")).unwrap();
+    assert_eq!(
+        log.lines().count(),
+        3,
+        "the header and the two sweep cases, nothing run again:\n{log}"
+    );
+    assert_eq!(
+        fitted.estimate,
+        calibrate::Estimate::BestPoint,
+        "two points fit no quadratic"
+    );
+    // The sweep's strengths are the log's.
+    for case in &report.cases {
+        let row = log
+            .lines()
+            .find(|l| l.starts_with(&format!("{},", case.case.values[0])))
+            .unwrap();
+        assert!(row.contains(&case.strength_kpa[0].to_string()), "{row}");
+    }
+}
