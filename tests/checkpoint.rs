@@ -108,7 +108,8 @@ fn sigint_writes_a_checkpoint_and_resume_gives_the_uninterrupted_files() {
         r#"Scene(name: "small", specimen: (width_mm: 10.0, height_mm: 20.0),
             generation: (porosity_tolerance: 0.005),
             protocol: (confining_kpa: [100.0], final_strain: 0.004, loading_rate_m_s: 0.005,
-                consolidation_ratio: 1e-2, consolidation_stress_tol: 0.05))"#,
+                consolidation_ratio: 1e-2, consolidation_stress_tol: 0.05),
+            output: (vtk: Some((every_strain: 0.0005))))"#,
     )
     .unwrap();
     let clean = loess_dem(d, &["run", "s.ron", "--out", "clean", "--quiet"])
@@ -237,6 +238,15 @@ fn sigint_writes_a_checkpoint_and_resume_gives_the_uninterrupted_files() {
     assert!(
         !d.join("cut/checkpoint").exists(),
         "a completed run keeps no checkpoint"
+    );
+    // The ParaView series too: the same frames at the same strains, no extra one at a resume.
+    let series = |run: &str| {
+        std::fs::read_to_string(d.join(run).join("vtk/test_100kpa/series.pvd")).unwrap()
+    };
+    assert_eq!(
+        series("cut"),
+        series("clean"),
+        "series.pvd of the resumed run"
     );
 }
 

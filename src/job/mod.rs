@@ -709,14 +709,22 @@ impl<'a> JobObserver<'a> {
                 (s.to_bits(), (now, strain))
             })
             .collect();
+        let reference: Vec<crate::math::Vec2> =
+            specimen.discs.grains().iter().map(|d| d.pos).collect();
+        let frames = match job.params.output.vtk {
+            Some(_) => Some(Mutex::new(resumed_series(
+                job, confining, starts, &reference,
+            )?)),
+            None => None,
+        };
         Ok(JobObserver {
             job,
             monitor,
             writers,
             last: Mutex::new(last),
             specimen_saved: Mutex::new(false),
-            frames: job.params.output.vtk.as_ref().map(|_| Mutex::default()),
-            reference: specimen.discs.grains().iter().map(|d| d.pos).collect(),
+            frames,
+            reference,
         })
     }
 
@@ -739,6 +747,38 @@ impl<'a> JobObserver<'a> {
         let path = checkpoint::test_path(self.job.out, state.confining());
         checkpoint::write(&path, self.job.scene, state)
     }
+}
+
+/// The folder of the ParaView series of the test at `confining` [Pa].
+fn series_dir(out: &Path, confining: f64) -> PathBuf {
+    out.join("vtk")
+        .join(format!("test_{}kpa", to_kpa(confining)))
+}
+
+/// The ParaView series of the tests that resume mid-run, each with the strain of its last
+/// kept frame, so that the next frame falls where the uninterrupted test put it.
+fn resumed_series(
+    job: &Job,
+    confining: &[f64],
+    starts: &[Option<TestCheckpoint>],
+    reference: &[crate::math::Vec2],
+) -> Result<HashMap<u64, (vtk::Series, f64)>> {
+    let mut series = HashMap::new();
+    for (&s3, from) in confining.iter().zip(starts) {
+        let Some(TestCheckpoint::Running(state)) = from else {
+            continue;
+        };
+        // A consolidation keeps its start frame; a shearing test its frames up to the
+        // checkpoint's strain.
+        let at = match &state.stage {
+            protocol::test::Stage::Consolidation(_) => f64::INFINITY,
+            protocol::test::Stage::Shearing(s) => s.meter.axial_strain(&state.world),
+        };
+        let kept = vtk::Series::new(&series_dir(job.out, s3), reference.to_vec(), at)?;
+        let last = kept.last_strain().unwrap_or(0.0);
+        series.insert(s3.to_bits(), (kept, last));
+    }
+    Ok(series)
 }
 
 /// The records a checkpointed test has made so far.
@@ -806,15 +846,11 @@ impl Observer for JobObserver<'_> {
         let slot = match frames.entry(confining.to_bits()) {
             std::collections::hash_map::Entry::Occupied(e) => e.into_mut(),
             std::collections::hash_map::Entry::Vacant(e) => {
-                let dir = self
-                    .job
-                    .out
-                    .join("vtk")
-                    .join(format!("test_{}kpa", to_kpa(confining)));
-                e.insert((
-                    vtk::Series::new(&dir, self.reference.clone(), strain)?,
-                    strain,
-                ))
+                // A test that starts now keeps nothing of an earlier attempt's frames (a
+                // resumed one has its series already).
+                let dir = series_dir(self.job.out, confining);
+                let fresh = vtk::Series::new(&dir, self.reference.clone(), f64::NEG_INFINITY)?;
+                e.insert((fresh, strain))
             }
         };
         slot.0.write(world, strain)?;

@@ -35,7 +35,8 @@ pub struct Series {
 
 impl Series {
     /// A series in `dir` (created), measuring displacements from `reference`. A series that
-    /// `dir` holds already (a resumed test's) keeps its frames before strain `from`.
+    /// `dir` holds already (a resumed test's) keeps its frames up to strain `from` (the
+    /// checkpoint's: its frame, if one was due there, came before it).
     pub fn new(dir: &Path, reference: Vec<Vec2>, from: f64) -> Result<Self> {
         std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
         let old = std::fs::read_to_string(dir.join("series.pvd")).unwrap_or_default();
@@ -45,7 +46,7 @@ impl Series {
             .filter_map(|l| {
                 let strain: f64 = l.split('"').nth(1)?.parse().ok()?;
                 let stem = l.split("grains_").nth(1)?.split('.').next()?;
-                (strain < from).then(|| (strain, stem.to_string()))
+                (strain <= from).then(|| (strain, stem.to_string()))
             })
             .collect();
         Ok(Series {
@@ -79,6 +80,11 @@ impl Series {
         }
         pvd.push_str("  </Collection>\n</VTKFile>\n");
         super::write_text(&self.dir.join("series.pvd"), &pvd)
+    }
+
+    /// The strain of the last frame, if any.
+    pub fn last_strain(&self) -> Option<f64> {
+        self.frames.last().map(|f| f.0)
     }
 
     /// Frames written so far.
