@@ -433,3 +433,39 @@ fn a_start_run_as_a_sweep_is_read_back_as_the_cache() {
         assert!(row.contains(&case.strength_kpa[0].to_string()), "{row}");
     }
 }
+
+#[test]
+fn predict_prints_the_laws_bond_rate_and_refuses_a_density_outside_them() {
+    let run = |args: &[&str]| {
+        std::process::Command::new(env!("CARGO_BIN_EXE_loess-dem"))
+            .args(args)
+            .output()
+            .unwrap()
+    };
+    let out = run(&[
+        "predict",
+        "--density",
+        "1.55",
+        "--cycles",
+        "6",
+        "--bond-rate-only",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8_lossy(&out.stdout);
+    let rate = WetDry::paper().bond_rate(1.55, 6.0).unwrap();
+    assert!(text.contains(&format!("{rate:.4}")), "{text}");
+    let out = run(&[
+        "predict",
+        "--density",
+        "1.3",
+        "--cycles",
+        "6",
+        "--bond-rate-only",
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("1.4 to 1.7"));
+}
