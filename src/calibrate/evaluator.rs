@@ -1,0 +1,427 @@
+//! The search's objective: each point simulated in memory at every seed, scored, logged and
+//! cached; the estimate and the figures from the log.
+
+use super::evaluations::{self, Evaluation, Log};
+use super::lab::LabCurve;
+use super::search::{self, Settings, Stop};
+use super::{Estimate, Fitted, Problem, Report, misfit, surrogate};
+use crate::error::{Error, Result};
+use crate::job::{self, Simulation};
+use crate::output::{CurveWriter, plot};
+use crate::protocol::{Monitor, Packings};
+use crate::records::Record;
+use rayon::prelude::*;
+use std::collections::HashMap;
+use std::path::Path;
+use std::sync::Mutex;
+use std::time::Instant;
+
+/// The search's objective: points simulated at every seed, from the log when it has them.
+pub(super) struct Evaluator<'a> {
+    problem: &'a Problem,
+    log: &'a Log,
+    /// Specimens shared by the points (the fitted bond parameters do not change genesis).
+    packings: Packings,
+    /// The curves of the points simulated in this invocation, by point and seed.
+    curves: Mutex<HashMap<evaluations::Key, Vec<Vec<Record>>>>,
+    monitor: &'a dyn Monitor,
+}
+
+impl search::Objective for Evaluator<'_> {
+    fn misfits(&self, points: &[Vec<f64>]) -> Result<Vec<f64>> {
+        let values: Vec<Vec<f64>> = points.iter().map(|u| self.problem.values(u)).collect();
+        let seeds = &self.problem.calibration.seeds;
+        let todo: Vec<(&Vec<f64>, u64)> = values
+            .iter()
+            .flat_map(|v| seeds.iter().map(move |&s| (v, s)))
+            .filter(|(v, s)| self.log.get(&evaluations::key(v, *s)).is_none())
+            .collect();
+        // The first point's seeds make the specimens; the rest then share them.
+        let first = todo.len().min(seeds.len());
+        for batch in [&todo[..first], &todo[first..]] {
+            batch
+                .par_iter()
+                .map(|&(v, s)| self.evaluate(v, s))
+                .collect::<Result<Vec<()>>>()?;
+        }
+        let misfits = values.iter().map(|v| self.mean_misfit(v)).collect();
+        self.progress();
+        Ok(misfits)
+    }
+}
+
+impl<'a> Evaluator<'a> {
+    /// An evaluator logging into `log`, its specimens made as the points need them.
+    pub(super) fn new(problem: &'a Problem, log: &'a Log, monitor: &'a dyn Monitor) -> Self {
+        Evaluator {
+            problem,
+            log,
+            packings: Packings::default(),
+            curves: Mutex::default(),
+            monitor,
+        }
+    }
+
+    /// Simulates `values` at `seed` and logs it; an interrupt is not logged.
+    fn evaluate(&self, values: &[f64], seed: u64) -> Result<()> {
+        let t0 = Instant::now();
+        let problem = self.problem;
+        let sim = problem
+            .scene_at(values, seed)
+            .and_then(|s| job::simulate(&s, &problem.scene_path, &(), Some(&self.packings)));
+        let secs = t0.elapsed().as_secs_f64();
+        let evaluation = match sim {
+            Err(e @ Error::Interrupted { .. }) => return Err(e),
+            Ok(Simulation { summary, curves }) => {
+                let e = Evaluation {
+                    values: values.to_vec(),
+                    seed,
+                    misfit: problem.misfit(&curves),
+                    strength_kpa: summary.tests.iter().map(|t| Some(t.strength_kpa)).collect(),
+                    wall_seconds: secs,
+                    error: None,
+                };
+                let mut kept = self.curves.lock().unwrap_or_else(|e| e.into_inner());
+                kept.insert(e.key(), curves);
+                e
+            }
+            Err(e) => Evaluation {
+                values: values.to_vec(),
+                seed,
+                misfit: misfit::FAILED,
+                strength_kpa: vec![None; problem.lab.len()],
+                wall_seconds: secs,
+                error: Some(e.to_string()),
+            },
+        };
+        self.log.push(evaluation)
+    }
+
+    /// The mean misfit of `values` over the seeds (every seed is in the log).
+    fn mean_misfit(&self, values: &[f64]) -> f64 {
+        let seeds = &self.problem.calibration.seeds;
+        let sum: f64 = seeds
+            .iter()
+            .map(|&s| {
+                self.log
+                    .get(&evaluations::key(values, s))
+                    .map_or(misfit::FAILED, |e| e.misfit)
+            })
+            .sum();
+        sum / seeds.len() as f64
+    }
+
+    /// Every point evaluated at every seed, with its mean misfit, in the log's order.
+    fn points(&self) -> Vec<(Vec<f64>, f64)> {
+        let seeds = &self.problem.calibration.seeds;
+        let mut points: Vec<Vec<f64>> = Vec::new();
+        for e in self.log.all() {
+            if !points.contains(&e.values) {
+                points.push(e.values);
+            }
+        }
+        points
+            .into_iter()
+            .filter(|v| {
+                seeds
+                    .iter()
+                    .all(|&s| self.log.get(&evaluations::key(v, s)).is_some())
+            })
+            .map(|v| {
+                let m = self.mean_misfit(&v);
+                (v, m)
+            })
+            .collect()
+    }
+
+    /// Every point evaluated at `seed`, with its misfit there, in the log's order.
+    fn points_at(&self, seed: u64) -> Vec<(Vec<f64>, f64)> {
+        self.points()
+            .into_iter()
+            .map(|(v, _)| {
+                let m = self
+                    .log
+                    .get(&evaluations::key(&v, seed))
+                    .map_or(misfit::FAILED, |e| e.misfit);
+                (v, m)
+            })
+            .collect()
+    }
+
+    /// Reports the best misfit so far to the monitor.
+    fn progress(&self) {
+        let points = self.points();
+        let budget = self.problem.calibration.budget;
+        if let Some((v, m)) = points.iter().min_by(|a, b| a.1.total_cmp(&b.1)) {
+            let at: Vec<String> = self
+                .problem
+                .keys()
+                .iter()
+                .zip(v)
+                .map(|(k, x)| format!("{k} {x:.4}"))
+                .collect();
+            let stage = format!("best misfit {m:.4} at {}", at.join(", "));
+            self.monitor
+                .progress("calibration", &stage, points.len() as f64 / budget as f64);
+        }
+    }
+
+    /// Reads the completed cases of a start sweep's folder into the log.
+    pub(super) fn import(&self, dir: &Path) -> Result<()> {
+        let report = crate::sweep::read(dir)?;
+        let mut keys = self.problem.keys();
+        keys.push("seed".into());
+        if report.keys != keys {
+            return Err(Error::Input {
+                path: dir.join("sweep.json"),
+                reason: format!(
+                    "sweeps {:?}, not this calibration's {keys:?} (write its start with --write-start)",
+                    report.keys
+                ),
+            });
+        }
+        let d = keys.len() - 1;
+        for case in &report.cases {
+            let (values, seed) = (&case.case.values[..d], case.case.values[d] as u64);
+            if self.log.get(&evaluations::key(values, seed)).is_some() {
+                continue;
+            }
+            let evaluation = match &case.error {
+                Some(error) => Evaluation {
+                    values: values.to_vec(),
+                    seed,
+                    misfit: misfit::FAILED,
+                    strength_kpa: vec![None; self.problem.lab.len()],
+                    wall_seconds: case.wall_seconds,
+                    error: Some(error.clone()),
+                },
+                None => {
+                    let records = plot::read_curves(&dir.join(&case.folder).join("curves.csv"))?;
+                    let curves: Vec<Vec<Record>> = plot::by_test(&records)
+                        .into_iter()
+                        .map(|(_, r)| r.into_iter().cloned().collect())
+                        .collect();
+                    Evaluation {
+                        values: values.to_vec(),
+                        seed,
+                        misfit: self.problem.misfit(&curves),
+                        strength_kpa: case.strength_kpa.iter().map(|&s| Some(s)).collect(),
+                        wall_seconds: case.wall_seconds,
+                        error: None,
+                    }
+                }
+            };
+            self.log.push(evaluation)?;
+        }
+        Ok(())
+    }
+
+    /// The report of the search. The estimate is the vertex of the quadratic response surface
+    /// through the better half of the points ([`surrogate`]), simulated at every seed like
+    /// any point (it is the one whose curves are drawn), or the best point where no convex
+    /// surface fits; each seed's own estimate gives the spread.
+    pub(super) fn report(&self, settings: &Settings, stop: Stop, start: Instant) -> Result<Report> {
+        let problem = self.problem;
+        let seeds = &problem.calibration.seeds;
+        let unit = |points: Vec<(Vec<f64>, f64)>| -> Vec<(Vec<f64>, f64)> {
+            // Snapped, so that an evaluated point maps back to its own bits.
+            let snap = |v: &[f64]| settings.snap(&problem.unit(v));
+            points.into_iter().map(|(v, m)| (snap(&v), m)).collect()
+        };
+        let lowest = |points: &[(Vec<f64>, f64)]| {
+            points
+                .iter()
+                .min_by(|a, b| a.1.total_cmp(&b.1))
+                .map(|p| p.0.clone())
+        };
+        let points = unit(self.points());
+        let best =
+            lowest(&points).ok_or_else(|| Error::Calibration("no point was evaluated".into()))?;
+        let (estimate, at) = match surrogate::vertex(&points) {
+            Some(u) => (Estimate::Surrogate, settings.snap(&u)),
+            None => (Estimate::BestPoint, best.clone()),
+        };
+        let misfit = search::Objective::misfits(self, std::slice::from_ref(&at))?[0];
+        let per_seed: Vec<Vec<f64>> = seeds
+            .iter()
+            .map(|&s| {
+                let mine = unit(self.points_at(s));
+                let u = surrogate::vertex(&mine).or_else(|| lowest(&mine));
+                problem.values(&u.expect("every seed has the points"))
+            })
+            .collect();
+        let (value, best) = (problem.values(&at), problem.values(&best));
+        let parameters = problem
+            .calibration
+            .parameters
+            .iter()
+            .enumerate()
+            .map(|(k, p)| {
+                let values: Vec<f64> = per_seed.iter().map(|v| v[k]).collect();
+                Fitted {
+                    key: p.key.clone(),
+                    value: value[k],
+                    best_evaluated: best[k],
+                    bounds: [p.min, p.max],
+                    spread: standard_deviation(&values),
+                    per_seed: values,
+                }
+            })
+            .collect();
+        let rows = self.log.all();
+        let of = |s: u64| {
+            self.log
+                .get(&evaluations::key(&value, s))
+                .expect("just evaluated")
+        };
+        let strength_kpa = (0..problem.lab.len())
+            .map(|j| {
+                let s: Vec<f64> = seeds
+                    .iter()
+                    .filter_map(|&s| of(s).strength_kpa[j])
+                    .collect();
+                s.iter().sum::<f64>() / s.len().max(1) as f64
+            })
+            .collect();
+        Ok(Report {
+            parameters,
+            estimate,
+            misfit,
+            misfit_per_seed: seeds.iter().map(|&s| of(s).misfit).collect(),
+            seeds: seeds.clone(),
+            confining_kpa: problem.confining_kpa(),
+            lab_peak_kpa: problem.lab.iter().map(LabCurve::peak_kpa).collect(),
+            strength_kpa,
+            evaluations: self.points().len(),
+            simulations: rows.len(),
+            failed: rows.iter().filter(|e| e.error.is_some()).count(),
+            method: settings.method,
+            stop,
+            wall_seconds: start.elapsed().as_secs_f64(),
+        })
+    }
+
+    /// The best point's curves at `seed`: kept from this invocation, read from the `file` an
+    /// earlier one wrote for it (`written`), or simulated again.
+    fn best_curves(
+        &self,
+        best: &[f64],
+        seed: u64,
+        file: &Path,
+        written: bool,
+    ) -> Result<Vec<Vec<Record>>> {
+        if written && file.exists() {
+            let records = plot::read_curves(file)?;
+            let tests = plot::by_test(&records).into_iter();
+            return Ok(tests
+                .map(|(_, r)| r.into_iter().cloned().collect())
+                .collect());
+        }
+        let key = evaluations::key(best, seed);
+        if let Some(c) = self
+            .curves
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .get(&key)
+        {
+            return Ok(c.clone());
+        }
+        let problem = self.problem;
+        let scene = problem.scene_at(best, seed)?;
+        Ok(job::simulate(&scene, &problem.scene_path, &(), Some(&self.packings))?.curves)
+    }
+
+    /// Writes `best_curves_seed<S>.csv` and draws `fit` (lab against the best point's curves)
+    /// and `misfit` (every evaluation's misfit, and the best so far).
+    pub(super) fn draw(&self, report: &Report, out: &Path, written: bool) -> Result<()> {
+        let best: Vec<f64> = report.parameters.iter().map(|p| p.value).collect();
+        let mut series = Vec::new();
+        for (j, lab) in self.problem.lab.iter().enumerate() {
+            series.push(plot::Series {
+                name: format!("lab σ3 {} kPa", lab.confining_kpa),
+                points: lab.points.iter().map(|&(e, q)| (100.0 * e, q)).collect(),
+                style: plot::Style::Markers,
+                colour: j,
+            });
+        }
+        for (k, &seed) in report.seeds.iter().enumerate() {
+            let file = out.join(format!("best_curves_seed{seed}.csv"));
+            let curves = self.best_curves(&best, seed, &file, written)?;
+            let mut writer = CurveWriter::create(&file)?;
+            for (j, records) in curves.iter().enumerate() {
+                for r in records {
+                    writer.write(r)?;
+                }
+                if k == 0 {
+                    series.push(plot::Series {
+                        name: format!(
+                            "fit σ3 {} kPa (seed {seed})",
+                            self.problem.lab[j].confining_kpa
+                        ),
+                        points: records
+                            .iter()
+                            .map(|r| (100.0 * r.axial_strain, r.deviatoric_kpa))
+                            .collect(),
+                        style: plot::Style::Line,
+                        colour: j,
+                    });
+                }
+            }
+        }
+        let at: Vec<String> = report
+            .parameters
+            .iter()
+            .map(|p| format!("{} {:.4}", p.key, p.value))
+            .collect();
+        plot::stress_strain(
+            &out.join("fit"),
+            &format!("lab against the fit: {}", at.join(", ")),
+            series,
+        )?;
+        let points = self.points();
+        let mut best_so_far = f64::INFINITY;
+        let running: Vec<(f64, f64)> = points
+            .iter()
+            .enumerate()
+            .map(|(k, p)| {
+                best_so_far = best_so_far.min(p.1);
+                ((k + 1) as f64, best_so_far)
+            })
+            .collect();
+        let chart = plot::Chart {
+            title: "misfit against evaluations".into(),
+            x_label: "evaluation".into(),
+            y_label: "misfit".into(),
+            series: vec![
+                plot::Series {
+                    name: "each point".into(),
+                    points: points
+                        .iter()
+                        .enumerate()
+                        .map(|(k, p)| ((k + 1) as f64, p.1))
+                        .collect(),
+                    style: plot::Style::Points,
+                    colour: 0,
+                },
+                plot::Series {
+                    name: "best so far".into(),
+                    points: running,
+                    style: plot::Style::Line,
+                    colour: 1,
+                },
+            ],
+        };
+        plot::draw_charts(&out.join("misfit"), &[chart])?;
+        Ok(())
+    }
+}
+
+/// The sample standard deviation (0 for fewer than two values).
+fn standard_deviation(values: &[f64]) -> f64 {
+    let n = values.len() as f64;
+    if values.len() < 2 {
+        return 0.0;
+    }
+    let mean = values.iter().sum::<f64>() / n;
+    (values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt()
+}
