@@ -486,7 +486,7 @@ fn report(
 fn print_calibration(r: &crate::calibrate::Report, out: &Path) {
     for p in &r.parameters {
         println!(
-            "{} = {:.4} (in [{}, {}]; best per seed {:?}, spread {:.4})",
+            "{} = {:.4} (in [{}, {}]; each seed's own estimate {:?}, spread {:.4})",
             p.key, p.value, p.bounds[0], p.bounds[1], p.per_seed, p.spread
         );
     }

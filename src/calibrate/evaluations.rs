@@ -28,6 +28,25 @@ pub struct Evaluation {
 pub type Key = (Vec<u64>, u64);
 
 impl Evaluation {
+    /// The evaluation of a simulation that stopped with `error`, at `pressures` lab
+    /// pressures: scored [`super::misfit::FAILED`], no strengths.
+    pub fn failed(
+        values: &[f64],
+        seed: u64,
+        pressures: usize,
+        wall_seconds: f64,
+        error: String,
+    ) -> Self {
+        Evaluation {
+            values: values.to_vec(),
+            seed,
+            misfit: super::misfit::FAILED,
+            strength_kpa: vec![None; pressures],
+            wall_seconds,
+            error: Some(error),
+        }
+    }
+
     /// The point and seed as an exact key (the bits of every value).
     pub fn key(&self) -> Key {
         key(&self.values, self.seed)

@@ -73,46 +73,53 @@ impl<'a> Evaluator<'a> {
         let evaluation = match sim {
             Err(e @ Error::Interrupted { .. }) => return Err(e),
             Ok(Simulation { summary, curves }) => {
-                let e = Evaluation {
-                    values: values.to_vec(),
-                    seed,
-                    misfit: problem.misfit(&curves),
-                    strength_kpa: summary.tests.iter().map(|t| Some(t.strength_kpa)).collect(),
-                    wall_seconds: secs,
-                    error: None,
-                };
+                let strengths = summary.tests.iter().map(|t| t.strength_kpa);
+                let e = self.scored(values, seed, &curves, strengths, secs);
                 let mut kept = self.curves.lock().unwrap_or_else(|e| e.into_inner());
                 kept.insert(e.key(), curves);
                 e
             }
-            Err(e) => Evaluation {
-                values: values.to_vec(),
-                seed,
-                misfit: misfit::FAILED,
-                strength_kpa: vec![None; problem.lab.len()],
-                wall_seconds: secs,
-                error: Some(e.to_string()),
-            },
+            Err(e) => Evaluation::failed(values, seed, problem.lab.len(), secs, e.to_string()),
         };
         self.log.push(evaluation)
+    }
+
+    /// The evaluation of a simulation of `values` at `seed` that gave `curves` (one per
+    /// lab pressure) and `strengths` [kPa] in `secs`.
+    fn scored(
+        &self,
+        values: &[f64],
+        seed: u64,
+        curves: &[Vec<Record>],
+        strengths: impl Iterator<Item = f64>,
+        secs: f64,
+    ) -> Evaluation {
+        Evaluation {
+            values: values.to_vec(),
+            seed,
+            misfit: self.problem.misfit(curves),
+            strength_kpa: strengths.map(Some).collect(),
+            wall_seconds: secs,
+            error: None,
+        }
+    }
+
+    /// The misfit of `values` at `seed`, from the log.
+    fn misfit_at(&self, values: &[f64], seed: u64) -> f64 {
+        self.log
+            .get(&evaluations::key(values, seed))
+            .map_or(misfit::FAILED, |e| e.misfit)
     }
 
     /// The mean misfit of `values` over the seeds (every seed is in the log).
     fn mean_misfit(&self, values: &[f64]) -> f64 {
         let seeds = &self.problem.calibration.seeds;
-        let sum: f64 = seeds
-            .iter()
-            .map(|&s| {
-                self.log
-                    .get(&evaluations::key(values, s))
-                    .map_or(misfit::FAILED, |e| e.misfit)
-            })
-            .sum();
+        let sum: f64 = seeds.iter().map(|&s| self.misfit_at(values, s)).sum();
         sum / seeds.len() as f64
     }
 
-    /// Every point evaluated at every seed, with its mean misfit, in the log's order.
-    fn points(&self) -> Vec<(Vec<f64>, f64)> {
+    /// Every point evaluated at every seed, in the log's order.
+    fn complete(&self) -> Vec<Vec<f64>> {
         let seeds = &self.problem.calibration.seeds;
         let mut points: Vec<Vec<f64>> = Vec::new();
         for e in self.log.all() {
@@ -120,32 +127,30 @@ impl<'a> Evaluator<'a> {
                 points.push(e.values);
             }
         }
+        points.retain(|v| {
+            seeds
+                .iter()
+                .all(|&s| self.log.get(&evaluations::key(v, s)).is_some())
+        });
         points
-            .into_iter()
-            .filter(|v| {
-                seeds
-                    .iter()
-                    .all(|&s| self.log.get(&evaluations::key(v, s)).is_some())
-            })
-            .map(|v| {
-                let m = self.mean_misfit(&v);
-                (v, m)
-            })
-            .collect()
     }
 
-    /// Every point evaluated at `seed`, with its misfit there, in the log's order.
+    /// Every point evaluated at every seed, with its mean misfit, in the log's order.
+    fn points(&self) -> Vec<(Vec<f64>, f64)> {
+        let with_misfit = |v: Vec<f64>| {
+            let m = self.mean_misfit(&v);
+            (v, m)
+        };
+        self.complete().into_iter().map(with_misfit).collect()
+    }
+
+    /// Every point evaluated at every seed, with its misfit at `seed`, in the log's order.
     fn points_at(&self, seed: u64) -> Vec<(Vec<f64>, f64)> {
-        self.points()
-            .into_iter()
-            .map(|(v, _)| {
-                let m = self
-                    .log
-                    .get(&evaluations::key(&v, seed))
-                    .map_or(misfit::FAILED, |e| e.misfit);
-                (v, m)
-            })
-            .collect()
+        let with_misfit = |v: Vec<f64>| {
+            let m = self.misfit_at(&v, seed);
+            (v, m)
+        };
+        self.complete().into_iter().map(with_misfit).collect()
     }
 
     /// Reports the best misfit so far to the monitor.
@@ -186,29 +191,16 @@ impl<'a> Evaluator<'a> {
             if self.log.get(&evaluations::key(values, seed)).is_some() {
                 continue;
             }
+            let secs = case.wall_seconds;
             let evaluation = match &case.error {
-                Some(error) => Evaluation {
-                    values: values.to_vec(),
-                    seed,
-                    misfit: misfit::FAILED,
-                    strength_kpa: vec![None; self.problem.lab.len()],
-                    wall_seconds: case.wall_seconds,
-                    error: Some(error.clone()),
-                },
+                Some(error) => {
+                    let pressures = self.problem.lab.len();
+                    Evaluation::failed(values, seed, pressures, secs, error.clone())
+                }
                 None => {
-                    let records = plot::read_curves(&dir.join(&case.folder).join("curves.csv"))?;
-                    let curves: Vec<Vec<Record>> = plot::by_test(&records)
-                        .into_iter()
-                        .map(|(_, r)| r.into_iter().cloned().collect())
-                        .collect();
-                    Evaluation {
-                        values: values.to_vec(),
-                        seed,
-                        misfit: self.problem.misfit(&curves),
-                        strength_kpa: case.strength_kpa.iter().map(|&s| Some(s)).collect(),
-                        wall_seconds: case.wall_seconds,
-                        error: None,
-                    }
+                    let curves = plot::read_tests(&dir.join(&case.folder).join("curves.csv"))?;
+                    let strengths = case.strength_kpa.iter().copied();
+                    self.scored(values, seed, &curves, strengths, secs)
                 }
             };
             self.log.push(evaluation)?;
@@ -301,22 +293,9 @@ impl<'a> Evaluator<'a> {
         })
     }
 
-    /// The best point's curves at `seed`: kept from this invocation, read from the `file` an
-    /// earlier one wrote for it (`written`), or simulated again.
-    fn best_curves(
-        &self,
-        best: &[f64],
-        seed: u64,
-        file: &Path,
-        written: bool,
-    ) -> Result<Vec<Vec<Record>>> {
-        if written && file.exists() {
-            let records = plot::read_curves(file)?;
-            let tests = plot::by_test(&records).into_iter();
-            return Ok(tests
-                .map(|(_, r)| r.into_iter().cloned().collect())
-                .collect());
-        }
+    /// The best point's curves at `seed`: kept from this invocation, or simulated again (a
+    /// point read from the log of an earlier one).
+    fn best_curves(&self, best: &[f64], seed: u64) -> Result<Vec<Vec<Record>>> {
         let key = evaluations::key(best, seed);
         if let Some(c) = self
             .curves
@@ -345,27 +324,35 @@ impl<'a> Evaluator<'a> {
             });
         }
         for (k, &seed) in report.seeds.iter().enumerate() {
+            // An earlier invocation that reached the same estimate wrote its curves already.
             let file = out.join(format!("best_curves_seed{seed}.csv"));
-            let curves = self.best_curves(&best, seed, &file, written)?;
-            let mut writer = CurveWriter::create(&file)?;
-            for (j, records) in curves.iter().enumerate() {
-                for r in records {
+            let curves = if written && file.exists() {
+                plot::read_tests(&file)?
+            } else {
+                let curves = self.best_curves(&best, seed)?;
+                let mut writer = CurveWriter::create(&file)?;
+                for r in curves.iter().flatten() {
                     writer.write(r)?;
                 }
-                if k == 0 {
-                    series.push(plot::Series {
-                        name: format!(
-                            "fit σ3 {} kPa (seed {seed})",
-                            self.problem.lab[j].confining_kpa
-                        ),
-                        points: records
-                            .iter()
-                            .map(|r| (100.0 * r.axial_strain, r.deviatoric_kpa))
-                            .collect(),
-                        style: plot::Style::Line,
-                        colour: j,
-                    });
-                }
+                curves
+            };
+            // The figure shows the first seed's curves.
+            if k > 0 {
+                continue;
+            }
+            for (j, records) in curves.iter().enumerate() {
+                series.push(plot::Series {
+                    name: format!(
+                        "fit σ3 {} kPa (seed {seed})",
+                        self.problem.lab[j].confining_kpa
+                    ),
+                    points: records
+                        .iter()
+                        .map(|r| (100.0 * r.axial_strain, r.deviatoric_kpa))
+                        .collect(),
+                    style: plot::Style::Line,
+                    colour: j,
+                });
             }
         }
         let at: Vec<String> = report

@@ -3,7 +3,7 @@
 
 use super::lab::{self, LabCurve};
 use super::misfit::{self, Objective};
-use super::search::{self, Method, Settings};
+use super::search::{Method, Settings};
 use crate::error::{Error, Result};
 use crate::records::Record;
 use crate::scene::{self, Scene, Sweep, SweepMode, SweepParameter, overrides};
@@ -289,12 +289,12 @@ impl Problem {
     /// with `loess-dem sweep --shard K/N`, then `calibrate --from-sweep` reads it back.
     pub fn start_sweep(&self) -> Scene {
         let settings = self.settings();
-        let start = search::latin_hypercube(settings.start_points, settings.dims, settings.seed);
         let seeds = &self.calibration.seeds;
-        let points: Vec<(Vec<f64>, u64)> = start
+        let points: Vec<(Vec<f64>, u64)> = settings
+            .start()
             .iter()
             .flat_map(|u| {
-                let values = self.values(&settings.snap(u));
+                let values = self.values(u);
                 seeds.iter().map(move |&s| (values.clone(), s))
             })
             .collect();

@@ -66,6 +66,14 @@ pub struct Settings {
 }
 
 impl Settings {
+    /// The Latin-hypercube start, snapped to the grid.
+    pub fn start(&self) -> Vec<Vec<f64>> {
+        latin_hypercube(self.start_points, self.dims, self.seed)
+            .iter()
+            .map(|u| self.snap(u))
+            .collect()
+    }
+
     /// `u` clamped into the unit cube and rounded to the grid.
     pub fn snap(&self, u: &[f64]) -> Vec<f64> {
         let r = self.resolution;
@@ -98,6 +106,11 @@ pub fn latin_hypercube(n: usize, dims: usize, seed: u64) -> Vec<Vec<f64>> {
         .collect()
 }
 
+/// A point of the unit cube as an exact key.
+fn bits(u: &[f64]) -> Vec<u64> {
+    u.iter().map(|x| x.to_bits()).collect()
+}
+
 /// The budget ran out; the search ends with what it has.
 #[derive(Debug, thiserror::Error)]
 #[error("evaluation budget spent")]
@@ -114,7 +127,7 @@ struct Cost<'a> {
 impl Cost<'_> {
     fn misfit(&self, u: &[f64]) -> std::result::Result<f64, argmin::core::Error> {
         let u = self.settings.snap(u);
-        let key: Vec<u64> = u.iter().map(|x| x.to_bits()).collect();
+        let key = bits(&u);
         let mut seen = self.seen.borrow_mut();
         if !seen.contains(&key) {
             if seen.len() >= self.settings.budget {
@@ -149,11 +162,8 @@ impl CostFunction for Line<'_> {
 /// Runs the search: the start side by side, then the method; every point goes through
 /// `objective` (which caches and logs). Returns why it stopped.
 pub fn run(settings: &Settings, objective: &dyn Objective) -> Result<Stop> {
-    let start: Vec<Vec<f64>> = latin_hypercube(settings.start_points, settings.dims, settings.seed)
-        .iter()
-        .map(|u| settings.snap(u))
-        .collect();
-    let start: Vec<Vec<f64>> = start.into_iter().take(settings.budget).collect();
+    let mut start = settings.start();
+    start.truncate(settings.budget);
     let misfits = objective.misfits(&start)?;
     let method = match (settings.method, settings.dims) {
         (Method::Auto, 1) => Method::Brent,
@@ -163,12 +173,7 @@ pub fn run(settings: &Settings, objective: &dyn Objective) -> Result<Stop> {
     if method == Method::StartOnly {
         return Ok(Stop::StartOnly);
     }
-    let seen = RefCell::new(
-        start
-            .iter()
-            .map(|u| u.iter().map(|x| x.to_bits()).collect())
-            .collect(),
-    );
+    let seen = RefCell::new(start.iter().map(|u| bits(u)).collect());
     let cost = Cost {
         objective,
         settings,

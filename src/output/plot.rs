@@ -231,6 +231,15 @@ pub fn read_curves(path: &Path) -> Result<Vec<Record>> {
         .collect()
 }
 
+/// The records of each test of a `curves.csv`, in the order the tests first appear.
+pub fn read_tests(path: &Path) -> Result<Vec<Vec<Record>>> {
+    let records = read_curves(path)?;
+    let tests = by_test(&records).into_iter();
+    Ok(tests
+        .map(|(_, r)| r.into_iter().cloned().collect())
+        .collect())
+}
+
 /// Failure circles `(σ3, σ1f)` [kPa] and the envelope `(c, φ°)` from `summary.json`.
 struct Envelope {
     circles: Vec<(f64, f64)>,
