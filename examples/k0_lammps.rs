@@ -10,8 +10,8 @@ use loess_dem::paper::reference::Table;
 use loess_dem::scene::Scene;
 use std::path::Path;
 
-fn main() -> std::process::ExitCode {
-    loess_dem::cli::exit_code(run())
+fn main() -> loess_dem::Result<()> {
+    run()
 }
 
 fn run() -> Result<()> {

@@ -23,8 +23,8 @@ struct Args {
     repeat: usize,
 }
 
-fn main() -> std::process::ExitCode {
-    loess_dem::cli::exit_code(run(&Args::parse()))
+fn main() -> loess_dem::Result<()> {
+    run(&Args::parse())
 }
 
 fn run(args: &Args) -> Result<()> {

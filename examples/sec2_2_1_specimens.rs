@@ -26,8 +26,8 @@ struct Args {
     stages: bool,
 }
 
-fn main() -> std::process::ExitCode {
-    loess_dem::cli::exit_code(run(&Args::parse()))
+fn main() -> loess_dem::Result<()> {
+    run(&Args::parse())
 }
 
 fn run(args: &Args) -> Result<()> {

@@ -3,6 +3,6 @@
 
 mod common;
 
-fn main() -> std::process::ExitCode {
+fn main() -> loess_dem::Result<()> {
     common::main("sec3_1_1_emod")
 }

@@ -3,6 +3,6 @@
 
 mod common;
 
-fn main() -> std::process::ExitCode {
+fn main() -> loess_dem::Result<()> {
     common::main("sec3_2_1_proportional_strength")
 }

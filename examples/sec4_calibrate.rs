@@ -28,7 +28,7 @@ struct Args {
     #[arg(long)]
     out: Option<PathBuf>,
     /// Worker threads, 1 to 256 [default, or 0: all cores].
-    #[arg(long, value_parser = loess_dem::cli::threads_arg)]
+    #[arg(long, value_parser = loess_dem::job::parse_threads)]
     threads: Option<usize>,
     /// No progress bars.
     #[arg(long)]
@@ -40,8 +40,8 @@ const BOND_RATE: f64 = 0.65;
 const SHEAR_STRENGTH_KPA: f64 = 500.0;
 const LAB_SEED: u64 = 7;
 
-fn main() -> std::process::ExitCode {
-    loess_dem::cli::exit_code(run(&Args::parse()))
+fn main() -> loess_dem::Result<()> {
+    run(&Args::parse())
 }
 
 fn run(args: &Args) -> Result<()> {

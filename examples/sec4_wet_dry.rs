@@ -16,8 +16,8 @@ use loess_dem::scene::{Sweep, SweepMode, SweepParameter};
 use loess_dem::sweep::CaseResult;
 use std::path::Path;
 
-fn main() -> std::process::ExitCode {
-    loess_dem::cli::exit_code(run(&Args::parse()))
+fn main() -> loess_dem::Result<()> {
+    run(&Args::parse())
 }
 
 fn run(args: &Args) -> Result<()> {

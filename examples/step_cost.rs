@@ -20,8 +20,8 @@ use loess_dem::world::discs::Disc;
 use std::path::PathBuf;
 use std::time::Instant;
 
-fn main() -> std::process::ExitCode {
-    loess_dem::cli::exit_code(run())
+fn main() -> loess_dem::Result<()> {
+    run()
 }
 
 /// Options.

@@ -54,8 +54,8 @@ struct Rung {
     rms_q: f64,
 }
 
-fn main() -> std::process::ExitCode {
-    loess_dem::cli::exit_code(run())
+fn main() -> loess_dem::Result<()> {
+    run()
 }
 
 /// Options.

@@ -1,13 +1,10 @@
 //! Command line: `run` and `check`.
 
-use crate::error::Result;
-use crate::job::{self, JobOptions};
-use crate::output::progress::Bars;
-use crate::params::Params;
-use crate::scene::estimate::Estimate;
-use crate::scene::{Scene, overrides, validate};
-use crate::units::{to_kpa, to_mm};
 use clap::{Parser, Subcommand};
+use loess_dem::error::Result;
+use loess_dem::job::{self, JobOptions};
+use loess_dem::output::progress::Bars;
+use loess_dem::scene::{Scene, overrides, validate};
 use std::path::{Path, PathBuf};
 
 /// loess-dem: 2D bonded-disc DEM of compacted loess (linear contact bond model with a bond rate).
@@ -30,7 +27,7 @@ pub enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
         /// Worker threads, 1 to 256 (0 or none: one per core); results do not depend on it.
-        #[arg(long, value_parser = threads_arg)]
+        #[arg(long, value_parser = job::parse_threads)]
         threads: Option<usize>,
         /// Seed of the random stream, replacing the scene's.
         #[arg(long)]
@@ -56,7 +53,7 @@ pub enum Command {
         /// Output folder of the interrupted run.
         dir: PathBuf,
         /// Worker threads, 1 to 256 (0 or none: one per core); results do not depend on it.
-        #[arg(long, value_parser = threads_arg)]
+        #[arg(long, value_parser = job::parse_threads)]
         threads: Option<usize>,
         /// No progress bars.
         #[arg(long, short)]
@@ -73,14 +70,14 @@ pub enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
         /// Worker threads, 1 to 256 (0 or none: one per core); results do not depend on it.
-        #[arg(long, value_parser = threads_arg)]
+        #[arg(long, value_parser = job::parse_threads)]
         threads: Option<usize>,
         /// Override a scene field in every case (repeatable).
         #[arg(long = "set", value_name = "KEY=VALUE")]
         overrides: Vec<String>,
         /// Run only the cases whose index is K modulo N (K from 0), e.g. one task of a Slurm array.
         #[arg(long, value_name = "K/N")]
-        shard: Option<crate::sweep::Shard>,
+        shard: Option<loess_dem::sweep::Shard>,
         /// No progress bars.
         #[arg(long, short)]
         quiet: bool,
@@ -120,7 +117,7 @@ pub enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
         /// Worker threads, 1 to 256 (0 or none: one per core); results do not depend on it.
-        #[arg(long, value_parser = threads_arg)]
+        #[arg(long, value_parser = job::parse_threads)]
         threads: Option<usize>,
         /// No progress bar.
         #[arg(long, short)]
@@ -161,7 +158,7 @@ pub enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
         /// Worker threads, 1 to 256 (0 or none: one per core); results do not depend on it.
-        #[arg(long, value_parser = threads_arg)]
+        #[arg(long, value_parser = job::parse_threads)]
         threads: Option<usize>,
         /// No progress bars.
         #[arg(long, short)]
@@ -233,26 +230,26 @@ pub fn run(cli: Cli) -> Result<()> {
             install_interrupt_handler();
             let bars = Bars::new(quiet);
             let sweep = if resume {
-                crate::sweep::resume
+                loess_dem::sweep::resume
             } else {
-                crate::sweep::run
+                loess_dem::sweep::run
             };
             let result = sweep(&s, &scene, &out_dir, threads, shard, &bars);
             bars.clear();
             let report = result?;
-            if crate::protocol::observer::interrupt_requested() {
+            if loess_dem::protocol::observer::interrupt_requested() {
                 print_sweep(&report, &out_dir).ok();
                 eprintln!(
                     "interrupted; continue with:\n  loess-dem sweep {} --out {} --resume",
                     scene.display(),
                     out_dir.display()
                 );
-                return Err(crate::Error::Interrupted { step: 0 });
+                return Err(loess_dem::Error::Interrupted { step: 0 });
             }
             print_sweep(&report, &out_dir)
         }
         Command::Merge { dirs, out } => {
-            let report = crate::sweep::merge(&dirs, &out)?;
+            let report = loess_dem::sweep::merge(&dirs, &out)?;
             print_sweep(&report, &out)
         }
         Command::Snapshot { dir } => {
@@ -262,7 +259,7 @@ pub fn run(cli: Cli) -> Result<()> {
             Ok(())
         }
         Command::Plot { dir } => {
-            let files = crate::output::plot::plot(&dir)?;
+            let files = loess_dem::output::plot::plot(&dir)?;
             println!("{} figures in {}", files.len(), dir.display());
             Ok(())
         }
@@ -275,21 +272,21 @@ pub fn run(cli: Cli) -> Result<()> {
             write_start,
             from_sweep,
         } => {
-            let problem = crate::calibrate::Problem::load(&calibration)?;
+            let problem = loess_dem::calibrate::Problem::load(&calibration)?;
             if let Some(file) = write_start {
                 let sweep = problem.start_sweep();
-                crate::output::write_text(&file, &sweep.to_ron())?;
+                loess_dem::output::write_text(&file, &sweep.to_ron())?;
                 println!(
                     "{}: {} cases (start points × seeds); run them with\n  loess-dem sweep {} --shard K/N --out DIR_K\nthen continue with\n  loess-dem calibrate {} --from-sweep DIR_0 --from-sweep DIR_1 ...",
                     file.display(),
-                    crate::sweep::cases(&sweep, &file)?.len(),
+                    loess_dem::sweep::cases(&sweep, &file)?.len(),
                     file.display(),
                     calibration.display()
                 );
                 return Ok(());
             }
             let stem = calibration.file_stem().unwrap_or_default();
-            let options = crate::calibrate::Options {
+            let options = loess_dem::calibrate::Options {
                 out: out.unwrap_or_else(|| Path::new("out/calibration").join(stem)),
                 force,
                 from_sweeps: from_sweep,
@@ -297,9 +294,9 @@ pub fn run(cli: Cli) -> Result<()> {
             install_interrupt_handler();
             let pool = job::thread_pool(threads, &calibration)?;
             let bars = Bars::new(quiet);
-            let result = pool.install(|| crate::calibrate::run(&problem, &options, &bars));
+            let result = pool.install(|| loess_dem::calibrate::run(&problem, &options, &bars));
             bars.clear();
-            if let Err(crate::Error::Interrupted { .. }) = &result {
+            if let Err(loess_dem::Error::Interrupted { .. }) = &result {
                 eprintln!(
                     "the evaluations so far are in {}; continue with the same command",
                     options.out.join("evaluations.csv").display()
@@ -319,16 +316,20 @@ pub fn run(cli: Cli) -> Result<()> {
             quiet,
             force,
         } => {
-            use crate::calibrate::wet_dry;
+            use loess_dem::calibrate::wet_dry;
             let laws = wet_dry::WetDry::paper();
-            let flags = Path::new("--density/--cycles");
-            let invalid = |reason: String| crate::Error::Invalid {
-                path: flags.to_path_buf(),
-                field: "predict".into(),
-                reason,
+            let (base, path) = match &scene {
+                Some(p) => (Scene::load(p)?, p.clone()),
+                None => {
+                    let path = PathBuf::from("<built-in scenes/paper/sec4_wet_dry.ron>");
+                    (Scene::parse(wet_dry::PREDICT_SCENE, &path)?, path)
+                }
             };
-            let rate = laws.bond_rate(density, cycles).map_err(invalid)?;
-            println!("bond rate after {cycles} wet–dry cycles at ρd {density} g/cm³: {rate:.4}");
+            let prediction = laws.predict(base, &path, density, cycles)?;
+            println!(
+                "bond rate after {cycles} wet–dry cycles at ρd {density} g/cm³: {:.4}",
+                prediction.bond_rate
+            );
             for d in &laws.densities {
                 let law = d.law;
                 println!(
@@ -342,30 +343,16 @@ pub fn run(cli: Cli) -> Result<()> {
                     wet_dry::TABLE10_CYCLES
                 );
             }
+            if let Some(n) = prediction.interpolated_porosity {
+                println!("  porosity n2d {n:.4}, linear between Table 1's densities");
+            }
             if bond_rate_only {
                 return Ok(());
             }
-            let (mut s, path) = match &scene {
-                Some(p) => (load(p, &[])?, p.clone()),
-                None => {
-                    let path = PathBuf::from("<built-in scenes/paper/sec4_wet_dry.ron>");
-                    let text = include_str!("../scenes/paper/sec4_wet_dry.ron");
-                    (Scene::parse(text, &path)?, path)
-                }
-            };
-            overrides::set_number(&mut s, "dry_density_g_cm3", density, &path)?;
-            overrides::set_number(&mut s, "bond_rate", rate, &path)?;
-            let listed = crate::specimen::porosity::table1_porosity_2d(density).is_some();
-            if s.material.porosity_2d == crate::scene::Porosity2d::Table1 && !listed {
-                let n = wet_dry::porosity_2d(density)
-                    .ok_or_else(|| invalid(format!("no Table 1 porosity at {density} g/cm³")))?;
-                println!("  porosity n2d {n:.4}, linear between Table 1's densities");
-                s.material.porosity_2d = crate::scene::Porosity2d::Value(n);
-            }
+            let mut s = prediction.scene;
             for o in &overrides {
                 overrides::apply(&mut s, o, &path)?;
             }
-            s.name = format!("predict_rho{density}_n{cycles}");
             let out_dir = out.unwrap_or_else(|| Path::new("out").join(&s.name));
             let options = JobOptions {
                 threads,
@@ -378,10 +365,10 @@ pub fn run(cli: Cli) -> Result<()> {
             let s = load(&scene, &overrides)?;
             let params = validate::validate(&s, &scene)?;
             let cases = match s.sweep {
-                Some(_) => Some(crate::sweep::validate_cases(&s, &scene)?),
+                Some(_) => Some(loess_dem::sweep::validate_cases(&s, &scene)?),
                 None => None,
             };
-            print!("{}", describe(&params)?);
+            print!("{}", job::describe(&params)?);
             if let Some(n) = cases {
                 println!("{:<28}{n} cases, every one valid", "sweep");
             }
@@ -401,23 +388,6 @@ pub fn exit_code(result: Result<()>) -> std::process::ExitCode {
     }
 }
 
-/// Most worker threads `--threads` accepts: far beyond any core count, and a pool of more
-/// takes seconds to start.
-pub const MAX_THREADS: usize = 256;
-
-/// Parses `--threads`: 0 (one per core) to [`MAX_THREADS`].
-pub fn threads_arg(s: &str) -> std::result::Result<usize, String> {
-    let n: usize = s
-        .parse()
-        .map_err(|_| format!("`{s}` is not a whole number"))?;
-    if n > MAX_THREADS {
-        return Err(format!(
-            "{n} threads: at most {MAX_THREADS} (0 = one per core)"
-        ));
-    }
-    Ok(n)
-}
-
 /// Runs a job under the interrupt handler and progress bars, then prints its summary; an
 /// interrupted job says how to resume it.
 fn report(
@@ -429,7 +399,7 @@ fn report(
     let bars = Bars::new(quiet);
     let result = job(&bars);
     bars.clear();
-    if let Err(crate::Error::Interrupted { .. }) = &result {
+    if let Err(loess_dem::Error::Interrupted { .. }) = &result {
         eprintln!(
             "checkpoints, curves so far and summary.json (status interrupted) are in {}; continue with:\n  loess-dem resume {}",
             options.out_dir.display(),
@@ -483,7 +453,7 @@ fn report(
 }
 
 /// Prints a calibration's result.
-fn print_calibration(r: &crate::calibrate::Report, out: &Path) {
+fn print_calibration(r: &loess_dem::calibrate::Report, out: &Path) {
     for p in &r.parameters {
         println!(
             "{} = {:.4} (in [{}, {}]; each seed's own estimate {:?}, spread {:.4})",
@@ -505,10 +475,17 @@ fn print_calibration(r: &crate::calibrate::Report, out: &Path) {
     println!("outputs in {}", out.display());
 }
 
-/// Installs the SIGINT/SIGTERM handler; without it a Ctrl-C still stops the run, only
-/// without its checkpoint.
+/// Installs the SIGINT/SIGTERM handler: the first signal asks the running tests to write a
+/// checkpoint and stop, a second exits at once with status 130. Without the handler a Ctrl-C
+/// still stops the run, only without its checkpoint.
 fn install_interrupt_handler() {
-    if let Err(e) = crate::protocol::observer::install_interrupt_handler() {
+    let installed = ctrlc::set_handler(|| {
+        if loess_dem::protocol::observer::request_interrupt() {
+            std::process::exit(loess_dem::error::EXIT_INTERRUPTED.into());
+        }
+        eprintln!("\ninterrupted: writing checkpoints (press Ctrl-C again to quit at once)");
+    });
+    if let Err(e) = installed {
         eprintln!("warning: no interrupt handler ({e}): Ctrl-C will not write a checkpoint");
     }
 }
@@ -519,7 +496,7 @@ fn every(values: &[String], path: &Path) -> Result<job::checkpoint::Every> {
     for v in values {
         every
             .parse_into(v)
-            .map_err(|reason| crate::Error::Invalid {
+            .map_err(|reason| loess_dem::Error::Invalid {
                 path: path.to_path_buf(),
                 field: "--checkpoint-every".into(),
                 reason,
@@ -538,7 +515,7 @@ fn load(path: &Path, assignments: &[String]) -> Result<Scene> {
 }
 
 /// Prints a sweep's table location and its failed cases; failed cases make an error.
-fn print_sweep(report: &crate::sweep::SweepReport, out: &Path) -> Result<()> {
+fn print_sweep(report: &loess_dem::sweep::SweepReport, out: &Path) -> Result<()> {
     let failed: Vec<_> = report.cases.iter().filter(|c| c.error.is_some()).collect();
     println!(
         "{}: {} of {} cases, {} failed; table in {}",
@@ -557,7 +534,7 @@ fn print_sweep(report: &crate::sweep::SweepReport, out: &Path) -> Result<()> {
     }
     match failed.len() {
         0 => Ok(()),
-        n => Err(crate::Error::CasesFailed {
+        n => Err(loess_dem::Error::CasesFailed {
             failed: n,
             total: report.cases.len(),
         }),
@@ -565,7 +542,7 @@ fn print_sweep(report: &crate::sweep::SweepReport, out: &Path) -> Result<()> {
 }
 
 /// One line on the specimen a run packed and bonded (SPEC §1–2's report).
-fn specimen_line(r: &crate::protocol::SpecimenReport) -> String {
+fn specimen_line(r: &loess_dem::protocol::SpecimenReport) -> String {
     let b = &r.bonds;
     let bonds = format!(
         "{} bonds on {} contacts ({} across a gap)",
@@ -589,124 +566,4 @@ fn specimen_line(r: &crate::protocol::SpecimenReport) -> String {
             r.porosity, r.stress_kpa, r.steps
         ),
     }
-}
-
-/// What `check` prints: what the run will use (counts, sizes, porosity, time step) and its
-/// estimated steps, memory and core time. An imported packing is built to give its own
-/// porosity, sizes and the time step its first step takes.
-pub fn describe(p: &Params) -> Result<String> {
-    let m = &p.material;
-    let e = Estimate::of(p);
-    let (porosity, mean_d, r_min, r_max, dt_crit, dt_note) = match &p.specimen.particles {
-        Some(list) => {
-            let mut world = crate::specimen::build(p)?.world;
-            let mean_radius = world.discs.mean_grain_radius();
-            let sp = crate::protocol::step_params(p, mean_radius);
-            crate::step::StepPipeline::new().refresh(&mut world, &sp, sp.skin);
-            let radii = list.iter().map(|&(_, r)| r);
-            (
-                world.porosity(),
-                2.0 * mean_radius,
-                radii.clone().fold(f64::INFINITY, f64::min),
-                radii.fold(0.0, f64::max),
-                crate::step::critical_dt(&world, &p.law),
-                "the file's contacts, as the first step sets it",
-            )
-        }
-        None => (
-            m.porosity_2d,
-            m.mean_diameter(),
-            e.min_radius,
-            0.5 * m.max_diameter(),
-            e.dt_crit,
-            "est.: the smallest disc with 4 neighbours",
-        ),
-    };
-    let dt = p
-        .numerics
-        .fixed_dt
-        .unwrap_or(p.numerics.dt_safety * dt_crit);
-    let source = if p.specimen.particles.is_some() {
-        "from file"
-    } else {
-        "Eq. 7"
-    };
-    let mut s = String::new();
-    let mut line = |k: &str, v: String| s.push_str(&format!("{k:<28}{v}\n"));
-    line("scene", p.name.clone());
-    line("void ratio e (3D)", format!("{:.3}", m.void_ratio_3d));
-    line(
-        "2D porosity n2d",
-        format!(
-            "{porosity:.3} ({})",
-            if p.specimen.particles.is_some() {
-                "of the file"
-            } else {
-                "target"
-            }
-        ),
-    );
-    line("mean diameter", format!("{:.4} mm", to_mm(mean_d)));
-    line("particles", format!("{} ({source})", e.grains.round()));
-    if e.membrane_discs > 0.0 {
-        line("membrane discs", format!("{}", e.membrane_discs.round()));
-    }
-    line(
-        "diameter range",
-        format!("{:.4} – {:.4} mm", to_mm(2.0 * r_min), to_mm(2.0 * r_max)),
-    );
-    line("critical time step", format!("{dt_crit:.3e} s ({dt_note})"));
-    line(
-        "time step",
-        format!(
-            "{dt:.3e} s ({})",
-            match p.numerics.fixed_dt {
-                Some(_) => "numerics.dt_s".to_string(),
-                None => format!("dt_safety {}", p.numerics.dt_safety),
-            }
-        ),
-    );
-    if p.specimen.particles.is_none() {
-        let g = &p.generation;
-        line(
-            "genesis",
-            format!(
-                "p0 {} kPa; μ_g from {}, lowered × {:.2}–{:.2} a stage, to n2d {:.3} ± {}; rotation {}",
-                to_kpa(g.stress),
-                g.friction_start,
-                g.friction_factor,
-                g.friction_factor.powi(4),
-                m.porosity_2d,
-                g.porosity_tolerance,
-                if g.fixed_rotation { "fixed" } else { "free" }
-            ),
-        );
-    }
-    line("density scaling", format!("{}", p.numerics.density_scaling));
-    line(
-        "confining pressures",
-        format!(
-            "{:?} kPa",
-            p.protocol
-                .confining
-                .iter()
-                .map(|&s| to_kpa(s))
-                .collect::<Vec<_>>()
-        ),
-    );
-    let shear_steps = e.shear_steps * e.dt / dt;
-    line("shear steps per test (est.)", format!("{shear_steps:.3e}"));
-    line(
-        "memory (est.)",
-        format!("{:.1} MiB", e.memory_bytes / f64::from(1u32 << 20)),
-    );
-    line(
-        "core time, shearing (est.)",
-        format!(
-            "{:.2} core-hours for {} tests (genesis and consolidation come on top)",
-            e.core_seconds * e.dt / dt / 3600.0,
-            p.protocol.confining.len()
-        ),
-    );
-    Ok(s)
 }

@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 
 /// Everything that can stop a run.
-#[derive(Debug, thiserror::Error)]
+#[derive(thiserror::Error)]
 pub enum Error {
     /// The scene file could not be parsed (syntax, unknown field, wrong type).
     #[error("{path}:{line}:{column}: {message}")]
@@ -84,6 +84,14 @@ pub enum Error {
         /// Cases run.
         total: usize,
     },
+}
+
+/// The message itself, so that a `main` returning [`Result`] prints what went wrong and
+/// where, not the variant's fields.
+impl std::fmt::Debug for Error {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        std::fmt::Display::fmt(self, f)
+    }
 }
 
 /// Exit status of `loess-dem` for an error in the input (scene, particle file, `--set`,

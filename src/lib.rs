@@ -20,7 +20,6 @@
 
 pub mod analysis;
 pub mod calibrate;
-pub mod cli;
 pub mod error;
 pub mod job;
 pub mod math;

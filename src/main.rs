@@ -1,8 +1,9 @@
-//! The `loess-dem` command.
+//! The `loess-dem` command: the command line (`cli`) over the library.
+
+mod cli;
 
 use clap::Parser;
 
 fn main() -> std::process::ExitCode {
-    let cli = loess_dem::cli::Cli::parse();
-    loess_dem::cli::exit_code(loess_dem::cli::run(cli))
+    cli::exit_code(cli::run(cli::Cli::parse()))
 }

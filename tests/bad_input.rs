@@ -617,7 +617,7 @@ fn check_of_an_imported_lattice_gives_its_own_porosity_and_the_run_s_time_step()
     scene.protocol.loading_rate_m_s = 0.05;
     let path = dir.path().join("s.ron");
     let params = validate::validate(&scene, &path).unwrap();
-    let text = loess_dem::cli::describe(&params).unwrap();
+    let text = loess_dem::job::describe(&params).unwrap();
     let value = |key: &str| -> f64 {
         let line = text.lines().find(|l| l.starts_with(key)).unwrap();
         line[key.len()..]

@@ -476,3 +476,37 @@ fn predict_prints_the_laws_bond_rate_and_refuses_a_density_outside_them() {
     assert_eq!(out.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&out.stderr).contains("1.4 to 1.7"));
 }
+
+/// `predict`'s scene: the law's bond rate at the density, and between Table 1's densities its
+/// porosity linear between theirs (Table 1 read from the shipped reference, 1.5 and 1.6 give
+/// 0.22 and 0.20, so 1.55 gives 0.21); at a listed density, Table 1's own.
+#[test]
+fn predict_sets_the_states_density_bond_rate_and_porosity() {
+    use loess_dem::scene::Porosity2d;
+    let laws = WetDry::paper();
+    let table1 = common::reference("table1_specimens.csv");
+    let n2d = |rho: f64| table1.iter().find(|r| r[0] == rho).expect("a Table 1 row")[3];
+    let base = Scene::parse(
+        loess_dem::calibrate::wet_dry::PREDICT_SCENE,
+        Path::new("<predict>"),
+    )
+    .unwrap();
+    let p = laws
+        .predict(base.clone(), Path::new("<predict>"), 1.55, 6.0)
+        .unwrap();
+    assert_eq!(p.scene.material.dry_density_g_cm3, 1.55);
+    assert_eq!(p.scene.contact.bond.bond_rate, p.bond_rate);
+    let (br_15, br_16) = (
+        laws.bond_rate(1.5, 6.0).unwrap(),
+        laws.bond_rate(1.6, 6.0).unwrap(),
+    );
+    assert!((p.bond_rate - 0.5 * (br_15 + br_16)).abs() < 1e-12);
+    let mid = 0.5 * (n2d(1.5) + n2d(1.6));
+    assert_eq!(p.interpolated_porosity, Some(mid));
+    assert_eq!(p.scene.material.porosity_2d, Porosity2d::Value(mid));
+    let listed = laws
+        .predict(base, Path::new("<predict>"), 1.6, 6.0)
+        .unwrap();
+    assert_eq!(listed.interpolated_porosity, None);
+    assert_eq!(listed.scene.material.porosity_2d, Porosity2d::Table1);
+}

@@ -147,7 +147,7 @@ fn exercise(text: &str, path: &Path, rng: &mut ChaCha8Rng, builds: &mut usize) {
         e.dt > 0.0 && e.shear_steps <= scene.limits.max_steps,
         "{e:?}"
     );
-    let _ = loess_dem::cli::describe(&params);
+    let _ = loess_dem::job::describe(&params);
     // A few accepted mutants small enough to build: placement and the first steps.
     if *builds < 40 && e.grains < 3000.0 {
         *builds += 1;

@@ -8,7 +8,6 @@ use loess_dem::paper::{self, Study, compare, figures, reference};
 use loess_dem::scene::{Scene, overrides};
 use loess_dem::sweep;
 use std::path::{Path, PathBuf};
-use std::process::ExitCode;
 
 /// Options of a paper example.
 #[derive(Debug, Parser)]
@@ -20,7 +19,7 @@ pub struct Args {
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Worker threads (cases and pressures run in parallel), 1 to 256 [default, or 0: all cores].
-    #[arg(long, value_parser = loess_dem::cli::threads_arg)]
+    #[arg(long, value_parser = loess_dem::job::parse_threads)]
     pub threads: Option<usize>,
     /// Extra `key=value` scene overrides, applied after --quick.
     #[arg(long = "set", value_name = "KEY=VALUE")]
@@ -74,15 +73,11 @@ impl Args {
     }
 }
 
-/// Runs the example of the study `id` with the command-line arguments; prints errors.
+/// Runs the example of the study `id` with the command-line arguments.
 #[allow(dead_code)] // not every example program is a §3 study
-pub fn main(id: &str) -> ExitCode {
-    let args = Args::parse();
-    let Some(study) = paper::study(id) else {
-        eprintln!("error: no study named {id}");
-        return ExitCode::FAILURE;
-    };
-    loess_dem::cli::exit_code(run(study, &args))
+pub fn main(id: &str) -> Result<()> {
+    let study = paper::study(id).expect("each example names one of the paper's studies");
+    run(study, &Args::parse())
 }
 
 /// Runs `study` as `args` ask, prints our values beside the paper's and writes the outputs:

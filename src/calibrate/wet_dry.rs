@@ -6,7 +6,8 @@
 use crate::analysis::degradation::{self, Degradation};
 use crate::error::{Error, Result};
 use crate::paper::reference::Table;
-use crate::specimen::porosity::TABLE1_POROSITY_2D;
+use crate::scene::{Porosity2d, Scene, overrides};
+use crate::specimen::porosity::{TABLE1_POROSITY_2D, table1_porosity_2d};
 use std::path::Path;
 
 /// The paper's Table 10, shipped with the program.
@@ -14,6 +15,21 @@ pub const TABLE10: &str = include_str!("../../tests/reference/table10_bond_rate_
 
 /// Cycles of the table's last column: a prediction beyond them extrapolates the law.
 pub const TABLE10_CYCLES: f64 = 12.0;
+
+/// The scene `predict` runs unless given one: the §4 study's specimen and biaxial series.
+pub const PREDICT_SCENE: &str = include_str!("../../scenes/paper/sec4_wet_dry.ron");
+
+/// A scene set to the state a compacted loess reaches after some wet–dry cycles.
+#[derive(Debug, Clone)]
+pub struct Prediction {
+    /// The laws' bond rate for that state.
+    pub bond_rate: f64,
+    /// The 2D porosity, when the scene asked for Table 1's and the density lies between
+    /// Table 1's (linear between them).
+    pub interpolated_porosity: Option<f64>,
+    /// The scene at that density, porosity and bond rate, named after the state.
+    pub scene: Scene,
+}
 
 /// One dry density's calibrated bond rates and their law.
 #[derive(Debug, Clone, PartialEq)]
@@ -91,6 +107,42 @@ impl WetDry {
                 rho[0],
                 rho[rho.len() - 1]
             )
+        })
+    }
+}
+
+impl WetDry {
+    /// `scene` (read from `path`) set to `density` after `cycles`: the laws' bond rate, and
+    /// Table 1's porosity between its densities when the scene takes Table 1's. Errors name
+    /// the command's `--density`/`--cycles`.
+    pub fn predict(
+        &self,
+        mut scene: Scene,
+        path: &Path,
+        density: f64,
+        cycles: f64,
+    ) -> Result<Prediction> {
+        let invalid = |reason: String| Error::Invalid {
+            path: "--density/--cycles".into(),
+            field: "predict".into(),
+            reason,
+        };
+        let bond_rate = self.bond_rate(density, cycles).map_err(invalid)?;
+        overrides::set_number(&mut scene, "dry_density_g_cm3", density, path)?;
+        overrides::set_number(&mut scene, "bond_rate", bond_rate, path)?;
+        let mut interpolated_porosity = None;
+        if scene.material.porosity_2d == Porosity2d::Table1 && table1_porosity_2d(density).is_none()
+        {
+            let n = porosity_2d(density)
+                .ok_or_else(|| invalid(format!("no Table 1 porosity at {density} g/cm³")))?;
+            scene.material.porosity_2d = Porosity2d::Value(n);
+            interpolated_porosity = Some(n);
+        }
+        scene.name = format!("predict_rho{density}_n{cycles}");
+        Ok(Prediction {
+            bond_rate,
+            interpolated_porosity,
+            scene,
         })
     }
 }

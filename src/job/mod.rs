@@ -2,6 +2,9 @@
 //! in parallel, analyse, and write the outputs as it goes; checkpoint, interrupt and resume.
 
 pub mod checkpoint;
+mod describe;
+
+pub use describe::describe;
 
 use crate::analysis::{curves, mohr_coulomb};
 use crate::error::{Error, Result};
@@ -356,16 +359,30 @@ fn write_scene(scene: &Scene, out: &Path) -> Result<String> {
     Ok(ron)
 }
 
+/// Most worker threads `--threads` accepts: far beyond any core count, and a pool of more
+/// takes seconds to start.
+pub const MAX_THREADS: usize = 256;
+
+/// Parses `--threads`: 0 (one per core) to [`MAX_THREADS`].
+pub fn parse_threads(s: &str) -> std::result::Result<usize, String> {
+    let n: usize = s
+        .parse()
+        .map_err(|_| format!("`{s}` is not a whole number"))?;
+    if n > MAX_THREADS {
+        return Err(format!(
+            "{n} threads: at most {MAX_THREADS} (0 = one per core)"
+        ));
+    }
+    Ok(n)
+}
+
 /// A rayon pool of `threads` workers (`None`: one per core).
 pub fn thread_pool(threads: Option<usize>, scene_path: &Path) -> Result<rayon::ThreadPool> {
-    if let Some(n) = threads.filter(|&n| n > crate::cli::MAX_THREADS) {
+    if let Some(n) = threads.filter(|&n| n > MAX_THREADS) {
         return Err(Error::Invalid {
             path: scene_path.to_path_buf(),
             field: "--threads".into(),
-            reason: format!(
-                "{n} threads: at most {} (0 = one per core)",
-                crate::cli::MAX_THREADS
-            ),
+            reason: format!("{n} threads: at most {} (0 = one per core)", MAX_THREADS),
         });
     }
     rayon::ThreadPoolBuilder::new()

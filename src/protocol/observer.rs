@@ -56,22 +56,16 @@ pub trait Observer: Monitor {
 
 impl Observer for () {}
 
-/// Set by the first SIGINT or SIGTERM; the stages stop at their next check.
+/// Set by the first interrupt request; the stages stop at their next check.
 static INTERRUPT: AtomicBool = AtomicBool::new(false);
 
-/// Installs the SIGINT/SIGTERM handler: the first signal asks the running tests to write a
-/// checkpoint and stop, a second one exits at once with status 130.
-pub fn install_interrupt_handler() -> std::result::Result<(), String> {
-    ctrlc::set_handler(|| {
-        if INTERRUPT.swap(true, Ordering::SeqCst) {
-            std::process::exit(crate::error::EXIT_INTERRUPTED.into());
-        }
-        eprintln!("\ninterrupted: writing checkpoints (press Ctrl-C again to quit at once)");
-    })
-    .map_err(|e| e.to_string())
+/// Asks the running stages to write a checkpoint and stop at their next check (the program's
+/// SIGINT/SIGTERM handler calls it). Returns whether an interrupt was already requested.
+pub fn request_interrupt() -> bool {
+    INTERRUPT.swap(true, Ordering::SeqCst)
 }
 
-/// Whether SIGINT or SIGTERM arrived since the handler was installed.
+/// Whether an interrupt was requested.
 pub fn interrupt_requested() -> bool {
     INTERRUPT.load(Ordering::Relaxed)
 }
