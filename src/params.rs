@@ -153,8 +153,6 @@ pub struct ContactLaw {
     pub viscous_shear: f64,
     /// Mass-proportional normal dashpot γn [1/s] (0 = off).
     pub normal_gamma: f64,
-    /// Local damping coefficient α.
-    pub local_damping: f64,
 }
 
 /// Bond installation (SPEC §2, Eq. 6).
@@ -249,4 +247,6 @@ pub struct NumericsParams {
     pub density_scaling: f64,
     /// Overlap / smaller radius that counts as an instability.
     pub max_overlap_ratio: f64,
+    /// Local damping coefficient α of the integrator (SPEC §2).
+    pub local_damping: f64,
 }

@@ -26,7 +26,6 @@ fn law() -> ContactLaw {
         viscous_normal: 0.0,
         viscous_shear: 0.0,
         normal_gamma: 0.0,
-        local_damping: 0.0,
     }
 }
 

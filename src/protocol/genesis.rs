@@ -11,8 +11,8 @@ use super::{CHECK_EVERY, Monitor, StopReason, run_stage};
 use crate::error::{Error, Result};
 use crate::params::{GenerationParams, Params, THICKNESS};
 use crate::specimen::GROWTH_START;
-use crate::step::law;
 use crate::step::{StepParams, StepPipeline};
+use crate::step::{law, neighbours};
 use crate::units::to_kpa;
 use crate::world::World;
 use crate::world::contacts::Contact;
@@ -175,7 +175,8 @@ impl RadiusServo {
 
 /// Mean stress `p = Σ F_n l / 2A` (Love's formula; `l` the branch length, the centre distance
 /// between grains, the radius at a wall) and its stiffness against the radius multiplier,
-/// `s dp/ds = Σ kn l² / 2A`, over the force-carrying contacts [Pa].
+/// `s dp/ds = Σ k_n l² / 2A` (`k_n` the contact's normal [`law::stiffness`]), over the
+/// force-carrying contacts [Pa].
 fn stress_and_stiffness(world: &World) -> (f64, f64) {
     let discs = &world.discs.discs;
     let (mut stress, mut stiffness) = (0.0, 0.0);
@@ -183,12 +184,12 @@ fn stress_and_stiffness(world: &World) -> (f64, f64) {
         let (a, b) = (&discs[c.i as usize], &discs[c.j as usize]);
         let l = (b.pos - a.pos).norm();
         stress += c.force_n * l;
-        stiffness += c.kn * (a.radius + b.radius).powi(2);
+        stiffness += law::stiffness(c).normal * (a.radius + b.radius).powi(2);
     }
     for c in world.wall_contacts.iter().filter(|c| c.force_n > 0.0) {
         let r = discs[c.j as usize].radius;
         stress += c.force_n * r;
-        stiffness += c.kn * r * r;
+        stiffness += law::stiffness(c).normal * r * r;
     }
     let area = 2.0 * world.enclosed_area() * THICKNESS;
     (stress / area, stiffness / area)
@@ -453,9 +454,7 @@ impl Packer<'_> {
     /// Sets the grain friction of every existing contact and of the pairs still to come.
     fn set_friction(&mut self, world: &mut World, mu: f64) {
         self.sp.kinds.grain_friction = mu;
-        for c in &mut world.contacts {
-            c.mu = mu;
-        }
+        neighbours::set_friction(world, &self.sp.kinds);
     }
 
     /// The state to go back to if the next step overshoots.

@@ -16,7 +16,7 @@ use crate::params::{LateralParams, Params, StiffnessModel, THICKNESS};
 use crate::scene::TestKind;
 use crate::specimen::{self, bonds};
 use crate::step::law::viscous;
-use crate::step::neighbours::PairKinds;
+use crate::step::neighbours::{self, PairKinds};
 use crate::step::{StepParams, StepPipeline};
 use crate::units::to_kpa;
 use crate::world::contacts::BondCounts;
@@ -66,27 +66,33 @@ pub struct SpecimenReport {
     pub coordination_at_bonding: f64,
 }
 
-/// Builds the step settings of `params` for a test (generation sets its own grain friction).
-pub fn step_params(params: &Params, mean_radius: f64) -> StepParams {
+/// The contact properties by pair kind of a test.
+fn pair_kinds(params: &Params) -> PairKinds {
     let (membrane_friction, membrane_damping) = match params.boundary.lateral {
         LateralParams::Membrane {
             friction, damping, ..
         } => (friction, damping),
         LateralParams::RigidWalls { .. } => (0.0, 0.0),
     };
+    PairKinds {
+        grain_friction: params.law.fric,
+        membrane_friction,
+        membrane_damping,
+    }
+}
+
+/// Builds the step settings of `params` for a test (generation sets its own grain friction).
+pub fn step_params(params: &Params, mean_radius: f64) -> StepParams {
     StepParams {
         law: params.law,
-        kinds: PairKinds {
-            grain_friction: params.law.fric,
-            membrane_friction,
-            membrane_damping,
-        },
+        kinds: pair_kinds(params),
         servo: params.protocol.servo,
         dt_safety: params.numerics.dt_safety,
         fixed_dt: params.numerics.fixed_dt,
         skin: params.numerics.skin_ratio * mean_radius,
         max_overlap_ratio: params.numerics.max_overlap_ratio,
         rotation: true,
+        local_damping: params.numerics.local_damping,
     }
 }
 
@@ -179,14 +185,13 @@ impl Packings {
     fn key(params: &Params) -> String {
         let (law, p) = (&params.law, &params.protocol);
         format!(
-            "{} {:?} {:?} {:?} {:?} {:?} {} {} {} {} {}",
+            "{} {:?} {:?} {:?} {:?} {:?} {} {} {} {}",
             params.seed,
             params.material,
             params.specimen,
             params.generation,
             law.stiffness,
             params.numerics,
-            law.local_damping,
             law.viscous_normal,
             law.viscous_shear,
             law.normal_gamma,
@@ -251,6 +256,7 @@ fn settle_imported(
     monitor: &dyn Monitor,
 ) -> Result<(StopReason, u64)> {
     sp.kinds.grain_friction = params.specimen.relax_friction;
+    neighbours::set_friction(world, &sp.kinds);
     let floor = REFERENCE_STRESS * 2.0 * world.discs.mean_grain_radius() * THICKNESS;
     let (tol, max) = (
         params.generation.equilibrium_ratio,
@@ -330,12 +336,7 @@ pub fn ramp_time(params: &Params, world: &World) -> f64 {
 
 /// Puts on the test's boundaries (membrane or servo walls, or fixed walls for the oedometer)
 /// and the friction of every contact kind; returns the lateral drive.
-fn set_boundaries(
-    world: &mut World,
-    confining: f64,
-    params: &Params,
-    grain_friction: f64,
-) -> LateralDrive {
+fn set_boundaries(world: &mut World, confining: f64, params: &Params) -> LateralDrive {
     let lateral = if params.protocol.test == TestKind::Oedometer {
         // Fixed lateral walls, with the scene's wall friction when it gives rigid walls.
         if let LateralParams::RigidWalls { friction } = params.boundary.lateral {
@@ -373,15 +374,7 @@ fn set_boundaries(
         m.pressure = confining;
     }
     // The test's friction replaces the generation's on the existing records too.
-    world
-        .contacts
-        .iter_mut()
-        .for_each(|c| c.mu = grain_friction);
-    let walls = &world.walls.walls;
-    world
-        .wall_contacts
-        .iter_mut()
-        .for_each(|c| c.mu = walls[c.i as usize].friction);
+    neighbours::set_friction(world, &pair_kinds(params));
     // New bodies: the next step rebuilds the neighbour lists and sets a new time step.
     world.verlet.disc_ref.clear();
     world.clock.dt = 0.0;

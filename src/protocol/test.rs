@@ -86,7 +86,7 @@ impl TestState {
         observer: &dyn Observer,
     ) -> Result<Self> {
         let refreshes0 = world.verlet.refreshes;
-        let lateral = set_boundaries(&mut world, confining, params, params.law.fric);
+        let lateral = set_boundaries(&mut world, confining, params);
         let stage = match params.protocol.test {
             TestKind::Oedometer => Stage::Shearing(Shearing::start(
                 &mut world,

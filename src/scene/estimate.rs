@@ -3,7 +3,7 @@
 //! prints it.
 
 use crate::params::{LateralParams, Params, THICKNESS};
-use crate::step::law::linear;
+use crate::step::law;
 
 /// Core time of one disc for one step [s], measured on the reference biaxial test (6,811
 /// discs, bonded, membrane; docs/performance.md): the scale of the time estimate.
@@ -55,17 +55,16 @@ impl Estimate {
         };
         let density = m.grain_density * p.numerics.density_scaling;
         let mass = |r: f64| density * std::f64::consts::PI * r * r * THICKNESS;
-        let law = &p.law.stiffness;
-        let (kn, ks) = linear::stiffness(law, min_radius, Some(min_radius));
-        let mut dt_crit = (mass(min_radius) / (4.0 * kn.max(ks))).sqrt();
+        let smallest = law::pair_stiffness(&p.law, min_radius, Some(min_radius));
+        let mut dt_crit = (mass(min_radius) / (4.0 * smallest.max())).sqrt();
         let membrane_discs = match p.boundary.lateral {
             LateralParams::Membrane {
                 radius,
                 link_stiffness,
                 ..
             } => {
-                let (kn, ks) = linear::stiffness(law, radius, Some(min_radius));
-                let k = 2.0 * link_stiffness + 2.0 * kn.max(ks);
+                let k = 2.0 * link_stiffness
+                    + 2.0 * law::pair_stiffness(&p.law, radius, Some(min_radius)).max();
                 dt_crit = dt_crit.min((mass(radius) / k).sqrt());
                 2.0 * (h / (2.0 * radius) + 2.0)
             }

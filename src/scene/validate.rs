@@ -45,7 +45,7 @@ pub fn validate(scene: &Scene, path: &Path) -> Result<Params> {
         law,
         bonding,
         protocol: protocol(&check, &scene.protocol, &scene.limits)?,
-        numerics: numerics(&check, &scene.numerics)?,
+        numerics: numerics(&check, &scene.numerics, scene.contact.damping.local)?,
         output: output(&check, &scene.output, &scene.protocol)?,
     };
     resources(&check, &params, &scene.limits)?;
@@ -324,7 +324,6 @@ fn contact(check: &Checker, c: &super::Contact) -> Result<(ContactLaw, BondingPa
         viscous_normal: d.viscous_normal,
         viscous_shear: d.viscous_shear,
         normal_gamma,
-        local_damping: d.local,
     };
     let bonding = BondingParams {
         rate: c.bond.bond_rate,
@@ -483,7 +482,9 @@ fn protocol(check: &Checker, p: &super::Protocol, limits: &Limits) -> Result<Pro
 }
 
 /// The `numerics` section (SPEC §5).
-fn numerics(check: &Checker, n: &super::Numerics) -> Result<NumericsParams> {
+/// The integrator's settings; `local_damping` is the scene's `contact.damping.local`, checked
+/// with the contact section.
+fn numerics(check: &Checker, n: &super::Numerics, local_damping: f64) -> Result<NumericsParams> {
     // Central differences are stable up to √2 sqrt(m/k) for a pair and 2/√3 for the coupled
     // shear–rotation mode at kratio 1: beyond 1 the run can blow up.
     check.range_open("numerics.dt_safety", n.dt_safety, 0.0, 1.0 + 1e-12, || {
@@ -514,6 +515,7 @@ fn numerics(check: &Checker, n: &super::Numerics) -> Result<NumericsParams> {
         skin_ratio: n.verlet_skin_ratio,
         density_scaling: n.density_scaling,
         max_overlap_ratio: n.max_overlap_ratio,
+        local_damping,
     })
 }
 

@@ -235,7 +235,7 @@ pub fn wall_pass(
         forces[j].force += p.force;
         forces[j].torque -= p.torque_b;
         wall.force -= p.force;
-        wall.stiffness += c.kn;
+        wall.stiffness += law::stiffness(c).normal;
         wall.damping += c.cn;
     }
 }

@@ -71,6 +71,8 @@ pub struct StepParams {
     pub max_overlap_ratio: f64,
     /// Whether the grains rotate (genesis may fix their rotation).
     pub rotation: bool,
+    /// Local damping coefficient α of the grains' integration.
+    pub local_damping: f64,
 }
 
 impl StepParams {
@@ -199,7 +201,7 @@ impl StepPipeline {
         }
         servo::drive(world, &params.servo, dt);
         watch.lap(|t| &mut t.boundaries);
-        let alpha = params.law.local_damping;
+        let alpha = params.local_damping;
         let grains = world.discs.grains;
         let bad = integrate::grains(
             &mut world.discs.discs[..grains],
@@ -259,7 +261,8 @@ impl StepPipeline {
 pub const DT_EVERY: u64 = 100;
 
 /// Critical time step (SPEC §5): the smallest `sqrt(m / Σk)` and `sqrt(I / Σ ks R²)` over
-/// discs, with `k = max(kn, ks)` (the stiffer direction; ks exceeds kn when kratio < 1),
+/// discs, with `k` the stiffer direction of each contact's [`law::stiffness`] (shear when
+/// kratio < 1),
 /// summing over the disc's current contacts (overlapping or bonded), as PFC does, so that
 /// the step does not depend on the Verlet skin; the safety factor covers the contacts that
 /// form before the next setting. A disc with no contact counts one contact with its twin.
@@ -274,19 +277,20 @@ pub fn critical_dt(world: &World, law: &ContactLaw) -> f64 {
     };
     for c in world.contacts.iter().filter(touching) {
         let (i, j) = (c.i as usize, c.j as usize);
-        k[i] += c.kn.max(c.ks);
-        k[j] += c.kn.max(c.ks);
-        k_rot[i] += c.ks * discs[i].radius.powi(2);
-        k_rot[j] += c.ks * discs[j].radius.powi(2);
+        let s = law::stiffness(c);
+        k[i] += s.max();
+        k[j] += s.max();
+        k_rot[i] += s.shear * discs[i].radius.powi(2);
+        k_rot[j] += s.shear * discs[j].radius.powi(2);
     }
     let walls = &world.walls.walls;
     let on_wall = |c: &&crate::world::contacts::Contact| {
         geometry::wall_query(&walls[c.i as usize], &discs[c.j as usize], 0.0).is_some()
     };
     for c in world.wall_contacts.iter().filter(on_wall) {
-        let j = c.j as usize;
-        k[j] += c.kn.max(c.ks);
-        k_rot[j] += c.ks * discs[j].radius.powi(2);
+        let (j, s) = (c.j as usize, law::stiffness(c));
+        k[j] += s.max();
+        k_rot[j] += s.shear * discs[j].radius.powi(2);
     }
     if let Some(m) = &world.membrane {
         for chain in &m.chains {
@@ -297,12 +301,12 @@ pub fn critical_dt(world: &World, law: &ContactLaw) -> f64 {
     }
     let mut dt = f64::INFINITY;
     for (i, d) in discs.iter().enumerate() {
-        let (kn, ks) = law::linear::stiffness(&law.stiffness, d.radius, Some(d.radius));
-        let kt = if k[i] > 0.0 { k[i] } else { kn.max(ks) };
+        let twin = law::pair_stiffness(law, d.radius, Some(d.radius));
+        let kt = if k[i] > 0.0 { k[i] } else { twin.max() };
         let kr = if k_rot[i] > 0.0 {
             k_rot[i]
         } else {
-            ks * d.radius * d.radius
+            twin.shear * d.radius * d.radius
         };
         dt = dt.min((d.mass / kt).sqrt());
         if kr > 0.0 && world.discs.is_grain(i) {

@@ -11,6 +11,7 @@ use crate::params::ContactLaw;
 use crate::step::{geometry, law};
 use crate::world::World;
 use crate::world::contacts::Contact;
+use crate::world::discs::DiscSet;
 use rapier2d_f64::dynamics::{IntegrationParameters, RigidBodySet};
 use rapier2d_f64::geometry::{
     ActiveCollisionTypes, BroadPhaseBvh, BroadPhasePairEvent, ColliderBuilder, ColliderHandle,
@@ -136,6 +137,32 @@ pub struct PairKinds {
     pub membrane_damping: f64,
 }
 
+impl PairKinds {
+    /// The friction between discs `a` and `b`: grain–grain, or grain–membrane.
+    #[inline]
+    fn disc_friction(&self, discs: &DiscSet, a: usize, b: usize) -> f64 {
+        if discs.is_grain(a) && discs.is_grain(b) {
+            self.grain_friction
+        } else {
+            self.membrane_friction
+        }
+    }
+}
+
+/// Sets every contact record's friction from its pair's kind, as a refresh sets a new
+/// record's: grain–grain and grain–membrane from `kinds`, wall–grain from the wall. For a
+/// change of `kinds` or of the walls' friction between stages.
+pub fn set_friction(world: &mut World, kinds: &PairKinds) {
+    let discs = &world.discs;
+    for c in &mut world.contacts {
+        c.mu = kinds.disc_friction(discs, c.i as usize, c.j as usize);
+    }
+    let walls = &world.walls.walls;
+    for c in &mut world.wall_contacts {
+        c.mu = walls[c.i as usize].friction;
+    }
+}
+
 /// Refreshes the Verlet lists of `world`: every pair closer than `range` [m] plus every pair
 /// with an intact bond, history carried over; then resets the skin reference.
 pub fn refresh(
@@ -163,11 +190,12 @@ pub fn refresh(
             }
             let (da, db) = (&discs.discs[a], &discs.discs[b]);
             if (db.pos - da.pos).norm() - da.radius - db.radius < range {
-                let (pair_law, mu) = if discs.is_grain(a) && discs.is_grain(b) {
-                    (law, kinds.grain_friction)
+                let pair_law = if discs.is_grain(a) && discs.is_grain(b) {
+                    law
                 } else {
-                    (&membrane_law, kinds.membrane_friction)
+                    &membrane_law
                 };
+                let mu = kinds.disc_friction(discs, a, b);
                 disc_pairs.push(law::disc_pair(pair_law, a as u32, b as u32, da, db, mu));
             }
         } else if a < bp.discs {

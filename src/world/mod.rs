@@ -10,6 +10,7 @@ pub mod walls;
 
 use crate::math::Vec2;
 use crate::params::THICKNESS;
+use crate::step::law;
 use contacts::{BondCounts, Contact};
 use discs::DiscSet;
 use membrane::Membrane;
@@ -257,21 +258,13 @@ impl World {
             .sum()
     }
 
-    /// Elastic energy stored in the contact springs [J] at the last step's positions:
-    /// `F_n² / 2kn + F_s² / 2ks` for each contact (bonds included).
+    /// Elastic energy stored in the contacts [J] at the last step's forces, as the contact
+    /// law counts it ([`law::elastic_energy`]).
     pub fn elastic_energy(&self) -> f64 {
-        let spring = |c: &Contact| {
-            let shear = if c.ks > 0.0 {
-                c.force_s * c.force_s / (2.0 * c.ks)
-            } else {
-                0.0
-            };
-            c.force_n * c.force_n / (2.0 * c.kn) + shear
-        };
         self.contacts
             .iter()
             .chain(&self.wall_contacts)
-            .map(spring)
+            .map(law::elastic_energy)
             .sum()
     }
 

@@ -22,6 +22,49 @@ pub struct ContactForce {
     pub broke: Option<BreakMode>,
 }
 
+/// A contact's stiffness [N/m] along the normal and the tangent, as the law answers a small
+/// change of overlap and of sliding: what the critical time step, the wall servos and
+/// genesis's radius servo see of a contact (SPEC §5). The one place that knows the springs
+/// are linear.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Stiffness {
+    /// Normal tangent stiffness [N/m].
+    pub normal: f64,
+    /// Shear tangent stiffness [N/m].
+    pub shear: f64,
+}
+
+impl Stiffness {
+    /// The stiffer direction (shear when kratio < 1), which bounds the time step.
+    #[inline]
+    pub fn max(&self) -> f64 {
+        self.normal.max(self.shear)
+    }
+}
+
+/// The tangent stiffness of contact `c` in its current state.
+#[inline]
+pub fn stiffness(c: &Contact) -> Stiffness {
+    Stiffness {
+        normal: c.kn,
+        shear: c.ks,
+    }
+}
+
+/// The tangent stiffness a fresh contact between radii `ra` and `rb` would have (`None`: a
+/// wall), for estimates before any contact exists.
+pub fn pair_stiffness(law: &ContactLaw, ra: f64, rb: Option<f64>) -> Stiffness {
+    let (normal, shear) = linear::stiffness(&law.stiffness, ra, rb);
+    Stiffness { normal, shear }
+}
+
+/// Elastic energy stored in contact `c` [J] at its last forces: `F_n² / 2kn + F_s² / 2ks`
+/// (bonds included; a spring of zero stiffness stores none).
+pub fn elastic_energy(c: &Contact) -> f64 {
+    let spring = |f: f64, k: f64| if k > 0.0 { f * f / (2.0 * k) } else { 0.0 };
+    spring(c.force_n, c.kn) + spring(c.force_s, c.ks)
+}
+
 /// A fresh disc–disc record: stiffness by [`linear::stiffness`], friction `mu`, dashpots from
 /// the reduced mass; unbonded and without history.
 pub fn disc_pair(law: &ContactLaw, i: u32, j: u32, a: &Disc, b: &Disc, mu: f64) -> Contact {
