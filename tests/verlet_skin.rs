@@ -71,48 +71,45 @@ fn a_pair_bonded_across_a_gap_spinning_rigidly_has_no_shear() {
     assert!(f.shear.abs() < 1e-9, "shear {}", f.shear);
 }
 
-/// SPEC §5: the time step comes from the current contacts, not from the Verlet pairs, so the
-/// skin only decides how often the lists are refreshed, and the force sums of two skins agree
-/// to round-off. Round-off is chaos's seed, though: genesis amplifies it into another packing.
-/// So two skins (0.2 and 0.6 of a radius) must give the same strength within the run-to-run
-/// noise floor, measured here as the spread between two seeds, or 16 % (a 1 % change of dt
-/// moves the quick specimen's peak by 16 %, docs/performance.md), whichever is larger.
-///
-/// Not shown yet on this 400-disc specimen: skin 0.2 gave 804.9 kPa, skin 0.6 669.4 kPa
-/// (17 %), seed 2 750.7 kPa. The two runs part at the last bit after about 1,300 steps of
-/// genesis; where that bit comes from is not found (docs/reproduction.md).
+/// SPEC §5: the skin only decides how often the lists are refreshed. The time step comes from
+/// the current contacts, not from the Verlet pairs; a pair that is not touching adds nothing to
+/// a force sum; and genesis remakes its records from the shape radii after every refresh, so
+/// no contact property depends on the step the skin let the pair in. Two skins (0.2 and 0.6 of
+/// a radius) must then give the same curve to the last bit, genesis and shear alike: any
+/// difference at all would be amplified by the packing's chaos into another specimen (before
+/// the records were remade, they parted after about 1,300 steps of genesis and gave 805 and
+/// 669 kPa).
 #[test]
-#[ignore = "not shown: 17 % between skins against a 16 % floor on the small specimen, see docs/reproduction.md"]
-fn two_skins_give_the_same_strength() {
+fn two_skins_give_the_same_bits() {
     use loess_dem::job::{self, JobOptions};
     let tmp = tempfile::tempdir().unwrap();
-    let run = |skin: f64, seed: u64, sub: &str| {
+    let run = |skin: f64, sub: &str| {
         let mut scene = common::small_scene();
         scene.protocol.final_strain = 0.004;
         scene.numerics.verlet_skin_ratio = skin;
-        scene.seed = seed;
         let options = JobOptions {
             out_dir: tmp.path().join(sub),
             threads: Some(1),
-
             ..Default::default()
         };
         let summary = job::run(&scene, std::path::Path::new("<test>"), &options, &()).unwrap();
+        let curves = std::fs::read(options.out_dir.join("curves.csv")).unwrap();
         (
             summary.tests[0].strength_kpa,
             summary.tests[0].neighbour_refreshes,
+            curves,
         )
     };
-    let (base, refreshes_narrow) = run(0.2, 1, "narrow");
-    let (wide, refreshes_wide) = run(0.6, 1, "wide");
-    let (other_seed, _) = run(0.2, 2, "seed");
+    let (narrow, refreshes_narrow, curves_narrow) = run(0.2, "narrow");
+    let (wide, refreshes_wide, curves_wide) = run(0.6, "wide");
     assert!(
         refreshes_narrow > refreshes_wide,
-        "the wider skin refreshes less often"
+        "the wider skin refreshes less often ({refreshes_narrow} against {refreshes_wide})"
     );
-    let floor = (other_seed - base).abs().max(0.16 * base);
-    assert!(
-        (wide - base).abs() <= floor,
-        "skin 0.2: {base:.1} kPa, skin 0.6: {wide:.1} kPa, seed 2: {other_seed:.1} kPa"
+    assert_eq!(
+        narrow.to_bits(),
+        wide.to_bits(),
+        "skin 0.2: {narrow} kPa, skin 0.6: {wide} kPa"
     );
+    assert!(curves_narrow == curves_wide, "the curves differ");
 }

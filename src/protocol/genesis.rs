@@ -9,7 +9,7 @@
 
 use super::{CHECK_EVERY, Monitor, StopReason, run_stage};
 use crate::error::{Error, Result};
-use crate::params::{GenerationParams, Params, THICKNESS};
+use crate::params::{ContactLaw, GenerationParams, Params, THICKNESS};
 use crate::specimen::GROWTH_START;
 use crate::step::law;
 use crate::step::{StepParams, StepPipeline};
@@ -117,6 +117,8 @@ struct RadiusServo {
     /// Gain multiplier: doubles while the stress error keeps its sign, resets when it flips.
     boost: f64,
     last_error: f64,
+    /// The refresh count whose records [`RadiusServo::restamp`] last remade, if any.
+    stamped: Option<u64>,
 }
 
 impl RadiusServo {
@@ -144,6 +146,19 @@ impl RadiusServo {
                 .zip(&v.radius_ref)
                 .map(|(d, &r0)| d.radius - r0)
                 .fold(0.0, f64::max);
+        }
+    }
+
+    /// Remakes every contact record's properties from the shape radii, history kept, once
+    /// after each neighbour refresh. A refresh makes its new records from the radii of its
+    /// step, and which step that is depends on the skin; the shape radii do not change with
+    /// the multiplier (nor the masses, until genesis ends), so the records are then the same
+    /// bits whatever the skin. A new record is not yet touching (the skin lets a pair in
+    /// before it touches), so remaking it a step after its refresh changes no force.
+    fn restamp(&mut self, world: &mut World, law: &ContactLaw) {
+        if self.stamped != Some(world.verlet.refreshes) {
+            rebuild_contacts(world, law, &self.shape);
+            self.stamped = Some(world.verlet.refreshes);
         }
     }
 
@@ -276,6 +291,7 @@ pub fn generate(
             growing: true,
             boost: 1.0,
             last_error: 0.0,
+            stamped: None,
         },
         pipeline: StepPipeline::new(),
         sp,
@@ -472,6 +488,7 @@ impl Packer<'_> {
         *world = saved.world.clone();
         self.servo.shape.clone_from(&saved.shape);
         self.servo.scale = saved.scale;
+        self.servo.stamped = None;
         self.pipeline = StepPipeline::new();
     }
 
@@ -494,7 +511,9 @@ impl Packer<'_> {
                 if k % CHECK_EVERY == 1 {
                     servo.borrow_mut().update(world);
                 }
-                servo.borrow_mut().step(world);
+                let mut servo = servo.borrow_mut();
+                servo.restamp(world, &params.law);
+                servo.step(world);
                 Ok(())
             },
             |world, k| {
@@ -555,7 +574,7 @@ impl Packer<'_> {
 fn grow_floaters(
     world: &mut World,
     servo: &mut RadiusServo,
-    law: &crate::params::ContactLaw,
+    law: &ContactLaw,
     skin: f64,
     budget: f64,
 ) -> usize {
@@ -594,7 +613,7 @@ fn grow_floaters(
         grown += 1;
     }
     servo.apply(world);
-    rebuild_contacts(world, law);
+    rebuild_contacts(world, law, &servo.shape);
     grown
 }
 
@@ -611,15 +630,20 @@ fn settle_properties(world: &mut World, params: &Params) {
             ..Disc::new(d.pos, d.radius, density)
         };
     }
-    rebuild_contacts(world, &params.law);
+    let radii: Vec<f64> = world.discs.discs.iter().map(|d| d.radius).collect();
+    rebuild_contacts(world, &params.law, &radii);
     world.clock.dt = 0.0; // masses changed: the next step sets a new time step
 }
 
-/// Rebuilds every contact record's properties from its pair's current radii and masses,
-/// keeping the history: after floaters grew alone, a record made before the growth and one
-/// made after must not differ (when a record is made depends on the skin).
-fn rebuild_contacts(world: &mut World, law: &crate::params::ContactLaw) {
+/// Rebuilds every contact record's properties from `radii` (one per disc) and the discs'
+/// masses, keeping the history: when a record is made depends on the skin, so records made
+/// before and after a change of the radii must be made alike.
+fn rebuild_contacts(world: &mut World, law: &ContactLaw, radii: &[f64]) {
     let discs = &world.discs.discs;
+    let sized = |k: u32| Disc {
+        radius: radii[k as usize],
+        ..discs[k as usize]
+    };
     let keep_history = |c: &mut Contact, fresh: Contact| {
         *c = Contact {
             force_n: c.force_n,
@@ -629,11 +653,10 @@ fn rebuild_contacts(world: &mut World, law: &crate::params::ContactLaw) {
         }
     };
     for c in &mut world.contacts {
-        let (a, b) = (&discs[c.i as usize], &discs[c.j as usize]);
-        keep_history(c, law::disc_pair(law, c.i, c.j, a, b, c.mu));
+        let (a, b) = (sized(c.i), sized(c.j));
+        keep_history(c, law::disc_pair(law, c.i, c.j, &a, &b, c.mu));
     }
     for c in &mut world.wall_contacts {
-        let disc = &discs[c.j as usize];
-        keep_history(c, law::wall_pair(law, c.i, c.j, disc, c.mu));
+        keep_history(c, law::wall_pair(law, c.i, c.j, &sized(c.j), c.mu));
     }
 }
