@@ -94,6 +94,43 @@ fn the_misfit_is_zero_on_the_lab_curve_and_the_relative_rms_off_it() {
     assert!((o.misfit(&lab, &low, [0.1, 0.5]) - expected).abs() < 1e-12);
 }
 
+/// The volumetric term: zero on the lab's εv(ε), and an RMS over the lab's largest |εv| off it;
+/// a lab file without εv cannot ask for it.
+#[test]
+fn the_volumetric_term_is_the_relative_rms_of_the_volumetric_curve() {
+    use loess_dem::calibrate::misfit::Objective;
+    use loess_dem::records::Record;
+    // Contraction, then dilation: εv = 0, 0.002, −0.004.
+    let lab = LabCurve {
+        confining_kpa: 100.0,
+        points: vec![(0.0, 0.0), (0.01, 100.0), (0.02, 200.0)],
+        volumetric: Some(vec![0.0, 0.002, -0.004]),
+    };
+    let record = |e: f64, v: f64| Record {
+        volumetric_strain: v,
+        ..Record::point(100.0, e, 1e4 * e)
+    };
+    let on_it = vec![record(0.0, 0.0), record(0.01, 0.002), record(0.02, -0.004)];
+    let o = Objective {
+        volumetric_weight: 2.0,
+        ..Objective::default()
+    };
+    assert!(o.misfit(&lab, &on_it, [0.1, 0.5]).abs() < 1e-12);
+    // 0.001 more dilation everywhere: RMS 0.001, over the largest |εv| 0.004, times 2.
+    let shifted: Vec<Record> = on_it
+        .iter()
+        .map(|r| record(r.axial_strain, r.volumetric_strain - 0.001))
+        .collect();
+    assert!((o.misfit(&lab, &shifted, [0.1, 0.5]) - 2.0 * 0.001 / 0.004).abs() < 1e-12);
+    // Without the weight, the same curves score the same.
+    assert!(
+        Objective::default()
+            .misfit(&lab, &shifted, [0.1, 0.5])
+            .abs()
+            < 1e-12
+    );
+}
+
 #[test]
 fn the_degradation_law_is_recovered_from_its_own_points() {
     let truth = degradation::Degradation {
@@ -274,6 +311,9 @@ fn calibration_files_with_errors_are_refused_with_the_field() {
     let mut c = good.clone();
     c.lab = "missing.csv".into();
     bad.push((c, "missing.csv"));
+    let mut c = good.clone();
+    c.objective.volumetric_weight = 1.0; // the lab file has no volumetric_strain
+    bad.push((c, "objective.volumetric_weight"));
     for (c, what) in bad {
         let e = Problem::new(c, &path).unwrap_err().to_string();
         assert!(e.contains(what), "{what}: {e}");

@@ -7,7 +7,8 @@
 //! e_curve = sqrt( Σ (q_sim(ε_i) − q_i)² / n ) / q_peak      q_sim linear between records
 //! e_peak  = | max q_sim(ε ≤ ε_n) − q_peak | / q_peak
 //! e_mod   = | E_sim − E_lab | / E_lab                          both by analysis::curves::modulus
-//! misfit  = e_curve + w_peak · e_peak + w_mod · e_mod
+//! e_vol   = sqrt( Σ (εv_sim(ε_i) − εv_i)² / n ) / max |εv_i|   when the lab gives εv
+//! misfit  = e_curve + w_peak · e_peak + w_mod · e_mod + w_vol · e_vol
 //! ```
 //!
 //! and a point's misfit is the mean over its pressures and seeds.
@@ -30,6 +31,8 @@ pub struct Objective {
     pub peak_weight: f64,
     /// Weight of the relative error in the initial modulus.
     pub modulus_weight: f64,
+    /// Weight of the error in the volumetric curve (lab files with `volumetric_strain`).
+    pub volumetric_weight: f64,
 }
 
 impl Default for Objective {
@@ -37,23 +40,38 @@ impl Default for Objective {
         Objective {
             peak_weight: 0.0,
             modulus_weight: 0.0,
+            volumetric_weight: 0.0,
         }
     }
 }
 
-/// The simulated deviatoric stress at `strain`, linear between records (held at the last one
+/// A simulated quantity `value` at `strain`, linear between records (held at the last one
 /// past the end).
-fn q_at(records: &[Record], strain: f64) -> f64 {
+fn at(records: &[Record], strain: f64, value: impl Fn(&Record) -> f64) -> f64 {
     let k = records.partition_point(|r| r.axial_strain < strain);
     match (k.checked_sub(1).map(|j| &records[j]), records.get(k)) {
         (Some(a), Some(b)) => {
             let t = (strain - a.axial_strain) / (b.axial_strain - a.axial_strain);
-            a.deviatoric_kpa + t * (b.deviatoric_kpa - a.deviatoric_kpa)
+            value(a) + t * (value(b) - value(a))
         }
-        (None, Some(b)) => b.deviatoric_kpa,
-        (Some(a), None) => a.deviatoric_kpa,
+        (None, Some(b)) => value(b),
+        (Some(a), None) => value(a),
         (None, None) => 0.0,
     }
+}
+
+/// The root mean square of `sim − lab` over the lab points' strains.
+fn rms(
+    records: &[Record],
+    lab: impl Iterator<Item = (f64, f64)>,
+    value: fn(&Record) -> f64,
+) -> f64 {
+    let (mut squares, mut n) = (0.0, 0usize);
+    for (strain, measured) in lab {
+        squares += (at(records, strain, value) - measured).powi(2);
+        n += 1;
+    }
+    (squares / n.max(1) as f64).sqrt()
 }
 
 /// The lab curve's initial modulus [kPa], fitted in the same window as the simulation's.
@@ -71,13 +89,7 @@ impl Objective {
     /// modulus fit window (the scene's `protocol.modulus_window`).
     pub fn misfit(&self, lab: &LabCurve, records: &[Record], window: [f64; 2]) -> f64 {
         let peak = lab.peak_kpa();
-        let n = lab.points.len() as f64;
-        let squares: f64 = lab
-            .points
-            .iter()
-            .map(|&(e, q)| (q_at(records, e) - q).powi(2))
-            .sum();
-        let mut misfit = (squares / n).sqrt() / peak;
+        let mut misfit = rms(records, lab.points.iter().copied(), |r| r.deviatoric_kpa) / peak;
         if self.peak_weight > 0.0 {
             let sim_peak = records
                 .iter()
@@ -94,6 +106,18 @@ impl Objective {
                 // A simulated curve without a linear start is as wrong as a failed one.
                 _ => self.modulus_weight * FAILED,
             };
+        }
+        if self.volumetric_weight > 0.0
+            && let Some(volumetric) = &lab.volumetric
+        {
+            let range = volumetric.iter().fold(0.0, |m: f64, v| m.max(v.abs()));
+            let points = lab
+                .points
+                .iter()
+                .zip(volumetric)
+                .map(|(&(e, _), &v)| (e, v));
+            let error = rms(records, points, |r| r.volumetric_strain);
+            misfit += self.volumetric_weight * if range > 0.0 { error / range } else { error };
         }
         misfit
     }

@@ -170,6 +170,7 @@ impl Problem {
             ("tolerance", c.tolerance),
             ("objective.peak_weight", c.objective.peak_weight),
             ("objective.modulus_weight", c.objective.modulus_weight),
+            ("objective.volumetric_weight", c.objective.volumetric_weight),
         ];
         for (field, w) in weights {
             if !(w.is_finite() && w >= 0.0) {
@@ -184,6 +185,17 @@ impl Problem {
         scene.protocol.final_strain = lab.iter().map(LabCurve::final_strain).fold(0.0, f64::max);
         scene.protocol.post_peak_stop = None;
         scene.sweep = None;
+        if c.objective.volumetric_weight > 0.0
+            && let Some(l) = lab.iter().find(|l| l.volumetric.is_none())
+        {
+            return Err(invalid(
+                "objective.volumetric_weight",
+                format!(
+                    "the lab curve at σ3 = {} kPa has no volumetric_strain column to fit",
+                    l.confining_kpa
+                ),
+            ));
+        }
         let window = scene.protocol.modulus_window;
         if c.objective.modulus_weight > 0.0
             && let Some(l) = lab
