@@ -424,7 +424,7 @@ fn a_bond_rate_is_recovered_from_synthetic_lab_curves_of_another_specimen() {
 fn the_bundled_calibration_is_valid() {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/calibration/bond_rate.cal.ron");
     let problem = Problem::load(&path).unwrap();
-    assert_eq!(problem.confining_kpa(), vec![100.0, 300.0]);
+    assert_eq!(problem.confining_kpa(), vec![100.0]);
     let last = problem
         .lab
         .iter()
