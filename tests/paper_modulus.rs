@@ -47,11 +47,11 @@ fn table2_modulus_linear_in_emod_and_table3_slope_lower_at_bond_rate_0_8() {
     assert!(s100 > s80, "slopes {s100:.3} at BR 1.0, {s80:.3} at 0.8");
 }
 
-/// Table 2's magnitude. A known departure, just outside the bound: on this specimen the slope
-/// is 0.65 × the paper's (0.405 against 0.620; docs/reproduction.md §3.1.1). Our generator and
+/// Table 2's magnitude. A known departure, outside the bound: on this specimen the slope is
+/// 0.58 × the paper's (0.362 against 0.620; docs/reproduction.md §3.1.1). Our generator and
 /// membrane differ from PFC's (SPEC §6), so the slope only has to be within a factor 1.5.
 #[test]
-#[ignore = "known departure: slope 0.65 × the paper's on the reduced specimen, see docs/reproduction.md §3.1.1"]
+#[ignore = "known departure: slope 0.58 × the paper's on the reduced specimen, see docs/reproduction.md §3.1.1"]
 fn table2_slope_within_a_factor_1_5_of_the_paper() {
     let c = common::run_study("sec3_1_1_emod", REDUCED);
     let (s100, p100, _) = slopes(&c, 1.0);
@@ -64,7 +64,7 @@ fn table2_slope_within_a_factor_1_5_of_the_paper() {
 
 /// Table 3's claim, second half. A known departure: the study is frictionless (fric 0), so
 /// at BR 0.4, unconfined, the unbonded contacts carry no shear and the bonds alone do not
-/// make a rigid network: the peak is 7–9 kPa and the "modulus" is not a material's
+/// make a rigid network: the peak is 7–12 kPa and the "modulus" is not a material's
 /// (`docs/reproduction.md`, §3.1.1).
 #[test]
 #[ignore = "known departure at BR 0.4: see docs/reproduction.md §3.1.1"]

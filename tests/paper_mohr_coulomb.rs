@@ -89,9 +89,9 @@ fn table7_cohesion_rises_with_bond_rate() {
     );
 }
 
-/// Table 7's second claim, φ flat (within 3°) across the bond rate. A known departure: with
-/// cohesion carried by bonds over gaps (see `docs/reproduction.md`, §3.4), our φ grows as the
-/// bond rate falls.
+/// Table 7's second claim, φ flat (within 3°) across the bond rate. A known departure: the
+/// bonds carry the peak at high bond rates and friction carries it below BR 0.6 (see
+/// `docs/reproduction.md`, §3.4), so our φ grows as the bond rate falls.
 #[test]
 #[ignore = "known departure: φ is not flat across the bond rate, see docs/reproduction.md §3.4"]
 fn table7_friction_angle_flat_across_bond_rate() {
