@@ -109,9 +109,7 @@ impl WetDry {
             )
         })
     }
-}
 
-impl WetDry {
     /// `scene` (read from `path`) set to `density` after `cycles`: the laws' bond rate, and
     /// Table 1's porosity between its densities when the scene takes Table 1's. Errors name
     /// the command's `--density`/`--cycles`.

@@ -368,6 +368,11 @@ pub fn parse_threads(s: &str) -> std::result::Result<usize, String> {
     let n: usize = s
         .parse()
         .map_err(|_| format!("`{s}` is not a whole number"))?;
+    within_thread_limit(n)
+}
+
+/// `n` threads if at most [`MAX_THREADS`], else why not.
+fn within_thread_limit(n: usize) -> std::result::Result<usize, String> {
     if n > MAX_THREADS {
         return Err(format!(
             "{n} threads: at most {MAX_THREADS} (0 = one per core)"
@@ -378,11 +383,11 @@ pub fn parse_threads(s: &str) -> std::result::Result<usize, String> {
 
 /// A rayon pool of `threads` workers (`None`: one per core).
 pub fn thread_pool(threads: Option<usize>, scene_path: &Path) -> Result<rayon::ThreadPool> {
-    if let Some(n) = threads.filter(|&n| n > MAX_THREADS) {
+    if let Some(Err(reason)) = threads.map(within_thread_limit) {
         return Err(Error::Invalid {
             path: scene_path.to_path_buf(),
             field: "--threads".into(),
-            reason: format!("{n} threads: at most {} (0 = one per core)", MAX_THREADS),
+            reason,
         });
     }
     rayon::ThreadPoolBuilder::new()
