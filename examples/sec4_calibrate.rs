@@ -1,7 +1,7 @@
-//! Paper §4, the calibration itself: synthetic lab curves made by our own model at a known
-//! bond rate (0.65) on one specimen (seed 7) are fitted back on two others (seeds 1 and 2):
-//! the bond rate alone, then the bond rate and the bond shear strength together (truth
-//! 500 kPa). Prints the recovered values against the truth; writes each calibration's folder
+//! Paper §4, the calibration itself: synthetic lab curves at σ3 = 100 kPa made by our own
+//! model at a known bond rate (0.65) on one specimen (seed 7) are fitted back on two others
+//! (seeds 1 and 2): the bond rate alone, then the bond rate and the bond shear strength
+//! together (truth 500 kPa). Prints the recovered values against the truth; writes each calibration's folder
 //! (`calibration.json`, `evaluations.csv`, figures) and the calibration files, which
 //! `loess-dem calibrate` runs again as they are.
 //! `cargo run --release --example sec4_calibrate [-- --quick] [-- --one]`
@@ -52,13 +52,11 @@ fn run(args: &Args) -> Result<()> {
     } else {
         "size_factor=19.1"
     };
-    let set: Vec<String> = [
-        size,
-        "protocol.confining_kpa=[100, 300]",
-        "final_strain=0.03",
-    ]
-    .map(String::from)
-    .to_vec();
+    // σ3 = 100 kPa alone: at 300 kPa friction carries the peak, and the specimens' own
+    // scatter there is worth more bond rate than the whole range (docs/reproduction.md, §4).
+    let set: Vec<String> = [size, "protocol.confining_kpa=[100]", "final_strain=0.03"]
+        .map(String::from)
+        .to_vec();
     let out = args.out.clone().unwrap_or_else(|| {
         let suffix = if args.quick { "_quick" } else { "" };
         PathBuf::from(format!("out/paper/sec4_calibrate{suffix}"))

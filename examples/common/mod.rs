@@ -31,6 +31,10 @@ pub struct Args {
     /// earlier run, `loess-dem sweep` or `loess-dem merge`).
     #[arg(long)]
     pub compare_only: bool,
+    /// Continue an unfinished run in the output folder: completed cases are kept and a case
+    /// with a checkpoint continues from it (`loess-dem sweep --resume`).
+    #[arg(long, conflicts_with = "compare_only")]
+    pub resume: bool,
 }
 
 impl Args {
@@ -60,14 +64,19 @@ impl Args {
             .unwrap_or_else(|| Path::new("out/paper").join(format!("{id}{suffix}")))
     }
 
-    /// Runs the sweep of `scene` (read from `path`) into `out`, or reads it with
-    /// --compare-only.
+    /// Runs the sweep of `scene` (read from `path`) into `out`, continues it with --resume,
+    /// or reads it with --compare-only.
     pub fn sweep(&self, scene: &Scene, path: &Path, out: &Path) -> Result<sweep::SweepReport> {
         if self.compare_only {
             return sweep::read(out);
         }
         let bars = Bars::new(self.quiet);
-        let result = sweep::run(scene, path, out, self.threads, None, &bars);
+        let run = if self.resume {
+            sweep::resume
+        } else {
+            sweep::run
+        };
+        let result = run(scene, path, out, self.threads, None, &bars);
         bars.clear();
         result
     }
