@@ -16,7 +16,8 @@ fn the_step_is_bitwise_the_same_on_one_two_and_three_threads() {
     scene.material.size_factor = 60.0;
     let params = common::params(&scene);
     let (mut start, _) = loess_dem::protocol::prepare(&params, &()).unwrap();
-    // Both phases of the disc pass, and the integration, split into several chunks.
+    // The disc pass cuts the table into a part per thread, with shared discs at the cuts and
+    // the membrane's, and the integration splits into several chunks.
     assert!(start.contacts.len() > 2 * CHUNK && start.discs.grains > CHUNK);
     start.control.platens = PlatenDrive::Velocity {
         speed: 0.5,

@@ -1,8 +1,9 @@
-//! Contact forces onto bodies. The disc–disc pass runs in two phases: every contact's geometry
-//! and law, which depend on no other contact, in parallel chunks into a per-contact buffer;
-//! then, in parallel chunks of discs, each disc's sum over its contacts in table order. That is
-//! the order of a serial pass over the table, so the forces are bitwise the same for any thread
-//! count. The few wall contacts run serially.
+//! Contact forces onto bodies. The disc–disc pass cuts the contact table, sorted by `(i, j)`,
+//! into one part per thread at disc boundaries ([`DiscPass`]): each part evaluates its
+//! contacts and adds their forces straight onto the discs only it touches, in table order;
+//! the few discs that two parts touch take their forces through a buffer, summed afterwards
+//! in table order. Each disc's sum is the serial pass's, so the forces are bitwise the same
+//! for any thread count. The few wall contacts run serially.
 
 use super::geometry::{self, ContactGeometry};
 use super::law::{self, ContactForce};
@@ -25,7 +26,7 @@ pub struct PairForce {
 /// The first overlap beyond the limit, as `(i, j, overlap / smaller radius)`.
 pub type Violation = Option<(u32, u32, f64)>;
 
-/// What the first phase found in a run of contacts, merged in table order.
+/// What a part of the table found, merged in table order.
 #[derive(Debug, Clone, Copy, Default)]
 struct Findings {
     violation: Violation,
@@ -45,25 +46,57 @@ impl Findings {
 /// What identifies a contact table: refresh count, length, first and last keys.
 type TableStamp = (u64, usize, (u32, u32), (u32, u32));
 
-/// The disc–disc pass and its scratch: the per-contact forces of the first phase, and for
-/// every disc the contacts it takes part in, which the second phase sums.
+/// The disc–disc pass and its scratch.
+///
+/// Part `t` of the table holds the contacts whose disc A (the smaller index) lies in block
+/// `t` of the discs, and the blocks are cut so that the parts hold as many contacts each. A
+/// disc that only its own part's contacts touch is *own*: the part adds its forces directly,
+/// in table order. A disc that a contact of an earlier part also touches is *shared*: its
+/// contributions go to a per-contact buffer and are summed after the parts, in table order.
+/// Since the grains are numbered in rows, only the discs within a row or two of a cut (and
+/// the membrane's, numbered last) are shared. On one part nothing is shared, and the pass is
+/// the serial one without a buffer.
 #[derive(Debug, Default)]
 pub struct DiscPass {
+    layout: Layout,
     pair_forces: Vec<PairForce>,
-    /// The table the index was built for (the table only changes at a neighbour refresh).
-    built_for: Option<TableStamp>,
-    /// Disc `d`'s entries are `entries[start[d]..start[d + 1]]`.
+    shared_sums: Vec<Wrench>,
+}
+
+/// The cut of one table into parts, rebuilt when the table or the number of parts changes
+/// (the table only changes at a neighbour refresh).
+#[derive(Debug, Default)]
+struct Layout {
+    built_for: Option<(TableStamp, usize)>,
+    /// Part `t` covers discs `disc_cut[t]..disc_cut[t + 1]`.
+    disc_cut: Vec<usize>,
+    /// and contacts `contact_cut[t]..contact_cut[t + 1]`.
+    contact_cut: Vec<usize>,
+    /// Whether each disc is shared.
+    shared: Vec<bool>,
+    /// The shared discs, ascending; shared disc `s`'s entries are
+    /// `entries[start[s]..start[s + 1]]`.
+    shared_discs: Vec<u32>,
     start: Vec<u32>,
     /// Twice a contact's index, plus one where the disc is its body B; in table order.
     entries: Vec<u32>,
 }
 
+/// One part's share of the pass: its contacts, their slots in the buffer, and its block of
+/// discs' forces.
+struct Part<'a> {
+    contacts: &'a mut [Contact],
+    buffer: &'a mut [PairForce],
+    forces: &'a mut [Wrench],
+    first_disc: usize,
+}
+
 impl DiscPass {
     /// Disc–disc contacts: geometry, law, and the forces summed onto both discs in table
-    /// order, overwriting `forces`. Bond breaks are counted into `bonds`. On a rayon pool of
-    /// more than one thread both phases run in chunks; on one, each contact's forces are added
-    /// as it is done, which is the same sum without the buffer. Returns the first overlap
-    /// beyond `max_overlap` of the smaller radius, in table order.
+    /// order, overwriting `forces`. Bond breaks are counted into `bonds`. The table is cut
+    /// into one part per thread of the current rayon pool when that is worth it
+    /// (`worth_splitting`), else it is one part. Returns the first overlap beyond
+    /// `max_overlap` of the smaller radius, in table order.
     #[allow(clippy::too_many_arguments)]
     pub fn run(
         &mut self,
@@ -76,89 +109,207 @@ impl DiscPass {
         step: u64,
         max_overlap: f64,
     ) -> Violation {
-        let found = if worth_splitting(contacts.len()) {
-            self.index(discs.len(), contacts, refreshes);
-            let scratch = &mut self.pair_forces;
-            scratch.resize(contacts.len(), PairForce::default());
-            let found = contacts
-                .par_chunks_mut(CHUNK)
-                .zip(scratch.par_chunks_mut(CHUNK))
-                .map(|(cs, out)| {
-                    evaluate(discs, cs, dt, step, max_overlap, |k, _, p| {
-                        out[k] = p.unwrap_or_default()
-                    })
-                })
-                .reduce(Findings::default, Findings::then);
-            forces
-                .par_chunks_mut(CHUNK)
-                .enumerate()
-                .for_each(|(k, out)| self.sum_chunk(k * CHUNK, out));
-            found
+        let parts = if worth_splitting(contacts.len()) {
+            rayon::current_num_threads().min(contacts.len() / CHUNK)
         } else {
-            // One thread: the same sums in the same order, added as each contact is done.
-            forces.fill(Wrench::default());
-            evaluate(discs, contacts, dt, step, max_overlap, |_, c, p| {
-                let Some(p) = p else { return };
-                let (i, j) = (c.i as usize, c.j as usize);
-                forces[j].force += p.force;
-                forces[j].torque -= p.torque_b;
-                forces[i].force -= p.force;
-                forces[i].torque -= p.torque_a;
-            })
+            1
         };
+        self.layout.fit(discs.len(), contacts, refreshes, parts);
+        let layout = &self.layout;
+        self.pair_forces
+            .resize(contacts.len(), PairForce::default());
+        let shared = &layout.shared;
+        let found = if parts == 1 {
+            let whole = Part {
+                contacts,
+                buffer: &mut self.pair_forces,
+                forces,
+                first_disc: 0,
+            };
+            whole.run::<false>(discs, shared, dt, step, max_overlap)
+        } else {
+            layout
+                .split(contacts, &mut self.pair_forces, forces)
+                .into_par_iter()
+                .map(|p| p.run::<true>(discs, shared, dt, step, max_overlap))
+                .reduce(Findings::default, Findings::then)
+        };
+        layout.sum_shared(&self.pair_forces, &mut self.shared_sums, forces);
         bonds.add_breaks(&found.breaks);
         found.violation
     }
+}
 
-    /// Rebuilds the disc → contacts index if the table is not the one it was built for.
-    fn index(&mut self, discs: usize, contacts: &[Contact], refreshes: u64) {
+impl Part<'_> {
+    /// Evaluates the part's contacts in table order: an own disc's forces are added as each
+    /// contact is done; a contact with a shared disc also leaves its forces in the buffer.
+    /// `SPLIT` is false for the whole table as one part, which shares no disc.
+    fn run<const SPLIT: bool>(
+        self,
+        discs: &[Disc],
+        shared: &[bool],
+        dt: f64,
+        step: u64,
+        max_overlap: f64,
+    ) -> Findings {
+        let Part {
+            contacts,
+            buffer,
+            forces,
+            first_disc,
+        } = self;
+        forces.fill(Wrench::default());
+        evaluate(discs, contacts, dt, step, max_overlap, |k, c, p| {
+            let (i, j) = (c.i as usize, c.j as usize);
+            let (shared_i, shared_j) = if SPLIT {
+                (shared[i], shared[j])
+            } else {
+                (false, false)
+            };
+            if shared_i || shared_j {
+                buffer[k] = p.unwrap_or_default();
+            }
+            let Some(p) = p else { return };
+            if !shared_j {
+                let w = &mut forces[j - first_disc];
+                w.force += p.force;
+                w.torque -= p.torque_b;
+            }
+            if !shared_i {
+                let w = &mut forces[i - first_disc];
+                w.force -= p.force;
+                w.torque -= p.torque_a;
+            }
+        })
+    }
+}
+
+impl Layout {
+    /// Rebuilds the cut if the table or the number of parts is not the one it was built for.
+    fn fit(&mut self, discs: usize, contacts: &[Contact], refreshes: u64, parts: usize) {
         let key = |c: Option<&Contact>| c.map_or((0, 0), Contact::key);
-        let table = (
+        let stamp = (
             refreshes,
             contacts.len(),
             key(contacts.first()),
             key(contacts.last()),
         );
-        if self.built_for == Some(table) && self.start.len() == discs + 1 {
+        if self.built_for == Some((stamp, parts)) && self.shared.len() == discs {
             return;
         }
-        self.start.clear();
-        self.start.resize(discs + 1, 0);
-        for c in contacts {
-            self.start[c.i as usize + 1] += 1;
-            self.start[c.j as usize + 1] += 1;
+        debug_assert!(
+            contacts.is_sorted_by_key(Contact::key) && contacts.iter().all(|c| c.i < c.j),
+            "the disc pass needs the table sorted by (i, j), with i < j"
+        );
+        // Blocks of discs cut at the A disc of every `len / parts`-th contact.
+        self.disc_cut = vec![0; parts + 1];
+        self.disc_cut[parts] = discs;
+        for t in 1..parts {
+            let at = contacts[t * contacts.len() / parts].i as usize;
+            self.disc_cut[t] = at.max(self.disc_cut[t - 1]);
         }
-        for d in 0..discs {
-            self.start[d + 1] += self.start[d];
-        }
-        let mut next = self.start.clone();
-        self.entries.clear();
-        self.entries.resize(2 * contacts.len(), 0);
-        for (k, c) in contacts.iter().enumerate() {
-            for (body, is_b) in [(c.i, 0), (c.j, 1)] {
-                let slot = &mut next[body as usize];
-                self.entries[*slot as usize] = 2 * k as u32 + is_b;
-                *slot += 1;
+        self.contact_cut = (self.disc_cut.iter())
+            .map(|&d| contacts.partition_point(|c| (c.i as usize) < d))
+            .collect();
+        // A disc B beyond its contact's block is shared; a disc A never is by this contact.
+        self.shared = vec![false; discs];
+        for t in 0..parts {
+            for c in &contacts[self.contact_cut[t]..self.contact_cut[t + 1]] {
+                if c.j as usize >= self.disc_cut[t + 1] {
+                    self.shared[c.j as usize] = true;
+                }
             }
         }
-        self.built_for = Some(table);
+        self.index_shared(contacts);
+        self.built_for = Some((stamp, parts));
     }
 
-    /// The second phase for discs `first..first + out.len()`: each disc's contact forces,
-    /// summed in table order, so in the order a serial pass over the table would add them.
-    fn sum_chunk(&self, first: usize, out: &mut [Wrench]) {
-        for (d, w) in (first..).zip(out.iter_mut()) {
-            let mut sum = Wrench::default();
-            let entries = &self.entries[self.start[d] as usize..self.start[d + 1] as usize];
-            for &e in entries {
-                let p = &self.pair_forces[(e >> 1) as usize];
-                // B takes the force, A its opposite; ±1 × f is exact, so this is `+= f` or
-                // `-= f` without a branch.
-                let is_b = e & 1 == 1;
-                sum.force += p.force * if is_b { 1.0 } else { -1.0 };
-                sum.torque -= if is_b { p.torque_b } else { p.torque_a };
+    /// Lists, for every shared disc, the contacts it takes part in, in table order.
+    fn index_shared(&mut self, contacts: &[Contact]) {
+        const OWN: u32 = u32::MAX;
+        let mut slot = vec![OWN; self.shared.len()];
+        self.shared_discs.clear();
+        for (d, _) in self.shared.iter().enumerate().filter(|(_, s)| **s) {
+            slot[d] = self.shared_discs.len() as u32;
+            self.shared_discs.push(d as u32);
+        }
+        let ends = |c: &Contact| [(c.i, 0), (c.j, 1)].map(|(d, is_b)| (slot[d as usize], is_b));
+        self.start = vec![0; self.shared_discs.len() + 1];
+        for c in contacts {
+            for (s, _) in ends(c).into_iter().filter(|(s, _)| *s != OWN) {
+                self.start[s as usize + 1] += 1;
             }
-            *w = sum;
+        }
+        for s in 0..self.shared_discs.len() {
+            self.start[s + 1] += self.start[s];
+        }
+        let mut next = self.start.clone();
+        self.entries = vec![0; *self.start.last().unwrap_or(&0) as usize];
+        for (k, c) in contacts.iter().enumerate() {
+            for (s, is_b) in ends(c).into_iter().filter(|(s, _)| *s != OWN) {
+                let n = &mut next[s as usize];
+                self.entries[*n as usize] = 2 * k as u32 + is_b;
+                *n += 1;
+            }
+        }
+    }
+
+    /// The parts' disjoint slices of the table, the buffer and the forces.
+    fn split<'a>(
+        &self,
+        mut contacts: &'a mut [Contact],
+        mut buffer: &'a mut [PairForce],
+        mut forces: &'a mut [Wrench],
+    ) -> Vec<Part<'a>> {
+        let mut parts = Vec::with_capacity(self.disc_cut.len() - 1);
+        for t in 0..self.disc_cut.len() - 1 {
+            let n_c = self.contact_cut[t + 1] - self.contact_cut[t];
+            let n_d = self.disc_cut[t + 1] - self.disc_cut[t];
+            let (c, c_rest) = std::mem::take(&mut contacts).split_at_mut(n_c);
+            let (b, b_rest) = std::mem::take(&mut buffer).split_at_mut(n_c);
+            let (f, f_rest) = std::mem::take(&mut forces).split_at_mut(n_d);
+            (contacts, buffer, forces) = (c_rest, b_rest, f_rest);
+            parts.push(Part {
+                contacts: c,
+                buffer: b,
+                forces: f,
+                first_disc: self.disc_cut[t],
+            });
+        }
+        parts
+    }
+
+    /// Shared disc `s`'s forces: its contacts' buffered forces, summed in table order.
+    fn shared_sum(&self, s: usize, pair_forces: &[PairForce]) -> Wrench {
+        let mut sum = Wrench::default();
+        for &e in &self.entries[self.start[s] as usize..self.start[s + 1] as usize] {
+            let p = &pair_forces[(e >> 1) as usize];
+            // B takes the force, A its opposite; ±1 × f is exact, so this is `+= f` or
+            // `-= f` without a branch.
+            let is_b = e & 1 == 1;
+            sum.force += p.force * if is_b { 1.0 } else { -1.0 };
+            sum.torque -= if is_b { p.torque_b } else { p.torque_a };
+        }
+        sum
+    }
+
+    /// Writes every shared disc's forces, in parallel chunks when there are many.
+    fn sum_shared(&self, pair_forces: &[PairForce], sums: &mut Vec<Wrench>, forces: &mut [Wrench]) {
+        let n = self.shared_discs.len();
+        if worth_splitting(n) {
+            sums.resize(n, Wrench::default());
+            sums.par_chunks_mut(CHUNK).enumerate().for_each(|(k, out)| {
+                for (s, w) in (k * CHUNK..).zip(out) {
+                    *w = self.shared_sum(s, pair_forces);
+                }
+            });
+            for (&d, w) in self.shared_discs.iter().zip(sums.iter()) {
+                forces[d as usize] = *w;
+            }
+        } else {
+            for (s, &d) in self.shared_discs.iter().enumerate() {
+                forces[d as usize] = self.shared_sum(s, pair_forces);
+            }
         }
     }
 }
