@@ -328,15 +328,21 @@ fn evaluate(
     let mut found = Findings::default();
     for (k, c) in contacts.iter_mut().enumerate() {
         let (a, b) = (&discs[c.i as usize], &discs[c.j as usize]);
-        let g = geometry::disc_disc(a, b);
+        let s = geometry::separation(a, b);
         let r_min = if a.radius < b.radius {
             a.radius
         } else {
             b.radius
         };
-        if g.overlap > max_overlap * r_min && found.violation.is_none() {
-            found.violation = Some((c.i, c.j, g.overlap / r_min));
+        if s.overlap > max_overlap * r_min && found.violation.is_none() {
+            found.violation = Some((c.i, c.j, s.overlap / r_min));
         }
+        if !law::carries_force(c, s.overlap) {
+            law::release(c);
+            emit(k, c, None);
+            continue;
+        }
+        let g = s.geometry(a, b);
         let f = law::evaluate(c, &g, dt, step);
         if let Some(mode) = f.broke {
             found.breaks.record(mode);
@@ -375,8 +381,7 @@ pub fn wall_pass(
         let wall = &mut walls.walls[c.i as usize];
         let disc = &discs[c.j as usize];
         let Some(g) = geometry::wall_disc(wall, disc) else {
-            c.force_n = 0.0;
-            c.force_s = 0.0;
+            law::release(c);
             continue;
         };
         let Some(p) = pair_force(&g, &law::evaluate(c, &g, dt, step)) else {

@@ -23,26 +23,57 @@ pub struct ContactGeometry {
     pub arm_b: f64,
 }
 
-/// Disc–disc geometry; the contact point sits in the middle of the overlap (or of the gap, for
-/// a bond across one), so the two lever arms add up to the centre distance.
+/// How far apart two discs' centres are: the first part of their geometry, enough to tell a
+/// gap from a contact before the rest is computed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Separation {
+    /// From A's centre to B's [m].
+    offset: Vec2,
+    /// Centre distance [m].
+    distance: f64,
+    /// Overlap `U_n` [m], positive in compression, negative for a gap.
+    pub overlap: f64,
+}
+
+/// The separation of discs `a` and `b`.
+#[inline]
+pub fn separation(a: &Disc, b: &Disc) -> Separation {
+    let offset = b.pos - a.pos;
+    let distance = offset.norm();
+    Separation {
+        offset,
+        distance,
+        overlap: a.radius + b.radius - distance,
+    }
+}
+
+impl Separation {
+    /// The rest of the geometry of the discs it was taken from; the contact point sits in
+    /// the middle of the overlap (or of the gap, for a bond across one), so the two lever arms
+    /// add up to the centre distance.
+    #[inline]
+    pub fn geometry(&self, a: &Disc, b: &Disc) -> ContactGeometry {
+        let normal = self.offset / self.distance;
+        let t = perp(normal);
+        let overlap = self.overlap;
+        let (arm_a, arm_b) = (a.radius - 0.5 * overlap, b.radius - 0.5 * overlap);
+        // v_B + ω_B × (−arm_B n) − (v_A + ω_A × (arm_A n)); ω × (r n) = ω r perp(n) in 2D.
+        let rel = b.vel - a.vel - t * (b.omega * arm_b + a.omega * arm_a);
+        ContactGeometry {
+            normal,
+            overlap,
+            closing_speed: -rel.dot(&normal),
+            sliding_speed: rel.dot(&t),
+            arm_a,
+            arm_b,
+        }
+    }
+}
+
+/// Disc–disc geometry ([`separation`], then [`Separation::geometry`]).
 #[inline]
 pub fn disc_disc(a: &Disc, b: &Disc) -> ContactGeometry {
-    let d = b.pos - a.pos;
-    let dist = d.norm();
-    let normal = d / dist;
-    let t = perp(normal);
-    let overlap = a.radius + b.radius - dist;
-    let (arm_a, arm_b) = (a.radius - 0.5 * overlap, b.radius - 0.5 * overlap);
-    // v_B + ω_B × (−arm_B n) − (v_A + ω_A × (arm_A n)); ω × (r n) = ω r perp(n) in 2D.
-    let rel = b.vel - a.vel - t * (b.omega * arm_b + a.omega * arm_a);
-    ContactGeometry {
-        normal,
-        overlap,
-        closing_speed: -rel.dot(&normal),
-        sliding_speed: rel.dot(&t),
-        arm_a,
-        arm_b,
-    }
+    separation(a, b).geometry(a, b)
 }
 
 /// Wall–disc geometry from parry's contact query, or `None` when they do not touch.

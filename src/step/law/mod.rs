@@ -94,6 +94,21 @@ fn record(law: &ContactLaw, i: u32, j: u32, kn: f64, ks: f64, mu: f64, mass: f64
     }
 }
 
+/// Whether contact `c` can carry a force at `overlap`: bonded, or touching (or a state
+/// already blown up, which the law passes on for the instability check to report). One that
+/// cannot is [`release`]d without its kinematics: most listed pairs of a loose packing.
+#[inline(always)]
+pub fn carries_force(c: &Contact, overlap: f64) -> bool {
+    c.is_bonded() || overlap > 0.0 || overlap.is_nan()
+}
+
+/// An unbonded contact that opened: no force, and its shear history is lost.
+#[inline(always)]
+pub fn release(c: &mut Contact) {
+    c.force_n = 0.0;
+    c.force_s = 0.0;
+}
+
 /// Advances one contact by `dt` and returns the forces on B (SPEC §2).
 #[inline(always)]
 pub fn evaluate(c: &mut Contact, g: &ContactGeometry, dt: f64, step: u64) -> ContactForce {
@@ -138,8 +153,7 @@ pub fn evaluate(c: &mut Contact, g: &ContactGeometry, dt: f64, step: u64) -> Con
 #[inline(always)]
 fn unbonded(c: &mut Contact, g: &ContactGeometry, trial_shear: f64) -> ContactForce {
     if g.overlap <= 0.0 {
-        c.force_n = 0.0;
-        c.force_s = 0.0;
+        release(c);
         return ContactForce::default();
     }
     let force_n = c.kn * g.overlap;
