@@ -1,9 +1,9 @@
 //! Paper §4, the calibration itself: synthetic lab curves at σ3 = 100 kPa made by our own
 //! model at a known bond rate (0.65) on one specimen (seed 7) are fitted back on two others
 //! (seeds 1 and 2): the bond rate alone, then the bond rate and the bond shear strength
-//! together (truth 500 kPa). Prints the recovered values against the truth; writes each calibration's folder
-//! (`calibration.json`, `evaluations.csv`, figures) and the calibration files, which
-//! `loess-dem calibrate` runs again as they are.
+//! together (truth 500 kPa). Prints the recovered values against the truth; writes each
+//! calibration's folder (`calibration.json`, `evaluations.csv`, figures) and the calibration
+//! files, which `loess-dem calibrate` runs again as they are.
 //! `cargo run --release --example sec4_calibrate [-- --quick] [-- --one]`
 
 use clap::Parser;
