@@ -41,9 +41,9 @@ fn cohesion_and_phi(c: &Comparison) -> Vec<(f64, f64, f64)> {
 
 /// Table 6: φ rises with fric, c stays about flat (167–177 kPa over fric 0.2–0.8). The targets
 /// are the issue's: φ rising at every step and by at least 5° in all, c within ± 35 % of its
-/// mean. On this reduced specimen φ gives 4.1, 8.3, 12.0, 17.1° and c 560–479 kPa
-/// (docs/reproduction.md §3.3); c falls by a seventh as friction takes a share of the strength,
-/// where the paper's stays within 6 %.
+/// mean. On this reduced specimen at σ3 = 100, 250 and 400 kPa φ gives 3.9, 8.4, 11.4, 17.4°
+/// and c 565–447 kPa; c falls by a fifth as friction takes a share of the strength, where the
+/// paper's stays within 6 %.
 #[test]
 fn table6_friction_angle_rises_and_cohesion_stays_across_fric() {
     let c = common::run_study("sec3_3_friction", &quick_3());
