@@ -1,11 +1,13 @@
 //! Material genesis and bonding (SPEC §1–2) on a reduced specimen: the porosity of Table 1 at
 //! every dry density, a real contact network at the isotropic stress p0, bonds on contacts and
-//! stress-free, and a clear error for a target out of reach.
+//! stress-free, a clear error for a target out of reach, and a packing shared across
+//! numerical settings (`Packings::share`).
 
 mod common;
 use loess_dem::protocol::{self, genesis};
 use loess_dem::scene::Scene;
 use loess_dem::step::{StepPipeline, geometry, law};
+use loess_dem::world::World;
 
 /// The reduced specimen (about 400 discs) at dry density `rho`.
 fn scene(rho: f64) -> Scene {
@@ -140,4 +142,41 @@ fn mechanical_coordination_leaves_out_floaters() {
     assert!(floaters > 0.0 && floaters < 0.5, "floaters {floaters}");
     // Leaving out grains of 0 or 1 contact raises the mean above the raw one.
     assert!(genesis::mechanical_coordination(&world) > raw);
+}
+
+/// Every disc's position, bit for bit.
+fn positions(world: &World) -> Vec<(u64, u64)> {
+    (world.discs.discs.iter())
+        .map(|d| (d.pos.x.to_bits(), d.pos.y.to_bits()))
+        .collect()
+}
+
+#[test]
+fn a_case_that_shares_the_base_packing_shears_the_base_genesis() {
+    let base = scene(1.7);
+    let mut finer = base.clone();
+    finer.numerics.dt_safety = base.numerics.dt_safety / 2.0;
+    let (base, finer) = (common::params(&base), common::params(&finer));
+    // Its own genesis at half the time step is another packing, so the last assert can tell
+    // the shared packing from an own one.
+    let own = protocol::prepare(&finer, &()).expect("prepares").0;
+    let of_base = common::prepare(&base).0;
+    assert_ne!(positions(&own), positions(&of_base));
+    common::packings()
+        .share(&finer, &base)
+        .expect("only the numerics differ");
+    assert_eq!(positions(&common::prepare(&finer).0), positions(&of_base));
+}
+
+#[test]
+fn a_case_with_other_grains_or_masses_cannot_share() {
+    let base = scene(1.7);
+    let mut other_seed = base.clone();
+    other_seed.seed += 1;
+    let mut scaled = base.clone();
+    scaled.numerics.density_scaling = 10.0;
+    for other in [other_seed, scaled] {
+        let refused = common::packings().share(&common::params(&other), &common::params(&base));
+        assert!(refused.is_err(), "{other:?} shared the base's packing");
+    }
 }

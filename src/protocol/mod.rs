@@ -10,9 +10,9 @@ pub mod shear;
 pub mod stop;
 pub mod test;
 
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::math::Vec2;
-use crate::params::{LateralParams, Params, StiffnessModel, THICKNESS};
+use crate::params::{LateralParams, NumericsParams, Params, StiffnessModel, THICKNESS};
 use crate::scene::TestKind;
 use crate::specimen::{self, bonds};
 use crate::step::law::viscous;
@@ -175,7 +175,11 @@ pub struct Packing {
 /// Packings shared by the cases of a sweep, keyed by what genesis reads: the cases that vary
 /// only the test, the bonds or the friction share one genesis (the same bits as their own).
 #[derive(Default)]
-pub struct Packings(Mutex<HashMap<String, Arc<PackingSlot>>>);
+pub struct Packings {
+    slots: Mutex<HashMap<String, Arc<PackingSlot>>>,
+    /// Keys that take another key's packing ([`Packings::share`]), with its parameters.
+    sources: Mutex<HashMap<String, Params>>,
+}
 
 /// One key's packing: empty until made; locked while it is being made.
 type PackingSlot = Mutex<Option<Arc<Packing>>>;
@@ -199,11 +203,41 @@ impl Packings {
         )
     }
 
+    /// Makes the cases of `params` take the packing of `source` (made with `source`'s
+    /// parameters, whichever case asks first): a study of a test's numerical settings then
+    /// shears one specimen. Only the numerics may differ (the time step, damping and skin are
+    /// the test's own); anything else that genesis reads, density scaling included, builds
+    /// other grains or masses and is refused.
+    pub fn share(&self, params: &Params, source: &Params) -> Result<()> {
+        let mut as_source = params.clone();
+        as_source.numerics = NumericsParams {
+            density_scaling: params.numerics.density_scaling,
+            ..source.numerics
+        };
+        if Self::key(&as_source) != Self::key(source) {
+            return Err(Error::Invalid {
+                path: "<scene>".into(),
+                field: "numerics".into(),
+                reason: "only cases that differ in their numerics (not in density scaling) can \
+                         share a packing"
+                    .into(),
+            });
+        }
+        (self.sources.lock().unwrap_or_else(|e| e.into_inner()))
+            .insert(Self::key(params), source.clone());
+        Ok(())
+    }
+
     /// The packing of `params`, made now unless a case made it before (a second caller with
     /// the same key waits for the first, then shares its result; a failure is not kept).
+    /// A shared key's packing is made with its source's parameters.
     fn get(&self, params: &Params, monitor: &dyn Monitor) -> Result<Arc<Packing>> {
+        let source = (self.sources.lock().unwrap_or_else(|e| e.into_inner()))
+            .get(&Self::key(params))
+            .cloned();
+        let params = source.as_ref().unwrap_or(params);
         let slot = self
-            .0
+            .slots
             .lock()
             .unwrap_or_else(|e| e.into_inner())
             .entry(Self::key(params))

@@ -106,6 +106,11 @@ pub fn column(c: &loess_dem::paper::Comparison, k: usize) -> (Vec<f64>, Vec<Opti
 /// genesis, which gives the same bits as their own (`protocol::Packings`): the small
 /// specimen's genesis is most of a test's time.
 pub fn prepare(params: &Params) -> (World, SpecimenReport) {
+    protocol::prepare_shared(params, &(), Some(packings())).expect("test specimens prepare")
+}
+
+/// The packings [`prepare`] shares within one test binary.
+pub fn packings() -> &'static Packings {
     static PACKINGS: LazyLock<Packings> = LazyLock::new(Packings::default);
-    protocol::prepare_shared(params, &(), Some(&PACKINGS)).expect("test specimens prepare")
+    &PACKINGS
 }
