@@ -1,62 +1,54 @@
-//! Run time against error: one biaxial series (the scene's confining pressures) at a ladder of
-//! numerical settings, each rung changing one setting of the base scene, against a converged
-//! reference (the base at a 4 times slower loading rate and half its time-step factor). Rungs
-//! run one after another, each with the whole pool for its pressures, so their wall times
-//! compare.
+//! Run time against error, replicated: one biaxial series (the scene's confining pressures)
+//! at a ladder of numerical settings, each rung changing one setting of the base scene,
+//! against a converged reference (the base at a quarter of its loading rate and half its
+//! time-step factor).
 //!
-//! `cargo run --release --example time_vs_error -- [SCENE.ron] [--quick] [--out DIR] [--threads N]`
-//! (default scene: `scenes/reference_rho17.ron`; `--quick`: grains 40/19.1 times larger).
-//! Writes `time_vs_error.csv` (one row per rung: wall time, relative errors in strength,
-//! modulus, c and φ, and the RMS difference of the q–ε curves) and `time_vs_error.{svg,png}`
-//! (strength error against wall time, with the Pareto front), and prints the cheapest rung
-//! within 2 % strength error. Two more rows measure the noise floor: the base against itself
-//! with a 1 % shorter and a 1 % longer time step, which carry no bias, so their error is the
-//! chaotic scatter of a brittle peak; errors below it do not rank the settings.
+//! Every setting runs on `--seeds` specimens (the scene's seed and the next ones). On each
+//! seed, every setting that leaves the grains alone shears the one packing that seed's genesis
+//! made (`Packings::share`), so that a rung's error is its test's own, not a new specimen's:
+//! the error is the mean over seeds of the paired relative difference from the reference, with
+//! its standard error. The base scene is a rung of its own; its standard error is the noise
+//! floor. A rung is *shown within 2 %* when its error plus twice its standard error is at most
+//! 2 %. After the ladder, a combined rung takes every setting's cheapest value shown within
+//! 2 %, when two or more settings have one cheaper than the base.
+//!
+//! `cargo run --release --example time_vs_error -- [SCENE.ron] [--quick] [--seeds N]
+//! [--set KEY=VALUE]… [--out DIR] [--threads N]` (default scene: `scenes/reference_rho17.ron`;
+//! `--quick`: grains 40/19.1 times larger). Seeds run one after another, rungs one after
+//! another within a seed, each with the whole pool for its pressures, so their wall times
+//! compare. A run whose folder already holds a complete `summary.json` is read, not run again,
+//! so the same command resumes an interrupted study. Writes `time_vs_error.csv` (one row per
+//! rung; rewritten after each seed) and `time_vs_error.{svg,png}` (strength error against the
+//! wall time of the tests, with the Pareto front), and prints the cheapest rung shown within
+//! 2 % and its speed-up over the base and the reference.
 //!
 //! Every run stops once q is down to 70 % of its peak (`post_peak_stop`), as the paper
 //! scenes do, so the curves are compared over the strain both runs reached.
 
 use clap::Parser;
 use loess_dem::Result;
+use loess_dem::job::{Status, Summary};
 use loess_dem::output::plot::{self, Chart, Series, Style};
-use loess_dem::scene::{Scene, overrides};
+use loess_dem::protocol::Packings;
+use loess_dem::scene::{Scene, overrides, validate};
 use loess_dem::sweep::{Case, CaseResult};
 use std::path::{Path, PathBuf};
 
-/// The ladder: a setting and the values tried, coarsest first.
+/// The ladder: a setting and the values tried besides the base's, coarsest first.
 const LADDER: [(&str, &[f64]); 6] = [
-    ("loading_rate_m_s", &[0.1, 0.05, 0.02, 0.01]),
-    ("dt_safety", &[1.0, 0.8, 0.6, 0.4]),
+    ("loading_rate_m_s", &[0.1, 0.05, 0.01]),
+    ("dt_safety", &[1.0, 0.6, 0.4]),
     ("density_scaling", &[1000.0, 100.0, 10.0]),
     ("contact.damping.local", &[0.9, 0.5, 0.3]),
     ("verlet_skin_ratio", &[0.8, 0.4, 0.1]),
     ("size_factor", &[60.0, 30.0]),
 ];
 
-/// The setting name of the noise-floor rows: the base's dt_safety times these, against the base.
-const NOISE: &str = "noise_dt_safety_x";
-
-/// The time-step factors of the noise-floor rows.
-const NOISE_FACTORS: [f64; 2] = [0.99, 1.01];
-
 /// Settings common to every run.
 const COMMON: [&str; 1] = ["post_peak_stop=Some(0.7)"];
 
-/// One rung's errors against the reference.
-struct Rung {
-    setting: String,
-    value: f64,
-    wall_s: f64,
-    strength: f64,
-    modulus: f64,
-    cohesion: f64,
-    phi: f64,
-    rms_q: f64,
-}
-
-fn main() -> loess_dem::Result<()> {
-    run()
-}
+/// The error bound of "within 2 %", as a fraction.
+const TARGET: f64 = 0.02;
 
 /// Options.
 #[derive(Parser)]
@@ -67,12 +59,108 @@ struct Args {
     /// Grains 40/19.1 times larger (the paper examples' `--quick`).
     #[arg(long)]
     quick: bool,
+    /// Specimens (seeds) every setting runs on.
+    #[arg(long, default_value_t = 3)]
+    seeds: u64,
+    /// Extra `key=value` overrides of the base scene, applied after --quick.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    overrides: Vec<String>,
     /// Output folder.
     #[arg(long, default_value = "out/time_vs_error")]
     out: PathBuf,
-    /// Worker threads for the pressures of one rung [default: all cores].
+    /// Worker threads for the pressures of one run [default: all cores].
     #[arg(long)]
     threads: Option<usize>,
+}
+
+/// A setting of the study: the base scene with some `key=value` overrides.
+#[derive(Debug, Clone)]
+struct Setting {
+    /// Folder name and CSV label.
+    label: String,
+    /// The overrides, as (key, value).
+    changes: Vec<(String, f64)>,
+}
+
+impl Setting {
+    fn new(label: &str, changes: &[(&str, f64)]) -> Self {
+        Setting {
+            label: label.into(),
+            changes: changes.iter().map(|(k, v)| (k.to_string(), *v)).collect(),
+        }
+    }
+
+    /// A ladder rung: `key` set to `value`.
+    fn rung(key: &str, value: f64) -> Self {
+        Setting::new(
+            &format!("{}_{value}", key.replace('.', "_")),
+            &[(key, value)],
+        )
+    }
+
+    /// The base scene with this setting's overrides.
+    fn scene(&self, base: &Scene, path: &Path) -> Result<Scene> {
+        let mut scene = base.clone();
+        for (key, value) in &self.changes {
+            overrides::apply(&mut scene, &format!("{key}={value}"), path)?;
+        }
+        Ok(scene)
+    }
+}
+
+/// One finished run of a setting on one seed.
+struct Run {
+    result: CaseResult,
+    curves: Curves,
+    /// Wall time of the tests, the specimen's preparation excluded [s].
+    test_wall_s: f64,
+}
+
+/// A mean over seeds and its standard error (NaN from fewer than two seeds).
+#[derive(Debug, Clone, Copy)]
+struct Estimate {
+    mean: f64,
+    se: f64,
+}
+
+impl Estimate {
+    fn of(xs: &[f64]) -> Self {
+        let n = xs.len() as f64;
+        let mean = xs.iter().sum::<f64>() / n;
+        let var = xs.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0);
+        Estimate {
+            mean,
+            se: if xs.len() > 1 {
+                (var / n).sqrt()
+            } else {
+                f64::NAN
+            },
+        }
+    }
+
+    /// Whether the bound `|mean| + 2 se` is within `bound`.
+    fn shown_within(&self, bound: f64) -> bool {
+        self.mean.abs() + 2.0 * self.se <= bound
+    }
+}
+
+/// One setting's errors against the reference, over the seeds both ran.
+struct Rung {
+    setting: Setting,
+    seeds: usize,
+    wall_s: f64,
+    /// At the σ3 of the largest mean strength error.
+    sigma3_kpa: f64,
+    strength: Estimate,
+    modulus: Estimate,
+    cohesion: Estimate,
+    /// In degrees: φ can sit near zero.
+    phi: Estimate,
+    rms_q: f64,
+}
+
+fn main() -> loess_dem::Result<()> {
+    run()
 }
 
 fn run() -> Result<()> {
@@ -84,73 +172,117 @@ fn run() -> Result<()> {
     } else {
         &[]
     };
-    for a in COMMON.iter().chain(quick) {
+    let extra = args.overrides.iter().map(String::as_str);
+    for a in COMMON
+        .iter()
+        .copied()
+        .chain(quick.iter().copied())
+        .chain(extra)
+    {
         overrides::apply(&mut base, a, path)?;
     }
-    let mut reference = base.clone();
-    reference.protocol.loading_rate_m_s /= 4.0;
-    reference.numerics.dt_safety /= 2.0;
-    let ref_dir = args.out.join("reference");
-    let reference = one_case(&reference, path, &ref_dir, args.threads)?;
-    let ref_curves = curves(&ref_dir)?;
-    let mut rungs = noise_floor(&base, path, &args)?;
+    let reference = Setting::new(
+        "reference",
+        &[
+            ("loading_rate_m_s", base.protocol.loading_rate_m_s / 4.0),
+            ("dt_safety", base.numerics.dt_safety / 2.0),
+        ],
+    );
+    let mut settings = vec![reference, Setting::new("base", &[])];
     for (key, values) in LADDER {
-        for &value in values {
+        settings.extend(values.iter().map(|&v| Setting::rung(key, v)));
+    }
+    let seeds: Vec<u64> = (0..args.seeds.max(1)).map(|k| base.seed + k).collect();
+    let mut runs: Vec<Vec<Option<Run>>> = settings.iter().map(|_| Vec::new()).collect();
+    let mut rungs = Vec::new();
+    for &seed in &seeds {
+        let mut scene = base.clone();
+        scene.seed = seed;
+        let packings = Packings::default();
+        for (s, setting) in settings.iter().enumerate() {
+            runs[s].push(run_setting(setting, &scene, path, seed, &packings, &args)?);
+        }
+        rungs = summarise(&settings, &runs);
+        write(&rungs, &args.out)?;
+    }
+    if let Some(combined) = combine(&rungs) {
+        let k = settings.len();
+        settings.push(combined);
+        runs.push(Vec::new());
+        for &seed in &seeds {
             let mut scene = base.clone();
-            overrides::apply(&mut scene, &format!("{key}={value}"), path)?;
-            let dir = args.out.join(format!("{}_{value}", key.replace('.', "_")));
-            match one_case(&scene, path, &dir, args.threads) {
-                Ok(c) => rungs.push(errors(
-                    key,
-                    value,
-                    &c,
-                    &reference,
-                    &curves(&dir)?,
-                    &ref_curves,
-                )),
-                Err(e) => println!("{key} = {value}: failed: {e}"),
-            }
+            scene.seed = seed;
+            let packings = Packings::default();
+            runs[k].push(run_setting(
+                &settings[k],
+                &scene,
+                path,
+                seed,
+                &packings,
+                &args,
+            )?);
+        }
+        rungs = summarise(&settings, &runs);
+        write(&rungs, &args.out)?;
+    }
+    let ref_walls: Vec<f64> = runs[0].iter().flatten().map(|r| r.test_wall_s).collect();
+    report(&rungs, Estimate::of(&ref_walls).mean);
+    Ok(())
+}
+
+/// Runs `setting` on the base scene `scene` (already at `seed`), shearing the seed's shared
+/// packing when the setting leaves the grains alone; `None` when the run failed (reported).
+fn run_setting(
+    setting: &Setting,
+    scene: &Scene,
+    path: &Path,
+    seed: u64,
+    packings: &Packings,
+    args: &Args,
+) -> Result<Option<Run>> {
+    let this = setting.scene(scene, path)?;
+    // A setting that builds other grains (size factor, density scaling) makes its own.
+    let _ = packings.share(
+        &validate::validate(&this, path)?,
+        &validate::validate(scene, path)?,
+    );
+    let dir = args.out.join(&setting.label).join(format!("seed_{seed}"));
+    match one_case(&this, path, &dir, args.threads, packings) {
+        Ok(run) => Ok(Some(run)),
+        Err(e) => {
+            println!("{} (seed {seed}): failed: {e}", setting.label);
+            Ok(None)
         }
     }
-    write(&rungs, &args.out)
 }
 
-/// The rows that measure the scatter itself: the base scene against itself with its time step
-/// 1 % shorter and 1 % longer. A brittle peak is chaotic: so small a change carries no bias, so
-/// its error is the floor below which the ladder's errors say nothing.
-fn noise_floor(base: &Scene, path: &Path, args: &Args) -> Result<Vec<Rung>> {
-    let base_dir = args.out.join("base");
-    let result = one_case(base, path, &base_dir, args.threads)?;
-    let base_curves = curves(&base_dir)?;
-    let mut rows = Vec::new();
-    for factor in NOISE_FACTORS {
-        let mut scene = base.clone();
-        scene.numerics.dt_safety *= factor;
-        let dir = args.out.join(format!("noise_dt_x{factor}"));
-        let c = one_case(&scene, path, &dir, args.threads)?;
-        rows.push(errors(
-            NOISE,
-            factor,
-            &c,
-            &result,
-            &curves(&dir)?,
-            &base_curves,
-        ));
-    }
-    Ok(rows)
-}
-
-/// Runs `scene` alone (its sweep, if any, ignored) into `dir`; its result as a sweep row.
-fn one_case(scene: &Scene, path: &Path, dir: &Path, threads: Option<usize>) -> Result<CaseResult> {
-    let start = std::time::Instant::now();
-    let pool = loess_dem::job::thread_pool(threads, path)?;
-    let summary = pool.install(|| loess_dem::job::run_here(scene, path, dir, &(), None))?;
+/// Runs `scene` alone (its sweep, if any, ignored) into `dir`, or reads the run an earlier
+/// invocation completed there.
+fn one_case(
+    scene: &Scene,
+    path: &Path,
+    dir: &Path,
+    threads: Option<usize>,
+    packings: &Packings,
+) -> Result<Run> {
+    let summary = match Summary::read(&dir.join("summary.json")) {
+        Ok(s) if s.status == Status::Complete => s,
+        _ => {
+            let pool = loess_dem::job::thread_pool(threads, path)?;
+            pool.install(|| loess_dem::job::run_here(scene, path, dir, &(), Some(packings)))?
+        }
+    };
     let case = Case {
         index: 0,
         values: Vec::new(),
     };
-    let secs = start.elapsed().as_secs_f64();
-    Ok(CaseResult::from_run(case, String::new(), Ok(summary), secs))
+    let test_wall_s = summary.wall_seconds - summary.specimen.seconds;
+    let result = CaseResult::from_run(case, String::new(), Ok(summary), test_wall_s);
+    Ok(Run {
+        result,
+        curves: curves(dir)?,
+        test_wall_s,
+    })
 }
 
 /// The q–ε curve (strain, q [kPa]) of each test of a run, with its σ3.
@@ -199,127 +331,205 @@ fn rms(curve: &[(f64, f64)], reference: &[(f64, f64)]) -> f64 {
     (sum / n as f64).sqrt() / peak
 }
 
-/// A rung's errors against the reference; strengths and curves paired by σ3.
-fn errors(
-    key: &str,
-    value: f64,
-    c: &CaseResult,
-    reference: &CaseResult,
-    q: &Curves,
-    ref_q: &Curves,
-) -> Rung {
-    let rel = |a: Option<f64>, b: Option<f64>| {
-        a.zip(b).map_or(f64::NAN, |(a, b)| (a - b).abs() / b.abs())
+/// Every setting's errors against the reference, over the seeds both finished.
+fn summarise(settings: &[Setting], runs: &[Vec<Option<Run>>]) -> Vec<Rung> {
+    (1..settings.len())
+        .map(|s| rung(&settings[s], &runs[s], &runs[0]))
+        .collect()
+}
+
+/// A setting's errors: per seed, the paired difference from the reference's run on that
+/// seed; then their mean and standard error over the seeds.
+fn rung(setting: &Setting, runs: &[Option<Run>], reference: &[Option<Run>]) -> Rung {
+    let pairs: Vec<(&Run, &Run)> = runs
+        .iter()
+        .zip(reference)
+        .filter_map(|(a, b)| a.as_ref().zip(b.as_ref()))
+        .collect();
+    let over = |f: &dyn Fn(&Run, &Run) -> f64| -> Estimate {
+        Estimate::of(&pairs.iter().map(|(a, b)| f(a, b)).collect::<Vec<f64>>())
     };
-    let strength = c
-        .confining_kpa
+    let rel =
+        |a: Option<f64>, b: Option<f64>| a.zip(b).map_or(f64::NAN, |(a, b)| (a - b) / b.abs());
+    // Strength: the σ3 (of the reference's first run) with the largest mean error.
+    let pressures = pairs
+        .first()
+        .map_or(Vec::new(), |(_, r)| r.result.confining_kpa.clone());
+    let (sigma3_kpa, strength) = pressures
         .iter()
-        .zip(&c.strength_kpa)
-        .filter_map(|(s3, &s)| {
-            let k = reference.confining_kpa.iter().position(|r| r == s3)?;
-            Some((s - reference.strength_kpa[k]).abs() / reference.strength_kpa[k])
+        .map(|&s3| {
+            let at = |r: &Run| {
+                let k = r.result.confining_kpa.iter().position(|&x| x == s3);
+                k.map(|k| r.result.strength_kpa[k])
+            };
+            (s3, over(&|a, b| rel(at(a), at(b))))
         })
-        .fold(0.0, f64::max);
-    let rms_q = q
-        .iter()
-        .filter_map(|(s3, curve)| {
-            let r = ref_q.iter().find(|(r3, _)| r3 == s3)?;
-            Some(rms(curve, &r.1))
-        })
-        .fold(0.0, f64::max);
+        .max_by(|x, y| x.1.mean.abs().total_cmp(&y.1.mean.abs()))
+        .unwrap_or((f64::NAN, Estimate::of(&[])));
+    let rms_q = over(&|a, b| {
+        a.curves
+            .iter()
+            .filter_map(|(s3, curve)| {
+                let r = b.curves.iter().find(|(r3, _)| r3 == s3)?;
+                Some(rms(curve, &r.1))
+            })
+            .fold(0.0, f64::max)
+    });
     Rung {
-        setting: key.into(),
-        value,
-        wall_s: c.wall_seconds,
+        setting: setting.clone(),
+        seeds: pairs.len(),
+        wall_s: over(&|a, _| a.test_wall_s).mean,
+        sigma3_kpa,
         strength,
-        modulus: rel(c.modulus_kpa, reference.modulus_kpa),
-        cohesion: rel(c.cohesion_kpa, reference.cohesion_kpa),
-        // φ can sit near zero: its error is a difference in degrees.
-        phi: c
-            .friction_angle_deg
-            .zip(reference.friction_angle_deg)
-            .map_or(f64::NAN, |(a, b)| (a - b).abs()),
-        rms_q,
+        modulus: over(&|a, b| rel(a.result.modulus_kpa, b.result.modulus_kpa)),
+        cohesion: over(&|a, b| rel(a.result.cohesion_kpa, b.result.cohesion_kpa)),
+        phi: over(&|a, b| {
+            let (a, b) = (a.result.friction_angle_deg, b.result.friction_angle_deg);
+            a.zip(b).map_or(f64::NAN, |(a, b)| a - b)
+        }),
+        rms_q: rms_q.mean,
     }
 }
 
-/// The CSV, the figure, and the cheapest rung within 2 % strength error.
+/// The combined rung: every ladder setting's cheapest value shown within 2 % that is cheaper
+/// than the base, when two or more settings have one.
+fn combine(rungs: &[Rung]) -> Option<Setting> {
+    let base = rungs.iter().find(|r| r.setting.label == "base")?;
+    let picks: Vec<(String, f64)> = LADDER
+        .iter()
+        .filter_map(|(key, _)| {
+            rungs
+                .iter()
+                .filter(|r| r.setting.changes.len() == 1 && r.setting.changes[0].0 == *key)
+                .filter(|r| r.strength.shown_within(TARGET) && r.wall_s < base.wall_s)
+                .min_by(|a, b| a.wall_s.total_cmp(&b.wall_s))
+                .map(|r| r.setting.changes[0].clone())
+        })
+        .collect();
+    (picks.len() >= 2).then(|| Setting {
+        label: "combined".into(),
+        changes: picks,
+    })
+}
+
+/// A setting's overrides as `key=value` words (the base: none).
+fn describe(s: &Setting) -> String {
+    let words: Vec<String> = s.changes.iter().map(|(k, v)| format!("{k}={v}")).collect();
+    if words.is_empty() {
+        "base".into()
+    } else {
+        words.join(" ")
+    }
+}
+
+/// The CSV and the figure.
 fn write(rungs: &[Rung], out: &Path) -> Result<()> {
     let mut csv = String::from(
-        "setting,value,wall_s,strength_err,modulus_err,cohesion_err,phi_err_deg,rms_q_err\n",
+        "setting,seeds,wall_s,sigma3_kpa,strength_err,strength_se,modulus_err,modulus_se,\
+         cohesion_err,cohesion_se,phi_err_deg,phi_se_deg,rms_q_err\n",
     );
     for r in rungs {
         csv += &format!(
-            "{},{},{:.1},{:.4},{:.4},{:.4},{:.4},{:.4}\n",
-            r.setting, r.value, r.wall_s, r.strength, r.modulus, r.cohesion, r.phi, r.rms_q
+            "{},{},{:.1},{},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{:.3},{:.3},{:.4}\n",
+            describe(&r.setting),
+            r.seeds,
+            r.wall_s,
+            r.sigma3_kpa,
+            r.strength.mean,
+            r.strength.se,
+            r.modulus.mean,
+            r.modulus.se,
+            r.cohesion.mean,
+            r.cohesion.se,
+            r.phi.mean,
+            r.phi.se,
+            r.rms_q
         );
     }
     loess_dem::output::write_text(&out.join("time_vs_error.csv"), &csv)?;
     print!("{csv}");
+    let point = |r: &Rung| (r.wall_s, 100.0 * r.strength.mean.abs());
+    let of_key =
+        |r: &Rung, key: &str| r.setting.changes.len() == 1 && r.setting.changes[0].0 == key;
     let mut series: Vec<Series> = LADDER
         .iter()
         .enumerate()
         .map(|(k, (key, _))| Series {
             name: key.to_string(),
-            points: rungs
-                .iter()
-                .filter(|r| r.setting == *key)
-                .map(|r| (r.wall_s, 100.0 * r.strength))
-                .collect(),
+            points: rungs.iter().filter(|r| of_key(r, key)).map(point).collect(),
             style: Style::Points,
             colour: k,
         })
         .collect();
-    let (ladder, noise): (Vec<&Rung>, Vec<&Rung>) = rungs.iter().partition(|r| r.setting != NOISE);
-    let floor = noise.iter().map(|r| r.strength).fold(0.0, f64::max);
-    let front = pareto(&ladder);
+    let others: Vec<&Rung> = rungs
+        .iter()
+        .filter(|r| r.setting.changes.len() != 1)
+        .collect();
     series.push(Series {
-        name: "Pareto front".into(),
-        points: front
-            .iter()
-            .map(|r| (r.wall_s, 100.0 * r.strength))
-            .collect(),
-        style: Style::Line,
+        name: "base and combined".into(),
+        points: others.iter().map(|r| point(r)).collect(),
+        style: Style::Markers,
         colour: LADDER.len(),
     });
-    let wall = ladder.iter().map(|r| r.wall_s);
+    let all: Vec<&Rung> = rungs.iter().collect();
     series.push(Series {
-        name: "noise floor".into(),
-        points: vec![
-            (wall.clone().fold(f64::INFINITY, f64::min), 100.0 * floor),
-            (wall.fold(0.0, f64::max), 100.0 * floor),
-        ],
+        name: "Pareto front".into(),
+        points: pareto(&all).iter().map(|r| point(r)).collect(),
         style: Style::Line,
         colour: LADDER.len() + 1,
+    });
+    let wall = rungs.iter().map(|r| r.wall_s).filter(|w| w.is_finite());
+    series.push(Series {
+        name: "2 %".into(),
+        points: vec![
+            (wall.clone().fold(f64::INFINITY, f64::min), 100.0 * TARGET),
+            (wall.fold(0.0, f64::max), 100.0 * TARGET),
+        ],
+        style: Style::Line,
+        colour: LADDER.len() + 2,
     });
     plot::draw_charts(
         &out.join("time_vs_error"),
         &[Chart {
             title: "strength error against wall time".into(),
-            x_label: "wall time of the 4-σ3 series [s]".into(),
-            y_label: "largest strength error over σ3 [%]".into(),
+            x_label: "wall time of the tests of one series [s]".into(),
+            y_label: "largest mean strength error over σ3 [%]".into(),
             series,
         }],
     )?;
+    Ok(())
+}
+
+/// The noise floor and the cheapest rung shown within 2 %, with its speed-ups over the base
+/// and over the reference, whose tests took `reference_wall_s` on average.
+fn report(rungs: &[Rung], reference_wall_s: f64) {
+    let Some(base) = rungs.iter().find(|r| r.setting.label == "base") else {
+        return;
+    };
     println!(
-        "noise floor: {:.1} % strength error from a 1 % change of the time step",
-        100.0 * floor
+        "the base against the reference: {:.2} % ± {:.2} % in strength (mean ± standard error \
+         over {} seeds; the standard error is the noise floor)",
+        100.0 * base.strength.mean,
+        100.0 * base.strength.se,
+        base.seeds
     );
-    match ladder
+    match rungs
         .iter()
-        .filter(|r| r.strength <= 0.02)
+        .filter(|r| r.strength.shown_within(TARGET))
         .min_by(|a, b| a.wall_s.total_cmp(&b.wall_s))
     {
         Some(r) => println!(
-            "cheapest within 2 % strength error: {} = {} ({:.0} s, {:.2} %)",
-            r.setting,
-            r.value,
+            "cheapest shown within 2 %: {} ({:.0} s, {:.2} % ± {:.2} %): {:.1} × the base's speed, \
+             {:.1} × the reference's",
+            describe(&r.setting),
             r.wall_s,
-            100.0 * r.strength
+            100.0 * r.strength.mean,
+            100.0 * r.strength.se,
+            base.wall_s / r.wall_s,
+            reference_wall_s / r.wall_s
         ),
-        None => println!("no rung is within 2 % strength error"),
+        None => println!("no rung is shown within 2 % strength error"),
     }
-    Ok(())
 }
 
 /// The rungs no other rung beats on both wall time and strength error, by wall time.
@@ -327,15 +537,15 @@ fn pareto<'a>(rungs: &[&'a Rung]) -> Vec<&'a Rung> {
     let mut sorted: Vec<&Rung> = rungs
         .iter()
         .copied()
-        .filter(|r| r.strength.is_finite())
+        .filter(|r| r.strength.mean.is_finite())
         .collect();
     sorted.sort_by(|a, b| a.wall_s.total_cmp(&b.wall_s));
     let mut best = f64::INFINITY;
     sorted
         .into_iter()
         .filter(|r| {
-            let keep = r.strength < best;
-            best = best.min(r.strength);
+            let keep = r.strength.mean.abs() < best;
+            best = best.min(r.strength.mean.abs());
             keep
         })
         .collect()
