@@ -192,36 +192,29 @@ fn run() -> Result<()> {
     for (key, values) in LADDER {
         settings.extend(values.iter().map(|&v| Setting::rung(key, v)));
     }
-    let seeds: Vec<u64> = (0..args.seeds.max(1)).map(|k| base.seed + k).collect();
+    // One packing cache per seed, kept for the combined rung.
+    let seeds: Vec<(Scene, Packings)> = (0..args.seeds.max(1))
+        .map(|k| {
+            let mut scene = base.clone();
+            scene.seed += k;
+            (scene, Packings::default())
+        })
+        .collect();
     let mut runs: Vec<Vec<Option<Run>>> = settings.iter().map(|_| Vec::new()).collect();
     let mut rungs = Vec::new();
-    for &seed in &seeds {
-        let mut scene = base.clone();
-        scene.seed = seed;
-        let packings = Packings::default();
+    for (scene, packings) in &seeds {
         for (s, setting) in settings.iter().enumerate() {
-            runs[s].push(run_setting(setting, &scene, path, seed, &packings, &args)?);
+            runs[s].push(run_setting(setting, scene, path, packings, &args)?);
         }
         rungs = summarise(&settings, &runs);
         write(&rungs, &args.out)?;
     }
     if let Some(combined) = combine(&rungs) {
-        let k = settings.len();
+        let on_seeds = seeds
+            .iter()
+            .map(|(scene, packings)| run_setting(&combined, scene, path, packings, &args));
+        runs.push(on_seeds.collect::<Result<_>>()?);
         settings.push(combined);
-        runs.push(Vec::new());
-        for &seed in &seeds {
-            let mut scene = base.clone();
-            scene.seed = seed;
-            let packings = Packings::default();
-            runs[k].push(run_setting(
-                &settings[k],
-                &scene,
-                path,
-                seed,
-                &packings,
-                &args,
-            )?);
-        }
         rungs = summarise(&settings, &runs);
         write(&rungs, &args.out)?;
     }
@@ -230,13 +223,12 @@ fn run() -> Result<()> {
     Ok(())
 }
 
-/// Runs `setting` on the base scene `scene` (already at `seed`), shearing the seed's shared
-/// packing when the setting leaves the grains alone; `None` when the run failed (reported).
+/// Runs `setting` on the base scene `scene` (at one seed), shearing that seed's packing when
+/// the setting leaves the grains alone; `None` when the run failed (reported).
 fn run_setting(
     setting: &Setting,
     scene: &Scene,
     path: &Path,
-    seed: u64,
     packings: &Packings,
     args: &Args,
 ) -> Result<Option<Run>> {
@@ -246,6 +238,7 @@ fn run_setting(
         &validate::validate(&this, path)?,
         &validate::validate(scene, path)?,
     );
+    let seed = scene.seed;
     let dir = args.out.join(&setting.label).join(format!("seed_{seed}"));
     match one_case(&this, path, &dir, args.threads, packings) {
         Ok(run) => Ok(Some(run)),
