@@ -262,7 +262,9 @@ fn one_case(
         Ok(s) if s.status == Status::Complete => s,
         _ => {
             let pool = loess_dem::job::thread_pool(threads, path)?;
-            pool.install(|| loess_dem::job::run_here(scene, path, dir, &(), Some(packings)))?
+            pool.install(|| {
+                loess_dem::job::run_here(scene, path, dir, Default::default(), &(), Some(packings))
+            })?
         }
     };
     let case = Case {

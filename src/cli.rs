@@ -85,6 +85,10 @@ pub enum Command {
         /// interrupted ones continue from their checkpoints, the others run again.
         #[arg(long)]
         resume: bool,
+        /// Write each case's test checkpoints this often, as for `run` (a killed sweep then
+        /// resumes its running cases where they were).
+        #[arg(long, value_name = "EVERY")]
+        checkpoint_every: Vec<String>,
     },
     /// Join the sweep.json of shard folders into one sweep.csv and sweep.json.
     Merge {
@@ -224,8 +228,14 @@ pub fn run(cli: Cli) -> Result<()> {
             shard,
             quiet,
             resume,
+            checkpoint_every,
         } => {
             let s = load(&scene, &overrides)?;
+            let options = loess_dem::sweep::SweepOptions {
+                threads,
+                shard,
+                checkpoint: every(&checkpoint_every, &scene)?,
+            };
             let out_dir = out.unwrap_or_else(|| Path::new("out").join(&s.name));
             install_interrupt_handler();
             let bars = Bars::new(quiet);
@@ -234,7 +244,7 @@ pub fn run(cli: Cli) -> Result<()> {
             } else {
                 loess_dem::sweep::run
             };
-            let result = sweep(&s, &scene, &out_dir, threads, shard, &bars);
+            let result = sweep(&s, &scene, &out_dir, &options, &bars);
             bars.clear();
             let report = result?;
             if loess_dem::protocol::observer::interrupt_requested() {

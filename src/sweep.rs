@@ -206,17 +206,28 @@ impl std::str::FromStr for Shard {
     }
 }
 
+/// How a sweep runs, beside its scene and folder.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct SweepOptions {
+    /// Worker threads [default: one per core].
+    pub threads: Option<usize>,
+    /// Only this shard's cases [default: all].
+    pub shard: Option<Shard>,
+    /// How often each case writes its tests' checkpoints, so that [`resume`] continues an
+    /// interrupted case where it was [default: only on SIGINT or SIGTERM].
+    pub checkpoint: job::checkpoint::Every,
+}
+
 /// Runs the sweep of `scene` (or one shard of it) into `out`, cases in parallel; every case
 /// that fails is reported with its error and the others are kept.
 pub fn run(
     scene: &Scene,
     path: &Path,
     out: &Path,
-    threads: Option<usize>,
-    shard: Option<Shard>,
+    options: &SweepOptions,
     monitor: &dyn Monitor,
 ) -> Result<SweepReport> {
-    execute(scene, path, out, threads, shard, monitor, false)
+    execute(scene, path, out, options, monitor, false)
 }
 
 /// [`run`] into the folder of an earlier, unfinished run of the same sweep: a case whose
@@ -226,11 +237,10 @@ pub fn resume(
     scene: &Scene,
     path: &Path,
     out: &Path,
-    threads: Option<usize>,
-    shard: Option<Shard>,
+    options: &SweepOptions,
     monitor: &dyn Monitor,
 ) -> Result<SweepReport> {
-    execute(scene, path, out, threads, shard, monitor, true)
+    execute(scene, path, out, options, monitor, true)
 }
 
 /// [`run`] or [`resume`].
@@ -238,8 +248,7 @@ fn execute(
     scene: &Scene,
     path: &Path,
     out: &Path,
-    threads: Option<usize>,
-    shard: Option<Shard>,
+    options: &SweepOptions,
     monitor: &dyn Monitor,
     resume: bool,
 ) -> Result<SweepReport> {
@@ -247,7 +256,7 @@ fn execute(
     let total_cases = all.len();
     let mine: Vec<Case> = all
         .into_iter()
-        .filter(|c| shard.is_none_or(|s| c.index % s.n == s.k))
+        .filter(|c| options.shard.is_none_or(|s| c.index % s.n == s.k))
         .collect();
     // Check every case before running any.
     let scenes: Vec<Scene> = mine
@@ -255,8 +264,9 @@ fn execute(
         .map(|c| valid_case_scene(scene, c, path))
         .collect::<Result<_>>()?;
     std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
-    let pool = job::thread_pool(threads, path)?;
+    let pool = job::thread_pool(options.threads, path)?;
     let packings = Packings::default();
+    let every = options.checkpoint;
     let cases: Vec<CaseResult> = pool.install(|| {
         mine.par_iter()
             .zip(&scenes)
@@ -268,9 +278,9 @@ fn execute(
                 }
                 let start = std::time::Instant::now();
                 let result = if resume && job::checkpoint::specimen_path(&dir).exists() {
-                    job::resume_here(&dir, job::checkpoint::Every::default(), monitor)
+                    job::resume_here(&dir, every, monitor)
                 } else {
-                    job::run_here(s, path, &dir, monitor, Some(&packings))
+                    job::run_here(s, path, &dir, every, monitor, Some(&packings))
                 };
                 CaseResult::from_run(case.clone(), folder, result, start.elapsed().as_secs_f64())
             })

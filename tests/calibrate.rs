@@ -456,7 +456,8 @@ fn a_start_run_as_a_sweep_is_read_back_as_the_cache() {
     let sweep_dir = dir.path().join("start");
     let start_path = dir.path().join("start.ron");
     std::fs::write(&start_path, start.to_ron()).unwrap();
-    let report = loess_dem::sweep::run(&start, &start_path, &sweep_dir, None, None, &()).unwrap();
+    let report =
+        loess_dem::sweep::run(&start, &start_path, &sweep_dir, &Default::default(), &()).unwrap();
     assert_eq!(report.cases.len(), 2);
     let options = calibrate::Options {
         out: dir.path().join("out"),

@@ -1,13 +1,13 @@
 //! Checkpoint and resume: a test saved between two steps and continued gives the bits of the
 //! uninterrupted test, in consolidation and in shearing; a real SIGINT to the program writes
 //! a checkpoint, the curves so far and an interrupted summary, and `resume` then gives the
-//! uninterrupted run's files.
+//! uninterrupted run's files; a sweep killed outright resumes to the uninterrupted cases.
 
 mod common;
 use loess_dem::protocol::{self, Monitor, Observer, TestCheckpoint, TestState};
 use serde_json::Value;
 use std::path::Path;
-use std::process::{Command, Stdio};
+use std::process::{Child, Command, Stdio};
 use std::sync::Mutex;
 use std::time::{Duration, Instant};
 
@@ -98,20 +98,31 @@ fn loess_dem(dir: &Path, args: &[&str]) -> Command {
     c
 }
 
+/// Waits until `done`, failing if `child` ends first or nothing comes within two minutes.
+fn wait_until(child: &mut Child, what: &str, done: impl Fn() -> bool) {
+    let start = Instant::now();
+    while !done() {
+        assert!(start.elapsed() < Duration::from_secs(120), "no {what} came");
+        assert!(
+            child.try_wait().unwrap().is_none(),
+            "the program ended before {what}"
+        );
+        std::thread::sleep(Duration::from_millis(20));
+    }
+}
+
+/// The scene fields of the small specimen, slowly sheared so that a signal lands mid-test.
+const SMALL: &str = r#"name: "small", specimen: (width_mm: 10.0, height_mm: 20.0),
+            generation: (porosity_tolerance: 0.005),
+            protocol: (confining_kpa: [100.0], final_strain: 0.004, loading_rate_m_s: 0.005,
+                consolidation_ratio: 1e-2, consolidation_stress_tol: 0.05)"#;
+
 #[test]
 fn sigint_writes_a_checkpoint_and_resume_gives_the_uninterrupted_files() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
-    // The small specimen, slowly sheared so that the signal lands mid-test.
-    std::fs::write(
-        d.join("s.ron"),
-        r#"Scene(name: "small", specimen: (width_mm: 10.0, height_mm: 20.0),
-            generation: (porosity_tolerance: 0.005),
-            protocol: (confining_kpa: [100.0], final_strain: 0.004, loading_rate_m_s: 0.005,
-                consolidation_ratio: 1e-2, consolidation_stress_tol: 0.05),
-            output: (vtk: Some((every_strain: 0.0005))))"#,
-    )
-    .unwrap();
+    let scene = format!("Scene({SMALL}, output: (vtk: Some((every_strain: 0.0005))))");
+    std::fs::write(d.join("s.ron"), scene).unwrap();
     let clean = loess_dem(d, &["run", "s.ron", "--out", "clean", "--quiet"])
         .output()
         .unwrap();
@@ -136,18 +147,7 @@ fn sigint_writes_a_checkpoint_and_resume_gives_the_uninterrupted_files() {
     .spawn()
     .unwrap();
     let first = d.join("cut/checkpoint/test_100kpa.bin");
-    let start = Instant::now();
-    while !first.exists() {
-        assert!(
-            start.elapsed() < Duration::from_secs(120),
-            "no checkpoint came"
-        );
-        assert!(
-            child.try_wait().unwrap().is_none(),
-            "the run ended before a checkpoint"
-        );
-        std::thread::sleep(Duration::from_millis(20));
-    }
+    wait_until(&mut child, "a checkpoint", || first.exists());
     let kill = Command::new("kill")
         .args(["-INT", &child.id().to_string()])
         .status()
@@ -198,18 +198,7 @@ fn sigint_writes_a_checkpoint_and_resume_gives_the_uninterrupted_files() {
     .unwrap();
     let written = |p: &Path| std::fs::metadata(p).and_then(|m| m.modified()).ok();
     let before = written(&first);
-    let start = Instant::now();
-    while written(&first) == before {
-        assert!(
-            start.elapsed() < Duration::from_secs(120),
-            "no new checkpoint came"
-        );
-        assert!(
-            child.try_wait().unwrap().is_none(),
-            "the resume ended before a checkpoint"
-        );
-        std::thread::sleep(Duration::from_millis(20));
-    }
+    wait_until(&mut child, "a new checkpoint", || written(&first) != before);
     child.kill().unwrap();
     child.wait().unwrap();
     let part = std::fs::read_to_string(d.join("cut/parts/curves_100kpa.csv")).unwrap();
@@ -248,6 +237,52 @@ fn sigint_writes_a_checkpoint_and_resume_gives_the_uninterrupted_files() {
         series("clean"),
         "series.pvd of the resumed run"
     );
+}
+
+#[test]
+fn a_sweep_with_checkpoints_killed_outright_resumes_to_the_uninterrupted_cases() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let scene = format!(
+        "Scene({SMALL}, sweep: Some((parameters: [(key: \"bond_rate\", values: [1.0, 0.5])])))"
+    );
+    std::fs::write(d.join("s.ron"), scene).unwrap();
+    let sweep = |args: &[&str]| {
+        let mut all = vec!["sweep", "s.ron", "--quiet", "--threads", "2"];
+        all.extend(args);
+        loess_dem(d, &all)
+    };
+    let clean = sweep(&["--out", "clean"]).output().unwrap();
+    assert!(
+        clean.status.success(),
+        "{}",
+        String::from_utf8_lossy(&clean.stderr)
+    );
+    // Killed outright (no handler runs) once both cases have a test checkpoint.
+    let mut child = sweep(&["--out", "cut", "--checkpoint-every", "0.02%"])
+        .spawn()
+        .unwrap();
+    let saved = |k: u32| d.join(format!("cut/case_00{k}/checkpoint/test_100kpa.bin"));
+    wait_until(&mut child, "both cases' checkpoints", || {
+        saved(0).exists() && saved(1).exists()
+    });
+    child.kill().unwrap();
+    child.wait().unwrap();
+    let resumed = sweep(&["--out", "cut", "--resume"]).output().unwrap();
+    assert!(
+        resumed.status.success(),
+        "{}",
+        String::from_utf8_lossy(&resumed.stderr)
+    );
+    for case in ["case_000", "case_001"] {
+        let curves = |run: &str| std::fs::read_to_string(d.join(run).join(case).join("curves.csv"));
+        assert_eq!(curves("cut").unwrap(), curves("clean").unwrap(), "{case}");
+        assert_eq!(
+            summary_without_times(&d.join("cut").join(case)),
+            summary_without_times(&d.join("clean").join(case)),
+            "{case}"
+        );
+    }
 }
 
 #[test]

@@ -2,7 +2,7 @@
 
 mod common;
 use loess_dem::scene::{Sweep, SweepMode, SweepParameter};
-use loess_dem::sweep::{self, Shard};
+use loess_dem::sweep::{self, Shard, SweepOptions};
 use std::path::Path;
 
 fn scene() -> loess_dem::scene::Scene {
@@ -23,6 +23,14 @@ fn scene() -> loess_dem::scene::Scene {
         ],
     });
     s
+}
+
+/// Options that only set the thread count.
+fn threads(n: usize) -> SweepOptions {
+    SweepOptions {
+        threads: Some(n),
+        ..Default::default()
+    }
 }
 
 /// `sweep.csv` without its wall-time column, which no two runs share.
@@ -92,7 +100,7 @@ fn grid_and_zip_enumerate_cases_in_order() {
 fn shards_merge_into_the_single_machine_table_and_failures_are_kept() {
     let tmp = tempfile::tempdir().unwrap();
     let (s, p) = (scene(), Path::new("<test>"));
-    let whole = sweep::run(&s, p, &tmp.path().join("whole"), Some(2), None, &()).unwrap();
+    let whole = sweep::run(&s, p, &tmp.path().join("whole"), &threads(2), &()).unwrap();
     // dt_s = 1e-5 s blows up: those cases fail, the others run.
     let failed: Vec<usize> = whole
         .cases
@@ -111,7 +119,17 @@ fn shards_merge_into_the_single_machine_table_and_failures_are_kept() {
     assert_eq!(whole.cases[0].strength_kpa.len(), 1);
     for k in 0..2 {
         let dir = tmp.path().join(format!("shard{k}"));
-        sweep::run(&s, p, &dir, Some(1), Some(Shard { k, n: 2 }), &()).unwrap();
+        sweep::run(
+            &s,
+            p,
+            &dir,
+            &SweepOptions {
+                shard: Some(Shard { k, n: 2 }),
+                ..threads(1)
+            },
+            &(),
+        )
+        .unwrap();
     }
     let shards = [tmp.path().join("shard0"), tmp.path().join("shard1")];
     sweep::merge(&shards, &tmp.path().join("merged")).unwrap();
@@ -130,7 +148,7 @@ fn shards_merge_into_the_single_machine_table_and_failures_are_kept() {
     kept["wall_seconds"] = 12345.0.into();
     std::fs::write(&summary, kept.to_string()).unwrap();
     std::fs::remove_file(whole.join("case_000/summary.json")).unwrap();
-    let resumed = sweep::resume(&s, p, &whole, Some(2), None, &()).unwrap();
+    let resumed = sweep::resume(&s, p, &whole, &threads(2), &()).unwrap();
     assert_eq!(
         resumed.cases[2].wall_seconds, 12345.0,
         "case 2 was not rerun"
@@ -148,7 +166,7 @@ fn a_case_out_of_range_stops_the_sweep_before_any_case_runs() {
     let mut s = scene();
     s.sweep.as_mut().unwrap().parameters[0].values = vec![1.0, 1.5];
     let out = tmp.path().join("out");
-    let e = sweep::run(&s, Path::new("s.ron"), &out, Some(1), None, &())
+    let e = sweep::run(&s, Path::new("s.ron"), &out, &threads(1), &())
         .unwrap_err()
         .to_string();
     assert!(

@@ -35,6 +35,11 @@ pub struct Args {
     /// with a checkpoint continues from it (`loess-dem sweep --resume`).
     #[arg(long, conflicts_with = "compare_only")]
     pub resume: bool,
+    /// Write each case's test checkpoints this often (`15m`, or `0.5%` of axial strain), so
+    /// that --resume continues a killed run's cases where they were (`loess-dem sweep
+    /// --checkpoint-every`).
+    #[arg(long, value_name = "EVERY")]
+    pub checkpoint_every: Vec<String>,
 }
 
 impl Args {
@@ -76,7 +81,20 @@ impl Args {
         } else {
             sweep::run
         };
-        let result = run(scene, path, out, self.threads, None, &bars);
+        let mut checkpoint = loess_dem::job::checkpoint::Every::default();
+        for v in &self.checkpoint_every {
+            checkpoint.parse_into(v).map_err(|reason| Error::Invalid {
+                path: path.to_path_buf(),
+                field: "--checkpoint-every".into(),
+                reason,
+            })?;
+        }
+        let options = sweep::SweepOptions {
+            threads: self.threads,
+            shard: None,
+            checkpoint,
+        };
+        let result = run(scene, path, out, &options, &bars);
         bars.clear();
         result
     }

@@ -400,24 +400,18 @@ pub fn thread_pool(threads: Option<usize>, scene_path: &Path) -> Result<rayon::T
         })
 }
 
-/// [`run`] on the current rayon pool (a sweep runs its cases this way, side by side, sharing
-/// their packings through `shared`).
+/// [`run`] on the current rayon pool, checkpointing as `every` asks (a sweep runs its cases
+/// this way, side by side, sharing their packings through `shared`).
 pub fn run_here(
     scene: &Scene,
     scene_path: &Path,
     out: &Path,
+    every: checkpoint::Every,
     monitor: &dyn Monitor,
     shared: Option<&Packings>,
 ) -> Result<Summary> {
     std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
-    run_in(
-        scene,
-        scene_path,
-        out,
-        checkpoint::Every::default(),
-        monitor,
-        shared,
-    )
+    run_in(scene, scene_path, out, every, monitor, shared)
 }
 
 /// The body of [`run`] and [`run_here`], into the existing folder `out`.

@@ -79,8 +79,8 @@ pub fn run_study_with(
     }
     edit(&mut scene);
     let dir = tempfile::tempdir().unwrap();
-    let report =
-        loess_dem::sweep::run(&scene, &path, dir.path(), None, None, &()).expect("the sweep runs");
+    let report = loess_dem::sweep::run(&scene, &path, dir.path(), &Default::default(), &())
+        .expect("the sweep runs");
     for c in &report.cases {
         assert!(
             c.error.is_none(),
