@@ -201,7 +201,7 @@ pub fn run(cli: Cli) -> Result<()> {
             let out_dir = out.unwrap_or_else(|| Path::new("out").join(&s.name));
             let options = JobOptions {
                 threads,
-                checkpoint: every(&checkpoint_every, &scene)?,
+                checkpoint: job::checkpoint::Every::from_args(&checkpoint_every, &scene)?,
                 force,
                 ..JobOptions::new(out_dir)
             };
@@ -215,7 +215,7 @@ pub fn run(cli: Cli) -> Result<()> {
         } => {
             let options = JobOptions {
                 threads,
-                checkpoint: every(&checkpoint_every, &dir)?,
+                checkpoint: job::checkpoint::Every::from_args(&checkpoint_every, &dir)?,
                 ..JobOptions::new(dir)
             };
             report(&options, quiet, |bars| job::resume(&options, bars))
@@ -234,7 +234,7 @@ pub fn run(cli: Cli) -> Result<()> {
             let options = loess_dem::sweep::SweepOptions {
                 threads,
                 shard,
-                checkpoint: every(&checkpoint_every, &scene)?,
+                checkpoint: job::checkpoint::Every::from_args(&checkpoint_every, &scene)?,
             };
             let out_dir = out.unwrap_or_else(|| Path::new("out").join(&s.name));
             install_interrupt_handler();
@@ -498,21 +498,6 @@ fn install_interrupt_handler() {
     if let Err(e) = installed {
         eprintln!("warning: no interrupt handler ({e}): Ctrl-C will not write a checkpoint");
     }
-}
-
-/// The checkpoint cadence of `--checkpoint-every` values.
-fn every(values: &[String], path: &Path) -> Result<job::checkpoint::Every> {
-    let mut every = job::checkpoint::Every::default();
-    for v in values {
-        every
-            .parse_into(v)
-            .map_err(|reason| loess_dem::Error::Invalid {
-                path: path.to_path_buf(),
-                field: "--checkpoint-every".into(),
-                reason,
-            })?;
-    }
-    Ok(every)
 }
 
 /// Reads a scene and applies the `--set` overrides.

@@ -553,6 +553,24 @@ fn too_many_threads_are_a_usage_error_at_once() {
 }
 
 #[test]
+fn a_malformed_checkpoint_cadence_is_refused_before_any_run_or_sweep_starts() {
+    for command in ["run", "sweep"] {
+        let case = Case {
+            command,
+            args: &["--checkpoint-every", "15x"],
+            ..case("cadence", "Scene()", &[], BAD, &[])
+        };
+        let (status, text, took) = run(&case);
+        assert_eq!(status, BAD, "{command}: {text}");
+        assert!(
+            text.contains("--checkpoint-every") && text.contains("15m"),
+            "{command}: {text}"
+        );
+        assert!(took < Duration::from_secs(1), "{command}: {took:?}");
+    }
+}
+
+#[test]
 fn invalid_utf8_names_its_byte_line_and_column() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("s.ron");

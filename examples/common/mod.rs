@@ -3,6 +3,7 @@
 
 use clap::Parser;
 use loess_dem::error::{Error, Result};
+use loess_dem::job::checkpoint::Every;
 use loess_dem::output::progress::Bars;
 use loess_dem::paper::{self, Study, compare, figures, reference};
 use loess_dem::scene::{Scene, overrides};
@@ -81,18 +82,10 @@ impl Args {
         } else {
             sweep::run
         };
-        let mut checkpoint = loess_dem::job::checkpoint::Every::default();
-        for v in &self.checkpoint_every {
-            checkpoint.parse_into(v).map_err(|reason| Error::Invalid {
-                path: path.to_path_buf(),
-                field: "--checkpoint-every".into(),
-                reason,
-            })?;
-        }
         let options = sweep::SweepOptions {
             threads: self.threads,
             shard: None,
-            checkpoint,
+            checkpoint: Every::from_args(&self.checkpoint_every, path)?,
         };
         let result = run(scene, path, out, &options, &bars);
         bars.clear();

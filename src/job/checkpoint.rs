@@ -130,6 +130,20 @@ impl Every {
         Ok(())
     }
 
+    /// The cadence of a command line's `--checkpoint-every` values; an error names `path`
+    /// (the scene or folder they apply to), the option and what it takes.
+    pub fn from_args(values: &[String], path: &Path) -> Result<Every> {
+        let mut every = Every::default();
+        for v in values {
+            every.parse_into(v).map_err(|reason| Error::Invalid {
+                path: path.to_path_buf(),
+                field: "--checkpoint-every".into(),
+                reason,
+            })?;
+        }
+        Ok(every)
+    }
+
     /// Whether any checkpoint is asked for.
     pub fn any(&self) -> bool {
         self.wall.is_some() || self.strain.is_some()
