@@ -98,6 +98,15 @@ impl Setting {
         )
     }
 
+    /// The key a ladder rung changes (`None` for the base, the reference and the combined
+    /// rung).
+    fn ladder_key(&self) -> Option<&str> {
+        match self.changes.as_slice() {
+            [(key, _)] => Some(key),
+            _ => None,
+        }
+    }
+
     /// The base scene with this setting's overrides.
     fn scene(&self, base: &Scene, path: &Path) -> Result<Scene> {
         let mut scene = base.clone();
@@ -395,7 +404,7 @@ fn combine(rungs: &[Rung]) -> Option<Setting> {
         .filter_map(|(key, _)| {
             rungs
                 .iter()
-                .filter(|r| r.setting.changes.len() == 1 && r.setting.changes[0].0 == *key)
+                .filter(|r| r.setting.ladder_key() == Some(*key))
                 .filter(|r| r.strength.shown_within(TARGET) && r.wall_s < base.wall_s)
                 .min_by(|a, b| a.wall_s.total_cmp(&b.wall_s))
                 .map(|r| r.setting.changes[0].clone())
@@ -444,21 +453,22 @@ fn write(rungs: &[Rung], out: &Path) -> Result<()> {
     loess_dem::output::write_text(&out.join("time_vs_error.csv"), &csv)?;
     print!("{csv}");
     let point = |r: &Rung| (r.wall_s, 100.0 * r.strength.mean.abs());
-    let of_key =
-        |r: &Rung, key: &str| r.setting.changes.len() == 1 && r.setting.changes[0].0 == key;
     let mut series: Vec<Series> = LADDER
         .iter()
         .enumerate()
         .map(|(k, (key, _))| Series {
             name: key.to_string(),
-            points: rungs.iter().filter(|r| of_key(r, key)).map(point).collect(),
+            points: (rungs.iter())
+                .filter(|r| r.setting.ladder_key() == Some(*key))
+                .map(point)
+                .collect(),
             style: Style::Points,
             colour: k,
         })
         .collect();
     let others: Vec<&Rung> = rungs
         .iter()
-        .filter(|r| r.setting.changes.len() != 1)
+        .filter(|r| r.setting.ladder_key().is_none())
         .collect();
     series.push(Series {
         name: "base and combined".into(),

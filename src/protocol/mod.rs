@@ -205,9 +205,9 @@ impl Packings {
 
     /// Makes the cases of `params` take the packing of `source` (made with `source`'s
     /// parameters, whichever case asks first): a study of a test's numerical settings then
-    /// shears one specimen. Only the numerics may differ (the time step, damping and skin are
-    /// the test's own); anything else that genesis reads, density scaling included, builds
-    /// other grains or masses and is refused.
+    /// shears one specimen. Of what genesis reads, only the numerics may differ (the time
+    /// step, damping and skin are the test's own); anything else, density scaling included,
+    /// builds other grains or masses and is refused.
     pub fn share(&self, params: &Params, source: &Params) -> Result<()> {
         let mut as_source = params.clone();
         as_source.numerics = NumericsParams {
