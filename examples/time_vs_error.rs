@@ -16,8 +16,8 @@
 //! [--set KEY=VALUE]… [--out DIR] [--threads N]` (default scene: `scenes/reference_rho17.ron`;
 //! `--quick`: grains 40/19.1 times larger). Seeds run one after another, rungs one after
 //! another within a seed, each with the whole pool for its pressures, so their wall times
-//! compare. A run whose folder already holds a complete `summary.json` is read, not run again,
-//! so the same command resumes an interrupted study. Writes `time_vs_error.csv` (one row per
+//! compare. A run whose folder already holds a complete `summary.json` of the same scene is
+//! read, not run again, so the same command resumes an interrupted study. Writes `time_vs_error.csv` (one row per
 //! rung; rewritten after each seed) and `time_vs_error.{svg,png}` (strength error against the
 //! wall time of the tests, with the Pareto front), and prints the cheapest rung shown within
 //! 2 % and its speed-up over the base and the reference.
@@ -27,7 +27,7 @@
 
 use clap::Parser;
 use loess_dem::Result;
-use loess_dem::job::{Status, Summary};
+use loess_dem::job::Summary;
 use loess_dem::output::plot::{self, Chart, Series, Style};
 use loess_dem::protocol::Packings;
 use loess_dem::scene::{Scene, overrides, validate};
@@ -267,9 +267,9 @@ fn one_case(
     threads: Option<usize>,
     packings: &Packings,
 ) -> Result<Run> {
-    let summary = match Summary::read(&dir.join("summary.json")) {
-        Ok(s) if s.status == Status::Complete => s,
-        _ => {
+    let summary = match Summary::completed(dir, scene) {
+        Some(s) => s,
+        None => {
             let pool = loess_dem::job::thread_pool(threads, path)?;
             pool.install(|| {
                 loess_dem::job::run_here(scene, path, dir, Default::default(), &(), Some(packings))

@@ -82,7 +82,8 @@ pub enum Command {
         #[arg(long, short)]
         quiet: bool,
         /// Continue an unfinished sweep in the output folder: completed cases are kept,
-        /// interrupted ones continue from their checkpoints, the others run again.
+        /// interrupted ones continue from their checkpoints, the others run again (and a
+        /// case whose scene changed since runs again from the start).
         #[arg(long)]
         resume: bool,
         /// Write each case's test checkpoints this often, as for `run` (a killed sweep then

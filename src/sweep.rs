@@ -232,7 +232,9 @@ pub fn run(
 
 /// [`run`] into the folder of an earlier, unfinished run of the same sweep: a case whose
 /// `summary.json` says it completed is kept, a case with a checkpoint continues from it
-/// (the same bits as an uninterrupted case), and the others run again.
+/// (the same bits as an uninterrupted case), and the others run again. A case whose folder
+/// holds a run of another scene than the case's now (`scene.resolved.ron`) is cleared and
+/// runs again.
 pub fn resume(
     scene: &Scene,
     path: &Path,
@@ -273,14 +275,24 @@ fn execute(
             .map(|(case, s)| {
                 let folder = format!("case_{:03}", case.index);
                 let dir = out.join(&folder);
-                if resume && let Some(done) = CaseResult::completed(case, &folder, &dir) {
-                    return done;
+                let earlier = if resume {
+                    Earlier::of(&dir, s)
+                } else {
+                    Earlier::Nothing
+                };
+                if let Earlier::Completed(done) = earlier {
+                    let secs = done.wall_seconds;
+                    return CaseResult::from_run(case.clone(), folder, Ok(*done), secs);
                 }
                 let start = std::time::Instant::now();
-                let result = if resume && job::checkpoint::specimen_path(&dir).exists() {
-                    job::resume_here(&dir, every, monitor)
-                } else {
-                    job::run_here(s, path, &dir, every, monitor, Some(&packings))
+                let result = match earlier {
+                    Earlier::Interrupted => job::resume_here(&dir, every, monitor),
+                    Earlier::OtherScene => std::fs::remove_dir_all(&dir)
+                        .map_err(|e| Error::io(&dir, e))
+                        .and_then(|()| {
+                            job::run_here(s, path, &dir, every, monitor, Some(&packings))
+                        }),
+                    _ => job::run_here(s, path, &dir, every, monitor, Some(&packings)),
                 };
                 CaseResult::from_run(case.clone(), folder, result, start.elapsed().as_secs_f64())
             })
@@ -296,15 +308,35 @@ fn execute(
     Ok(report)
 }
 
-impl CaseResult {
-    /// The row of a case that an earlier run completed, read from its `summary.json`.
-    fn completed(case: &Case, folder: &str, dir: &Path) -> Option<Self> {
-        let summary = job::Summary::read(&dir.join("summary.json")).ok()?;
-        let secs = summary.wall_seconds;
-        (summary.status == job::Status::Complete)
-            .then(|| CaseResult::from_run(case.clone(), folder.to_string(), Ok(summary), secs))
-    }
+/// What a resumed sweep finds in a case's folder.
+enum Earlier {
+    /// Nothing of a run (or not a resume).
+    Nothing,
+    /// A completed run of the case's scene, kept.
+    Completed(Box<job::Summary>),
+    /// A run of the case's scene with a checkpoint, continued.
+    Interrupted,
+    /// A run of another scene (the sweep's scene changed since), cleared and run again.
+    OtherScene,
+}
 
+impl Earlier {
+    fn of(dir: &Path, scene: &Scene) -> Earlier {
+        if !dir.join("scene.resolved.ron").exists() {
+            Earlier::Nothing
+        } else if !job::ran(dir, scene) {
+            Earlier::OtherScene
+        } else if let Some(done) = job::Summary::completed(dir, scene) {
+            Earlier::Completed(Box::new(done))
+        } else if job::checkpoint::specimen_path(dir).exists() {
+            Earlier::Interrupted
+        } else {
+            Earlier::Nothing
+        }
+    }
+}
+
+impl CaseResult {
     /// The row of `case`, run into `folder` in `secs`, from the run's summary or its error.
     pub fn from_run(case: Case, folder: String, result: Result<job::Summary>, secs: f64) -> Self {
         match result {

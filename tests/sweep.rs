@@ -158,6 +158,26 @@ fn shards_merge_into_the_single_machine_table_and_failures_are_kept() {
         "case 0 ran again"
     );
     assert_eq!(table_without_time(&whole), table);
+
+    // Resume after the scene changed: bond rate 0.0 is now 0.5, so cases 2 and 3 are other
+    // scenes and run again; cases 0 and 1 are the same and kept.
+    let summary = whole.join("case_000/summary.json");
+    let mut kept: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&summary).unwrap()).unwrap();
+    kept["wall_seconds"] = 54321.0.into();
+    std::fs::write(&summary, kept.to_string()).unwrap();
+    let mut changed = s.clone();
+    changed.sweep.as_mut().unwrap().parameters[0].values = vec![1.0, 0.5];
+    let again = sweep::resume(&changed, p, &whole, &threads(2), &()).unwrap();
+    assert_eq!(again.cases[0].wall_seconds, 54321.0, "case 0 was kept");
+    assert_ne!(
+        again.cases[2].wall_seconds, 12345.0,
+        "case 2 ran again at its new bond rate"
+    );
+    assert_ne!(
+        again.cases[2].strength_kpa, resumed.cases[2].strength_kpa,
+        "bond rate 0.5 is not 0.0"
+    );
 }
 
 #[test]

@@ -32,8 +32,8 @@ pub struct Args {
     /// earlier run, `loess-dem sweep` or `loess-dem merge`).
     #[arg(long)]
     pub compare_only: bool,
-    /// Continue an unfinished run in the output folder: completed cases are kept and a case
-    /// with a checkpoint continues from it (`loess-dem sweep --resume`).
+    /// Continue an unfinished run in the output folder: completed cases of the same scene are
+    /// kept and a case with a checkpoint continues from it (`loess-dem sweep --resume`).
     #[arg(long, conflicts_with = "compare_only")]
     pub resume: bool,
     /// Write each case's test checkpoints this often (`15m`, or `0.5%` of axial strain), so

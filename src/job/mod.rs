@@ -184,6 +184,20 @@ impl Summary {
             reason: format!("not a summary.json of this version: {e}"),
         })
     }
+
+    /// The summary of the run of `scene` that an earlier invocation completed in `dir`: its
+    /// `summary.json` says complete and its `scene.resolved.ron` is `scene`'s, so that a
+    /// resumed study runs a changed case again instead of keeping the old one's results.
+    pub fn completed(dir: &Path, scene: &Scene) -> Option<Summary> {
+        let summary = Summary::read(&dir.join("summary.json")).ok()?;
+        (summary.status == Status::Complete && ran(dir, scene)).then_some(summary)
+    }
+}
+
+/// Whether the run in `dir` was of `scene`: its `scene.resolved.ron` is `scene`'s, every
+/// default filled in.
+pub fn ran(dir: &Path, scene: &Scene) -> bool {
+    std::fs::read_to_string(dir.join("scene.resolved.ron")).is_ok_and(|r| r == scene.to_ron())
 }
 
 /// A test that stopped with an error.
