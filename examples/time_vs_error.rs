@@ -17,10 +17,11 @@
 //! `--quick`: grains 40/19.1 times larger). Seeds run one after another, rungs one after
 //! another within a seed, each with the whole pool for its pressures, so their wall times
 //! compare. A run whose folder already holds a complete `summary.json` of the same scene is
-//! read, not run again, so the same command resumes an interrupted study. Writes `time_vs_error.csv` (one row per
-//! rung; rewritten after each seed) and `time_vs_error.{svg,png}` (strength error against the
-//! wall time of the tests, with the Pareto front), and prints the cheapest rung shown within
-//! 2 % and its speed-up over the base and the reference.
+//! read, not run again, so the same command resumes an interrupted study. Writes
+//! `time_vs_error.csv` (one row per rung; rewritten after each seed) and
+//! `time_vs_error.{svg,png}` (strength error against the wall time of the tests, with the
+//! Pareto front), and prints the cheapest rung shown within 2 % and its speed-up over the base
+//! and the reference.
 //!
 //! Every run stops once q is down to 70 % of its peak (`post_peak_stop`), as the paper
 //! scenes do, so the curves are compared over the strain both runs reached.

@@ -280,19 +280,21 @@ fn execute(
                 } else {
                     Earlier::Nothing
                 };
-                if let Earlier::Completed(done) = earlier {
-                    let secs = done.wall_seconds;
-                    return CaseResult::from_run(case.clone(), folder, Ok(*done), secs);
-                }
                 let start = std::time::Instant::now();
                 let result = match earlier {
+                    Earlier::Completed(done) => {
+                        let secs = done.wall_seconds;
+                        return CaseResult::from_run(case.clone(), folder, Ok(*done), secs);
+                    }
                     Earlier::Interrupted => job::resume_here(&dir, every, monitor),
                     Earlier::OtherScene => std::fs::remove_dir_all(&dir)
                         .map_err(|e| Error::io(&dir, e))
                         .and_then(|()| {
                             job::run_here(s, path, &dir, every, monitor, Some(&packings))
                         }),
-                    _ => job::run_here(s, path, &dir, every, monitor, Some(&packings)),
+                    Earlier::Nothing => {
+                        job::run_here(s, path, &dir, every, monitor, Some(&packings))
+                    }
                 };
                 CaseResult::from_run(case.clone(), folder, result, start.elapsed().as_secs_f64())
             })
