@@ -1,6 +1,7 @@
 //! Checkpoints: the bonded specimen and each test's state, in `DIR/checkpoint/`, written
-//! atomically (a temporary file renamed over the old one) and read back only by the same
-//! program version for the same resolved scene.
+//! atomically (a temporary file renamed over the old one) and read back only by a build of
+//! the same source ([`BUILD`]) for the same resolved scene. Stored packings use the same
+//! files (`protocol::Packings::stored`).
 
 use crate::error::{Error, Result};
 use crate::protocol::SpecimenReport;
@@ -9,10 +10,15 @@ use crate::world::World;
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::{Duration, Instant};
 
 /// Layout version of the checkpoint files; with the program version, it must match.
-pub const FORMAT: u32 = 1;
+pub const FORMAT: u32 = 2;
+
+/// Fingerprint of the source (`src/`, `Cargo.lock`) this program was built from: any other
+/// build may step differently, so it continues from no checkpoint of this one.
+pub const BUILD: &str = env!("LOESS_DEM_BUILD");
 
 /// What identifies a checkpoint's origin.
 #[derive(Debug, Serialize, Deserialize, PartialEq)]
@@ -23,6 +29,8 @@ struct Header {
     format: u32,
     /// The resolved scene (every default filled in) of the run.
     scene: String,
+    /// [`BUILD`] of the program that wrote it.
+    build: String,
 }
 
 impl Header {
@@ -31,6 +39,7 @@ impl Header {
             version: env!("CARGO_PKG_VERSION").into(),
             format: FORMAT,
             scene: scene.into(),
+            build: BUILD.into(),
         }
     }
 }
@@ -67,7 +76,10 @@ pub fn write<T: Serialize>(path: &Path, scene: &str, value: &T) -> Result<()> {
     if let Some(parent) = path.parent() {
         std::fs::create_dir_all(parent).map_err(io)?;
     }
-    let tmp = path.with_extension("bin.tmp");
+    // A name of this writer's own: runs sharing a packing store may write one file at once.
+    static WRITES: AtomicU64 = AtomicU64::new(0);
+    let n = WRITES.fetch_add(1, Ordering::Relaxed);
+    let tmp = path.with_extension(format!("{}.{n}.tmp", std::process::id()));
     std::fs::write(&tmp, bytes).map_err(io)?;
     std::fs::rename(&tmp, path).map_err(io)
 }
@@ -87,6 +99,12 @@ pub fn read<T: DeserializeOwned>(path: &Path, scene: &str) -> Result<T> {
         return Err(refuse(format!(
             "written by loess-dem {} (checkpoint format {}); this is {} (format {}): rerun the scene",
             header.version, header.format, ours.version, ours.format
+        )));
+    }
+    if header.build != ours.build {
+        return Err(refuse(format!(
+            "written by a build of other code (source {}; this is {}): rerun the scene",
+            header.build, ours.build
         )));
     }
     if header.scene != ours.scene {
