@@ -4,8 +4,10 @@ use clap::{Parser, Subcommand};
 use loess_dem::error::Result;
 use loess_dem::job::{self, JobOptions};
 use loess_dem::output::progress::Bars;
+use loess_dem::protocol::Packings;
 use loess_dem::scene::{Scene, overrides, validate};
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 /// loess-dem: 2D bonded-disc DEM of compacted loess (linear contact bond model with a bond rate).
 #[derive(Debug, Parser)]
@@ -46,6 +48,11 @@ pub enum Command {
         /// Clear a non-empty output folder first (without it, such a folder is refused).
         #[arg(long)]
         force: bool,
+        /// Keep generated packings in this folder, and take a packing from it when a later
+        /// run of this build asks for the same genesis (same seed, material, box, stiffness
+        /// and numerics): the run then skips genesis, with the same result.
+        #[arg(long, value_name = "DIR")]
+        packings: Option<PathBuf>,
     },
     /// Continue an interrupted run from the checkpoints in its output folder; the result is
     /// the one the uninterrupted run gives.
@@ -90,6 +97,11 @@ pub enum Command {
         /// resumes its running cases where they were).
         #[arg(long, value_name = "EVERY")]
         checkpoint_every: Vec<String>,
+        /// Keep generated packings in this folder, and take a packing from it when a later
+        /// run of this build asks for the same genesis (same seed, material, box, stiffness
+        /// and numerics): the run then skips genesis, with the same result.
+        #[arg(long, value_name = "DIR")]
+        packings: Option<PathBuf>,
     },
     /// Join the sweep.json of shard folders into one sweep.csv and sweep.json.
     Merge {
@@ -139,6 +151,11 @@ pub enum Command {
         /// one per shard).
         #[arg(long, value_name = "DIR")]
         from_sweep: Vec<PathBuf>,
+        /// Keep generated packings in this folder, and take a packing from it when a later
+        /// run of this build asks for the same genesis (same seed, material, box, stiffness
+        /// and numerics): the run then skips genesis, with the same result.
+        #[arg(long, value_name = "DIR")]
+        packings: Option<PathBuf>,
     },
     /// The bond rate of a compacted loess after wet–dry cycles, from the laws fitted to the
     /// paper's Table 10, and the biaxial series run at it (paper §4).
@@ -194,6 +211,7 @@ pub fn run(cli: Cli) -> Result<()> {
             quiet,
             checkpoint_every,
             force,
+            packings,
         } => {
             let mut s = load(&scene, &overrides)?;
             if let Some(seed) = seed {
@@ -204,6 +222,7 @@ pub fn run(cli: Cli) -> Result<()> {
                 threads,
                 checkpoint: job::checkpoint::Every::from_args(&checkpoint_every, &scene)?,
                 force,
+                packings: store(packings)?,
                 ..JobOptions::new(out_dir)
             };
             report(&options, quiet, |bars| job::run(&s, &scene, &options, bars))
@@ -230,12 +249,14 @@ pub fn run(cli: Cli) -> Result<()> {
             quiet,
             resume,
             checkpoint_every,
+            packings,
         } => {
             let s = load(&scene, &overrides)?;
             let options = loess_dem::sweep::SweepOptions {
                 threads,
                 shard,
                 checkpoint: job::checkpoint::Every::from_args(&checkpoint_every, &scene)?,
+                packings: store(packings)?,
             };
             let out_dir = out.unwrap_or_else(|| Path::new("out").join(&s.name));
             install_interrupt_handler();
@@ -282,6 +303,7 @@ pub fn run(cli: Cli) -> Result<()> {
             force,
             write_start,
             from_sweep,
+            packings,
         } => {
             let problem = loess_dem::calibrate::Problem::load(&calibration)?;
             if let Some(file) = write_start {
@@ -301,6 +323,7 @@ pub fn run(cli: Cli) -> Result<()> {
                 out: out.unwrap_or_else(|| Path::new("out/calibration").join(stem)),
                 force,
                 from_sweeps: from_sweep,
+                packings: store(packings)?,
             };
             install_interrupt_handler();
             let pool = job::thread_pool(threads, &calibration)?;
@@ -502,6 +525,11 @@ fn install_interrupt_handler() {
 }
 
 /// Reads a scene and applies the `--set` overrides.
+/// The packing store of a `--packings` folder, if one is given.
+fn store(dir: Option<PathBuf>) -> Result<Option<Arc<Packings>>> {
+    dir.map(|d| Packings::stored(d).map(Arc::new)).transpose()
+}
+
 fn load(path: &Path, assignments: &[String]) -> Result<Scene> {
     let mut scene = Scene::load(path)?;
     for a in assignments {

@@ -13,6 +13,7 @@ use crate::scene::{Scene, SweepMode, overrides, validate};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 /// One case of a sweep.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -207,7 +208,7 @@ impl std::str::FromStr for Shard {
 }
 
 /// How a sweep runs, beside its scene and folder.
-#[derive(Debug, Clone, Copy, Default)]
+#[derive(Debug, Clone, Default)]
 pub struct SweepOptions {
     /// Worker threads [default: one per core].
     pub threads: Option<usize>,
@@ -216,6 +217,9 @@ pub struct SweepOptions {
     /// How often each case writes its tests' checkpoints, so that [`resume`] continues an
     /// interrupted case where it was [default: only on SIGINT or SIGTERM].
     pub checkpoint: job::checkpoint::Every,
+    /// Packings shared with other runs: a store on disk ([`Packings::stored`]) or those of
+    /// other simulations in this process [default: the sweep's own].
+    pub packings: Option<Arc<Packings>>,
 }
 
 /// Runs the sweep of `scene` (or one shard of it) into `out`, cases in parallel; every case
@@ -267,7 +271,7 @@ fn execute(
         .collect::<Result<_>>()?;
     std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
     let pool = job::thread_pool(options.threads, path)?;
-    let packings = Packings::default();
+    let packings = options.packings.clone().unwrap_or_default();
     let every = options.checkpoint;
     let cases: Vec<CaseResult> = pool.install(|| {
         mine.par_iter()

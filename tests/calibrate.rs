@@ -346,7 +346,8 @@ fn reduced_scene() -> Scene {
 
 /// Lab curves made by our model on `scene` (its seed and bond rate).
 fn synthetic_lab(scene: &Scene) -> Vec<LabCurve> {
-    let sim = loess_dem::job::simulate(scene, Path::new("<test>"), &(), None).unwrap();
+    let sim = loess_dem::job::simulate(scene, Path::new("<test>"), &(), Some(common::packings()))
+        .unwrap();
     sim.curves
         .iter()
         .zip(&scene.protocol.confining_kpa)
@@ -377,6 +378,7 @@ fn a_bond_rate_is_recovered_from_synthetic_lab_curves_of_another_specimen() {
     let problem = Problem::new(c, &dir.path().join("cal.ron")).unwrap();
     let options = calibrate::Options {
         out: dir.path().join("out"),
+        packings: Some(common::packings().clone()),
         ..calibrate::Options::default()
     };
     let report = calibrate::run(&problem, &options, &()).unwrap();

@@ -1,7 +1,7 @@
 //! Material genesis and bonding (SPEC §1–2) on a reduced specimen: the porosity of Table 1 at
 //! every dry density, a real contact network at the isotropic stress p0, bonds on contacts and
 //! stress-free, a clear error for a target out of reach, and a packing shared across
-//! numerical settings (`Packings::share`).
+//! numerical settings (`Packings::share`) or kept in a store on disk.
 
 mod common;
 use loess_dem::protocol::{self, genesis};
@@ -179,4 +179,44 @@ fn a_case_with_other_grains_or_masses_cannot_share() {
         let refused = common::packings().share(&common::params(&other), &common::params(&base));
         assert!(refused.is_err(), "{other:?} shared the base's packing");
     }
+}
+
+/// Counts the progress reports of genesis, to tell a packing generated from one read back.
+#[derive(Default)]
+struct GenesisReports(std::sync::atomic::AtomicUsize);
+
+impl protocol::Monitor for GenesisReports {
+    fn progress(&self, _: &str, stage: &str, _: f64) {
+        if stage == "generation" {
+            self.0.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        }
+    }
+}
+
+/// The bonded specimen of `params` from a fresh view of the store in `dir`, and whether
+/// genesis ran for it.
+fn from_store(params: &loess_dem::params::Params, dir: &std::path::Path) -> (Vec<u8>, bool) {
+    let store = protocol::Packings::stored(dir).expect("the store folder is made");
+    let reports = GenesisReports::default();
+    let (world, _) = protocol::prepare_shared(params, &reports, Some(&store)).expect("prepares");
+    let bytes = postcard::to_stdvec(&world).expect("a world serialises");
+    (bytes, reports.0.into_inner() > 0)
+}
+
+#[test]
+fn a_stored_packing_is_the_genesis_bit_for_bit_and_a_damaged_one_is_made_again() {
+    let params = common::params(&scene(1.6));
+    let own = protocol::prepare(&params, &()).expect("prepares").0;
+    let own = postcard::to_stdvec(&own).expect("a world serialises");
+    let dir = tempfile::tempdir().unwrap();
+    // The first run generates and stores; a later one (another process, in effect: a new
+    // view of the folder) reads it back and skips genesis, with the same bits.
+    assert_eq!(from_store(&params, dir.path()), (own.clone(), true));
+    assert_eq!(from_store(&params, dir.path()), (own.clone(), false));
+    let files: Vec<_> = std::fs::read_dir(dir.path()).unwrap().flatten().collect();
+    assert_eq!(files.len(), 1, "one file per genesis, no temporary left");
+    // A damaged file (or one of another build) is generated again, and replaced.
+    std::fs::write(files[0].path(), b"not a packing").unwrap();
+    assert_eq!(from_store(&params, dir.path()), (own.clone(), true));
+    assert_eq!(from_store(&params, dir.path()), (own, false));
 }

@@ -6,9 +6,11 @@ use loess_dem::error::{Error, Result};
 use loess_dem::job::checkpoint::Every;
 use loess_dem::output::progress::Bars;
 use loess_dem::paper::{self, Study, compare, figures, reference};
+use loess_dem::protocol::Packings;
 use loess_dem::scene::{Scene, overrides};
 use loess_dem::sweep;
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 /// Options of a paper example.
 #[derive(Debug, Parser)]
@@ -41,6 +43,10 @@ pub struct Args {
     /// --checkpoint-every`).
     #[arg(long, value_name = "EVERY")]
     pub checkpoint_every: Vec<String>,
+    /// Keep generated packings in this folder and take them from there when a later run asks
+    /// for the same genesis (`loess-dem sweep --packings`).
+    #[arg(long, value_name = "DIR")]
+    pub packings: Option<PathBuf>,
 }
 
 impl Args {
@@ -86,6 +92,9 @@ impl Args {
             threads: self.threads,
             shard: None,
             checkpoint: Every::from_args(&self.checkpoint_every, path)?,
+            packings: (self.packings.as_ref())
+                .map(|d| Packings::stored(d).map(Arc::new))
+                .transpose()?,
         };
         let result = run(scene, path, out, &options, &bars);
         bars.clear();

@@ -13,7 +13,7 @@ use crate::records::Record;
 use rayon::prelude::*;
 use std::collections::HashMap;
 use std::path::Path;
-use std::sync::Mutex;
+use std::sync::{Arc, Mutex};
 use std::time::Instant;
 
 /// The search's objective: points simulated at every seed, from the log when it has them.
@@ -21,7 +21,7 @@ pub(super) struct Evaluator<'a> {
     problem: &'a Problem,
     log: &'a Log,
     /// Specimens shared by the points (the fitted bond parameters do not change genesis).
-    packings: Packings,
+    packings: Arc<Packings>,
     /// The curves of the points simulated in this invocation, by point and seed.
     curves: Mutex<HashMap<evaluations::Key, Vec<Vec<Record>>>>,
     monitor: &'a dyn Monitor,
@@ -51,12 +51,18 @@ impl search::Objective for Evaluator<'_> {
 }
 
 impl<'a> Evaluator<'a> {
-    /// An evaluator logging into `log`, its specimens made as the points need them.
-    pub(super) fn new(problem: &'a Problem, log: &'a Log, monitor: &'a dyn Monitor) -> Self {
+    /// An evaluator logging into `log`, its specimens made as the points need them (or
+    /// taken from `packings`).
+    pub(super) fn new(
+        problem: &'a Problem,
+        log: &'a Log,
+        packings: Arc<Packings>,
+        monitor: &'a dyn Monitor,
+    ) -> Self {
         Evaluator {
             problem,
             log,
-            packings: Packings::default(),
+            packings,
             curves: Mutex::default(),
             monitor,
         }

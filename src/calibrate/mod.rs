@@ -13,7 +13,9 @@ pub mod wet_dry;
 mod evaluator;
 mod problem;
 
+use crate::protocol::Packings;
 pub use problem::{Calibration, MAX_BUDGET, Parameter, Problem};
+use std::sync::Arc;
 
 use crate::error::{Error, Result};
 use crate::output;
@@ -34,6 +36,9 @@ pub struct Options {
     pub force: bool,
     /// Sweep folders (of [`Problem::start_sweep`]) whose cases are read into the log first.
     pub from_sweeps: Vec<PathBuf>,
+    /// Packings shared with other runs: a store on disk ([`Packings::stored`]) or those of
+    /// other simulations in this process [default: the calibration's own].
+    pub packings: Option<Arc<Packings>>,
 }
 
 /// The best value of one parameter.
@@ -107,7 +112,8 @@ pub fn run(problem: &Problem, options: &Options, monitor: &dyn Monitor) -> Resul
         &problem.keys(),
         &problem.confining_kpa(),
     )?;
-    let evaluator = Evaluator::new(problem, &log, monitor);
+    let packings = options.packings.clone().unwrap_or_default();
+    let evaluator = Evaluator::new(problem, &log, packings, monitor);
     for dir in &options.from_sweeps {
         evaluator.import(dir)?;
     }

@@ -5,6 +5,7 @@ pub mod checkpoint;
 mod describe;
 
 pub use describe::describe;
+use std::sync::Arc;
 
 use crate::analysis::{curves, mohr_coulomb};
 use crate::error::{Error, Result};
@@ -220,6 +221,9 @@ pub struct JobOptions {
     pub checkpoint: checkpoint::Every,
     /// Clear a non-empty output folder instead of refusing it.
     pub force: bool,
+    /// Packings shared with other runs: a store on disk ([`Packings::stored`]) or those of
+    /// other simulations in this process [default: the job's own].
+    pub packings: Option<Arc<Packings>>,
 }
 
 impl JobOptions {
@@ -245,7 +249,8 @@ pub fn run(
     let out = &options.out_dir;
     prepare_folder(out, options.force)?;
     let pool = thread_pool(options.threads, scene_path)?;
-    pool.install(|| run_in(scene, scene_path, out, options.checkpoint, monitor, None))
+    let shared = options.packings.as_deref();
+    pool.install(|| run_in(scene, scene_path, out, options.checkpoint, monitor, shared))
 }
 
 /// Continues the interrupted (or killed) job in `options.out_dir` from its checkpoints: the

@@ -1,14 +1,21 @@
 //! Packings shared between simulations: a genesis is most of a reduced test's time, and the
 //! cases of a study that vary only the test, the bonds or the friction shear one packing.
+//! With a store folder, a generated packing is also kept on disk for later runs, as PFC users
+//! save a specimen once and restore it for each test.
 
 use super::{Monitor, StopReason, genesis, pack};
 use crate::error::{Error, Result};
+use crate::job::checkpoint;
 use crate::params::{NumericsParams, Params};
 use crate::world::World;
+use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
+use std::hash::{DefaultHasher, Hash, Hasher};
+use std::path::PathBuf;
 use std::sync::{Arc, Mutex};
 
 /// The packed specimen before bonding, as genesis (or settling) left it.
+#[derive(Debug, Serialize, Deserialize)]
 pub struct Packing {
     pub(super) world: World,
     pub(super) genesis: Option<genesis::GenesisReport>,
@@ -18,17 +25,44 @@ pub struct Packing {
 
 /// Packings shared by the cases of a sweep, keyed by what genesis reads: the cases that vary
 /// only the test, the bonds or the friction share one genesis (the same bits as their own).
-#[derive(Default)]
+#[derive(Debug, Default)]
 pub struct Packings {
     slots: Mutex<HashMap<String, Arc<PackingSlot>>>,
     /// Keys that take another key's packing ([`Packings::share`]), with its parameters.
     sources: Mutex<HashMap<String, Params>>,
+    /// Folder that keeps generated packings across runs ([`Packings::stored`]).
+    store: Option<PathBuf>,
 }
 
 /// One key's packing: empty until made; locked while it is being made.
 type PackingSlot = Mutex<Option<Arc<Packing>>>;
 
 impl Packings {
+    /// Packings that are also kept in `dir` (created if missing), one file per genesis, and
+    /// taken from there by any later run of a build of the same source
+    /// ([`checkpoint::BUILD`]) that asks for the same genesis: the packing then has the bits
+    /// the genesis would give. A file of another build or another genesis is made again and
+    /// replaced. Imported particle lists are only settled, and not stored.
+    pub fn stored(dir: impl Into<PathBuf>) -> Result<Packings> {
+        let dir = dir.into();
+        std::fs::create_dir_all(&dir).map_err(|e| Error::io(&dir, e))?;
+        Ok(Packings {
+            store: Some(dir),
+            ..Packings::default()
+        })
+    }
+
+    /// The store's file for genesis `key`, if there is a store and the packing is generated.
+    fn file(&self, params: &Params, key: &str) -> Option<PathBuf> {
+        let dir = self
+            .store
+            .as_deref()
+            .filter(|_| params.specimen.particles.is_none())?;
+        let mut hash = DefaultHasher::new();
+        key.hash(&mut hash);
+        Some(dir.join(format!("{:016x}.bin", hash.finish())))
+    }
+
     /// What genesis reads of `params`, as an exact key (`{:?}` prints every f64 exactly).
     fn key(params: &Params) -> String {
         let (law, p) = (&params.law, &params.protocol);
@@ -72,26 +106,39 @@ impl Packings {
         Ok(())
     }
 
-    /// The packing of `params`, made now unless a case made it before (a second caller with
-    /// the same key waits for the first, then shares its result; a failure is not kept).
-    /// A shared key's packing is made with its source's parameters.
+    /// The packing of `params`, made now unless a case made it before or the store holds it
+    /// (a second caller with the same key waits for the first, then shares its result; a
+    /// failure is not kept). A shared key's packing is made with its source's parameters.
     pub(super) fn get(&self, params: &Params, monitor: &dyn Monitor) -> Result<Arc<Packing>> {
         let source = (self.sources.lock().unwrap_or_else(|e| e.into_inner()))
             .get(&Self::key(params))
             .cloned();
         let params = source.as_ref().unwrap_or(params);
+        let key = Self::key(params);
         let slot = self
             .slots
             .lock()
             .unwrap_or_else(|e| e.into_inner())
-            .entry(Self::key(params))
+            .entry(key.clone())
             .or_default()
             .clone();
         let mut slot = slot.lock().unwrap_or_else(|e| e.into_inner());
         if let Some(p) = slot.as_ref() {
             return Ok(p.clone());
         }
-        let made = Arc::new(pack(params, monitor)?);
+        let file = self.file(params, &key);
+        // A missing file, or one of another build or genesis, is made again.
+        let made = match file.as_deref().and_then(|f| checkpoint::read(f, &key).ok()) {
+            Some(stored) => stored,
+            None => {
+                let made = pack(params, monitor)?;
+                if let Some(f) = &file {
+                    checkpoint::write(f, &key, &made)?;
+                }
+                made
+            }
+        };
+        let made = Arc::new(made);
         *slot = Some(made.clone());
         Ok(made)
     }

@@ -6,7 +6,7 @@ use loess_dem::protocol::{self, Packings, SpecimenReport};
 use loess_dem::scene::{Lateral, MembraneSpec, Scene, validate};
 use loess_dem::world::World;
 use std::path::Path;
-use std::sync::LazyLock;
+use std::sync::{Arc, LazyLock};
 
 /// A small bonded specimen: 10 × 20 mm at the paper's size factor (about 400 discs),
 /// one confining pressure, a short shear.
@@ -79,8 +79,12 @@ pub fn run_study_with(
     }
     edit(&mut scene);
     let dir = tempfile::tempdir().unwrap();
-    let report = loess_dem::sweep::run(&scene, &path, dir.path(), &Default::default(), &())
-        .expect("the sweep runs");
+    let options = loess_dem::sweep::SweepOptions {
+        packings: Some(packings().clone()),
+        ..Default::default()
+    };
+    let report =
+        loess_dem::sweep::run(&scene, &path, dir.path(), &options, &()).expect("the sweep runs");
     for c in &report.cases {
         assert!(
             c.error.is_none(),
@@ -102,15 +106,20 @@ pub fn column(c: &loess_dem::paper::Comparison, k: usize) -> (Vec<f64>, Vec<Opti
     (ours, c.rows.iter().map(|r| r.paper[k]).collect())
 }
 
-/// The bonded specimen of `params`. Tests of one binary whose genesis inputs agree share one
-/// genesis, which gives the same bits as their own (`protocol::Packings`): the small
-/// specimen's genesis is most of a test's time.
+/// The bonded specimen of `params`, its packing from [`packings`].
 pub fn prepare(params: &Params) -> (World, SpecimenReport) {
     protocol::prepare_shared(params, &(), Some(packings())).expect("test specimens prepare")
 }
 
-/// The packings [`prepare`] shares within one test binary.
-pub fn packings() -> &'static Packings {
-    static PACKINGS: LazyLock<Packings> = LazyLock::new(Packings::default);
+/// The packings that [`prepare`] and [`run_study`] share: in memory within a test binary, and
+/// through a store under the target folder with the other binaries of the same build, so
+/// that a specimen that several test files shear is generated once per build. A stored
+/// packing has the bits its genesis gives (`protocol::Packings::stored`), and any change to
+/// the source generates it again: genesis is most of a reduced test's time.
+pub fn packings() -> &'static Arc<Packings> {
+    static PACKINGS: LazyLock<Arc<Packings>> = LazyLock::new(|| {
+        let store = Path::new(env!("CARGO_TARGET_TMPDIR")).join("packings");
+        Arc::new(Packings::stored(store).expect("the target folder is writable"))
+    });
     &PACKINGS
 }
