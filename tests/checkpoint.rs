@@ -268,6 +268,9 @@ fn a_sweep_with_checkpoints_killed_outright_resumes_to_the_uninterrupted_cases()
     });
     child.kill().unwrap();
     child.wait().unwrap();
+    // A checkpoint this build cannot continue (another build's, or damaged): its case runs
+    // again from the start instead of failing.
+    std::fs::write(d.join("cut/case_001/checkpoint/specimen.bin"), b"not ours").unwrap();
     let resumed = sweep(&["--out", "cut", "--resume"]).output().unwrap();
     assert!(
         resumed.status.success(),
@@ -286,7 +289,7 @@ fn a_sweep_with_checkpoints_killed_outright_resumes_to_the_uninterrupted_cases()
 }
 
 #[test]
-fn a_checkpoint_of_another_scene_is_refused() {
+fn a_checkpoint_of_another_scene_or_build_is_refused() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("x.bin");
     loess_dem::job::checkpoint::write(&path, "Scene(seed: 1)", &42u32).unwrap();
@@ -300,4 +303,18 @@ fn a_checkpoint_of_another_scene_is_refused() {
     assert!(e.contains("another scene"), "{e}");
     std::fs::write(&path, b"not a checkpoint").unwrap();
     assert!(loess_dem::job::checkpoint::read::<u32>(&path, "Scene(seed: 1)").is_err());
+    // The header of the same version and format from a build of other source code.
+    let header = (
+        env!("CARGO_PKG_VERSION"),
+        loess_dem::job::checkpoint::FORMAT,
+        "Scene(seed: 1)",
+        "0123456789abcdef",
+    );
+    let mut bytes = postcard::to_stdvec(&header).unwrap();
+    bytes.extend(postcard::to_stdvec(&42u32).unwrap());
+    std::fs::write(&path, bytes).unwrap();
+    let e = loess_dem::job::checkpoint::read::<u32>(&path, "Scene(seed: 1)")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("other code"), "{e}");
 }
