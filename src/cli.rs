@@ -434,11 +434,17 @@ fn report(
     let result = job(&bars);
     bars.clear();
     if let Err(loess_dem::Error::Interrupted { .. }) = &result {
-        eprintln!(
-            "checkpoints, curves so far and summary.json (status interrupted) are in {}; continue with:\n  loess-dem resume {}",
-            options.out_dir.display(),
-            options.out_dir.display()
-        );
+        if job::checkpoint::specimen_path(&options.out_dir).exists() {
+            eprintln!(
+                "checkpoints, curves so far and summary.json (status interrupted) are in {}; continue with:\n  loess-dem resume {}",
+                options.out_dir.display(),
+                options.out_dir.display()
+            );
+        } else {
+            eprintln!(
+                "interrupted before the specimen was bonded (genesis is not checkpointed): run the scene again"
+            );
+        }
     }
     let summary = result?;
     println!(

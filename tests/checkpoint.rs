@@ -1,7 +1,8 @@
 //! Checkpoint and resume: a test saved between two steps and continued gives the bits of the
 //! uninterrupted test, in consolidation and in shearing; a real SIGINT to the program writes
 //! a checkpoint, the curves so far and an interrupted summary, and `resume` then gives the
-//! uninterrupted run's files; a sweep killed outright resumes to the uninterrupted cases.
+//! uninterrupted run's files; a sweep killed outright resumes to the uninterrupted cases; a
+//! signal during genesis stops the run at once.
 
 mod common;
 use loess_dem::protocol::{self, Monitor, Observer, TestCheckpoint, TestState};
@@ -317,4 +318,34 @@ fn a_checkpoint_of_another_scene_or_build_is_refused() {
         .unwrap_err()
         .to_string();
     assert!(e.contains("other code"), "{e}");
+}
+
+#[test]
+fn sigterm_during_genesis_stops_the_run_at_once() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    // The reduced specimen of the paper's box (about 1,550 discs): its genesis takes a minute
+    // or more, so the signal lands in it.
+    std::fs::write(d.join("s.ron"), "Scene(material: (size_factor: 40.0))").unwrap();
+    let mut child = loess_dem(d, &["run", "s.ron", "--out", "cut", "--quiet"])
+        .spawn()
+        .unwrap();
+    // The resolved scene is written just before genesis starts.
+    wait_until(&mut child, "the resolved scene", || {
+        d.join("cut/scene.resolved.ron").exists()
+    });
+    std::thread::sleep(Duration::from_millis(500));
+    let sent = Instant::now();
+    let kill = Command::new("kill")
+        .args(["-TERM", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(kill.success());
+    let out = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    // A check comes every 100 steps (milliseconds); 20 s is a margin for a loaded machine,
+    // well under the genesis the run would otherwise finish first.
+    assert!(sent.elapsed() < Duration::from_secs(20), "{stderr}");
+    assert_eq!(out.status.code(), Some(130), "{stderr}");
+    assert!(stderr.contains("genesis is not checkpointed"), "{stderr}");
 }

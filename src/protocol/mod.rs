@@ -11,7 +11,7 @@ pub mod shear;
 pub mod stop;
 pub mod test;
 
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::math::Vec2;
 use crate::params::{LateralParams, Params, StiffnessModel, THICKNESS};
 use crate::scene::TestKind;
@@ -98,7 +98,9 @@ pub fn step_params(params: &Params, mean_radius: f64) -> StepParams {
     }
 }
 
-/// Runs `step` until `stop` answers (checked every [`CHECK_EVERY`] steps) or `max_steps`.
+/// Runs `step` until `stop` answers (checked every [`CHECK_EVERY`] steps) or `max_steps`; an
+/// interrupt request stops it at the next check (genesis is not checkpointed, so a run
+/// stopped here starts again).
 fn run_stage(
     pipeline: &mut StepPipeline,
     world: &mut World,
@@ -110,9 +112,13 @@ fn run_stage(
     for k in 1..=max_steps {
         each(world, k)?;
         pipeline.step(world, sp)?;
-        if k % CHECK_EVERY == 0
-            && let Some(reason) = stop(world, k)
-        {
+        if k % CHECK_EVERY != 0 {
+            continue;
+        }
+        if observer::interrupt_requested() {
+            return Err(Error::Interrupted { step: k });
+        }
+        if let Some(reason) = stop(world, k) {
             return Ok((reason, k));
         }
     }
