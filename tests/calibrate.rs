@@ -439,7 +439,7 @@ fn the_bundled_calibration_is_valid() {
 }
 
 #[test]
-fn a_start_run_as_a_sweep_is_read_back_as_the_cache() {
+fn a_start_run_as_a_sweep_is_read_back_as_the_cache_and_a_moved_calibration_continues() {
     // A made-up lab curve: the check is the bookkeeping, not the fit.
     let lab = vec![LabCurve {
         confining_kpa: 100.0,
@@ -486,6 +486,26 @@ fn a_start_run_as_a_sweep_is_read_back_as_the_cache() {
             .unwrap();
         assert!(row.contains(&case.strength_kpa[0].to_string()), "{row}");
     }
+    // The same calibration from copies of its files elsewhere, named by absolute paths,
+    // continues in that folder: it is known by what the files hold, not where they are.
+    let moved = dir.path().join("moved");
+    std::fs::create_dir_all(&moved).unwrap();
+    for f in ["base.ron", "lab.csv"] {
+        std::fs::copy(dir.path().join(f), moved.join(f)).unwrap();
+    }
+    let mut c = problem.calibration.clone();
+    (c.scene, c.lab) = (moved.join("base.ron"), moved.join("lab.csv"));
+    let again = Problem::new(c.clone(), &moved.join("cal.ron")).unwrap();
+    calibrate::run(&again, &options, &()).unwrap();
+    let log = std::fs::read_to_string(options.out.join("evaluations.csv")).unwrap();
+    assert_eq!(log.lines().count(), 3, "nothing run again:\n{log}");
+    // Another calibration is refused there.
+    c.seeds = vec![5];
+    let other = Problem::new(c, &moved.join("cal.ron")).unwrap();
+    let e = calibrate::run(&other, &options, &())
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("another calibration"), "{e}");
 }
 
 #[test]

@@ -13,18 +13,17 @@ pub mod wet_dry;
 mod evaluator;
 mod problem;
 
-use crate::protocol::Packings;
 pub use problem::{Calibration, MAX_BUDGET, Parameter, Problem};
-use std::sync::Arc;
 
 use crate::error::{Error, Result};
 use crate::output;
-use crate::protocol::Monitor;
+use crate::protocol::{Monitor, Packings};
 use evaluations::Log;
 use evaluator::Evaluator;
 use search::{Method, Stop};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 use std::time::Instant;
 
 /// Where and how a calibration runs.
@@ -133,10 +132,17 @@ pub fn run(problem: &Problem, options: &Options, monitor: &dyn Monitor) -> Resul
 /// Makes `out` ready: new, or holding this same calibration (it resumes), or cleared by
 /// `force`; writes the resolved inputs that identify it.
 fn prepare_folder(problem: &Problem, out: &Path, force: bool) -> Result<()> {
+    // The files' paths are left out: scene.resolved.ron and lab.csv hold what they say, so
+    // a folder (or the files) moved elsewhere still resumes.
+    let pathless = Calibration {
+        scene: PathBuf::new(),
+        lab: PathBuf::new(),
+        ..problem.calibration.clone()
+    };
     let inputs = [
         (
             "calibration.resolved.ron",
-            ron::ser::to_string_pretty(&problem.calibration, Default::default())
+            ron::ser::to_string_pretty(&pathless, Default::default())
                 .expect("a calibration always serialises"),
         ),
         ("scene.resolved.ron", problem.scene.to_ron()),
