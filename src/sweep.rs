@@ -24,6 +24,13 @@ pub struct Case {
     pub values: Vec<f64>,
 }
 
+impl Case {
+    /// Its output folder within the sweep's: `case_NNN`.
+    pub fn folder(&self) -> String {
+        format!("case_{:03}", self.index)
+    }
+}
+
 /// What one case produced (a row of `sweep.csv`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct CaseResult {
@@ -277,7 +284,7 @@ fn execute(
         mine.par_iter()
             .zip(&scenes)
             .map(|(case, s)| {
-                let folder = format!("case_{:03}", case.index);
+                let folder = case.folder();
                 let dir = out.join(&folder);
                 let earlier = if resume {
                     Earlier::of(&dir, s)
@@ -312,6 +319,30 @@ fn execute(
     };
     write(&report, out)?;
     Ok(report)
+}
+
+/// The cases of the sweep of `scene` (read from `path`) that have completed in `out`, read
+/// without running anything: the table so far of a sweep still running or stopped, whose
+/// `sweep.json` is only written at its end. Cases not completed, or completed for another
+/// scene than theirs now, are left out.
+pub fn completed(scene: &Scene, path: &Path, out: &Path) -> Result<SweepReport> {
+    let all = cases(scene, path)?;
+    let total_cases = all.len();
+    let mut done = Vec::new();
+    for case in all {
+        let s = valid_case_scene(scene, &case, path)?;
+        let folder = case.folder();
+        if let Some(summary) = job::Summary::completed(&out.join(&folder), &s) {
+            let secs = summary.wall_seconds;
+            done.push(CaseResult::from_run(case, folder, Ok(summary), secs));
+        }
+    }
+    Ok(SweepReport {
+        scene: scene.name.clone(),
+        keys: keys(scene),
+        total_cases,
+        cases: done,
+    })
 }
 
 /// What a resumed sweep finds in a case's folder.

@@ -117,6 +117,22 @@ fn shards_merge_into_the_single_machine_table_and_failures_are_kept() {
             .contains("instability")
     );
     assert_eq!(whole.cases[0].strength_kpa.len(), 1);
+    // The table so far, read from the case folders (no sweep.json yet): the completed
+    // cases with the run's values; the failed ones, and one whose summary is gone, left out.
+    let folder = tmp.path().join("whole");
+    std::fs::rename(folder.join("sweep.json"), tmp.path().join("sweep.json")).unwrap();
+    let summary = folder.join("case_000/summary.json");
+    std::fs::rename(&summary, tmp.path().join("summary.json")).unwrap();
+    let so_far = sweep::completed(&s, p, &folder).unwrap();
+    assert_eq!(so_far.total_cases, 4);
+    let timeless = |c: &sweep::CaseResult| sweep::CaseResult {
+        wall_seconds: 0.0,
+        ..c.clone()
+    };
+    let so_far: Vec<_> = so_far.cases.iter().map(timeless).collect();
+    assert_eq!(so_far, vec![timeless(&whole.cases[2])]);
+    std::fs::rename(tmp.path().join("summary.json"), &summary).unwrap();
+    std::fs::rename(tmp.path().join("sweep.json"), folder.join("sweep.json")).unwrap();
     for k in 0..2 {
         let dir = tmp.path().join(format!("shard{k}"));
         sweep::run(

@@ -31,7 +31,8 @@ pub struct Args {
     #[arg(long)]
     pub quiet: bool,
     /// Do not run: compare the sweep already in the output folder (its `sweep.json`, from an
-    /// earlier run, `loess-dem sweep` or `loess-dem merge`).
+    /// earlier run, `loess-dem sweep` or `loess-dem merge`; without one, the cases completed
+    /// there so far).
     #[arg(long)]
     pub compare_only: bool,
     /// Continue an unfinished run in the output folder: completed cases of the same scene are
@@ -80,7 +81,11 @@ impl Args {
     /// or reads it with --compare-only.
     pub fn sweep(&self, scene: &Scene, path: &Path, out: &Path) -> Result<sweep::SweepReport> {
         if self.compare_only {
-            return sweep::read(out);
+            // Without a sweep.json (the sweep has not finished), the cases completed so far.
+            return match out.join("sweep.json").exists() {
+                true => sweep::read(out),
+                false => sweep::completed(scene, path, out),
+            };
         }
         let bars = Bars::new(self.quiet);
         let run = if self.resume {
