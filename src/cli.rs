@@ -578,10 +578,15 @@ fn specimen_line(r: &loess_dem::protocol::SpecimenReport) -> String {
         "{} bonds on {} contacts ({} across a gap)",
         b.installed, b.contacts_at_bonding, b.spanning_gap
     );
+    let stored = if r.stored {
+        " (by an earlier run: taken from the packing store)"
+    } else {
+        ""
+    };
     match &r.genesis {
         Some(g) => format!(
             "specimen: n2d {:.4} (target {:.4}), mechanical coordination {:.2}, floaters {:.1} %, \
-             μ_g {:.3}, {:.2} kPa at bonding, genesis {} steps in {:.1} s; {bonds}",
+             μ_g {:.3}, {:.2} kPa at bonding, genesis {} steps in {:.1} s{stored}; {bonds}",
             g.porosity,
             g.target_porosity,
             g.mechanical_coordination,

@@ -198,9 +198,15 @@ impl protocol::Monitor for GenesisReports {
 fn from_store(params: &loess_dem::params::Params, dir: &std::path::Path) -> (Vec<u8>, bool) {
     let store = protocol::Packings::stored(dir).expect("the store folder is made");
     let reports = GenesisReports::default();
-    let (world, _) = protocol::prepare_shared(params, &reports, Some(&store)).expect("prepares");
+    let (world, report) =
+        protocol::prepare_shared(params, &reports, Some(&store)).expect("prepares");
+    let generated = reports.0.into_inner() > 0;
+    assert_eq!(
+        report.stored, !generated,
+        "the report says where the packing came from"
+    );
     let bytes = postcard::to_stdvec(&world).expect("a world serialises");
-    (bytes, reports.0.into_inner() > 0)
+    (bytes, generated)
 }
 
 #[test]

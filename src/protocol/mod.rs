@@ -61,6 +61,10 @@ pub struct SpecimenReport {
     pub stop: StopReason,
     /// Material genesis, for a generated specimen (`None` for an imported particle list).
     pub genesis: Option<genesis::GenesisReport>,
+    /// The packing was read from a packing store (`--packings`), made by an earlier run:
+    /// `genesis` and `steps` are that run's, `seconds` this one's.
+    #[serde(default)]
+    pub stored: bool,
     /// Bonds installed (their count, and how many span a gap).
     pub bonds: BondCounts,
     /// Grain pairs within the bonding gap per grain (the bond candidates `N_c`, twice over
@@ -165,6 +169,7 @@ pub fn prepare_shared(
         seconds: start.elapsed().as_secs_f64(),
         stop: packed.stop,
         genesis: packed.genesis.clone(),
+        stored: packed.stored,
         bonds: counts,
         coordination_at_bonding: 2.0 * counts.contacts_at_bonding as f64
             / world.discs.grains as f64,
@@ -187,6 +192,7 @@ fn pack(params: &Params, monitor: &dyn Monitor) -> Result<Packing> {
             steps: report.steps,
             stop: report.stop,
             genesis: Some(report),
+            stored: false,
         })
     } else {
         let (stop, steps) = settle_imported(&mut world, &mut sp, params, monitor)?;
@@ -195,6 +201,7 @@ fn pack(params: &Params, monitor: &dyn Monitor) -> Result<Packing> {
             genesis: None,
             steps,
             stop,
+            stored: false,
         })
     }
 }

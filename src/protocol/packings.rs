@@ -21,6 +21,9 @@ pub struct Packing {
     pub(super) genesis: Option<genesis::GenesisReport>,
     pub(super) steps: u64,
     pub(super) stop: StopReason,
+    /// Read from a store rather than made in this process.
+    #[serde(skip)]
+    pub(super) stored: bool,
 }
 
 /// Packings shared by the cases of a sweep, keyed by what genesis reads: the cases that vary
@@ -129,7 +132,10 @@ impl Packings {
         let file = self.file(params, &key);
         // A missing file, or one of another build or genesis, is made again.
         let made = match file.as_deref().and_then(|f| checkpoint::read(f, &key).ok()) {
-            Some(stored) => stored,
+            Some(stored) => Packing {
+                stored: true,
+                ..stored
+            },
             None => {
                 let made = pack(params, monitor)?;
                 if let Some(f) = &file {
