@@ -244,8 +244,8 @@ pub fn run(
 /// [`run`] into the folder of an earlier, unfinished run of the same sweep: a case whose
 /// `summary.json` says it completed is kept, a case with a checkpoint continues from it
 /// (the same bits as an uninterrupted case), and the others run again. A case whose folder
-/// holds a run of another scene than the case's now (`scene.resolved.ron`), or checkpoints
-/// that this build cannot continue, is cleared and runs again.
+/// holds a run of another scene than the case's now (`scene.resolved.ron`) is cleared and
+/// runs again.
 pub fn resume(
     scene: &Scene,
     path: &Path,
@@ -298,7 +298,7 @@ fn execute(
                         return CaseResult::from_run(case.clone(), folder, Ok(*done), secs);
                     }
                     Earlier::Interrupted => job::resume_here(&dir, every, monitor),
-                    Earlier::Stale => std::fs::remove_dir_all(&dir)
+                    Earlier::OtherScene => std::fs::remove_dir_all(&dir)
                         .map_err(|e| Error::io(&dir, e))
                         .and_then(|()| {
                             job::run_here(s, path, &dir, every, monitor, Some(&packings))
@@ -353,9 +353,8 @@ enum Earlier {
     Completed(Box<job::Summary>),
     /// A run of the case's scene with a checkpoint, continued.
     Interrupted,
-    /// A run of another scene (the sweep's scene changed since), or checkpoints that this
-    /// build cannot continue (another build's): cleared and run again.
-    Stale,
+    /// A run of another scene (the sweep's scene changed since), cleared and run again.
+    OtherScene,
 }
 
 impl Earlier {
@@ -363,17 +362,11 @@ impl Earlier {
         if !dir.join("scene.resolved.ron").exists() {
             Earlier::Nothing
         } else if !job::ran(dir, scene) {
-            Earlier::Stale
+            Earlier::OtherScene
         } else if let Some(done) = job::Summary::completed(dir, scene) {
             Earlier::Completed(Box::new(done))
         } else if job::checkpoint::specimen_path(dir).exists() {
-            let ours =
-                job::checkpoint::readable(&job::checkpoint::specimen_path(dir), &scene.to_ron());
-            if ours {
-                Earlier::Interrupted
-            } else {
-                Earlier::Stale
-            }
+            Earlier::Interrupted
         } else {
             Earlier::Nothing
         }

@@ -269,9 +269,6 @@ fn a_sweep_with_checkpoints_killed_outright_resumes_to_the_uninterrupted_cases()
     });
     child.kill().unwrap();
     child.wait().unwrap();
-    // A checkpoint this build cannot continue (another build's, or damaged): its case runs
-    // again from the start instead of failing.
-    std::fs::write(d.join("cut/case_001/checkpoint/specimen.bin"), b"not ours").unwrap();
     let resumed = sweep(&["--out", "cut", "--resume"]).output().unwrap();
     assert!(
         resumed.status.success(),

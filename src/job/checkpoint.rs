@@ -84,31 +84,15 @@ pub fn write<T: Serialize>(path: &Path, scene: &str, value: &T) -> Result<()> {
     std::fs::rename(&tmp, path).map_err(io)
 }
 
-/// Reads the checkpoint at `path`, refusing one written by another version or build, or for
-/// another scene than `scene`.
+/// Reads the checkpoint at `path`, refusing one written by another version or for another
+/// scene than `scene`.
 pub fn read<T: DeserializeOwned>(path: &Path, scene: &str) -> Result<T> {
     let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
-    let rest = state(&bytes, path, scene)?;
-    postcard::from_bytes(rest).map_err(|e| Error::Input {
-        path: path.to_path_buf(),
-        reason: format!("damaged checkpoint ({e})"),
-    })
-}
-
-/// Whether the checkpoint at `path` was written by this build for `scene` (its header; the
-/// state is only read by [`read`]).
-pub fn readable(path: &Path, scene: &str) -> bool {
-    std::fs::read(path).is_ok_and(|bytes| state(&bytes, path, scene).is_ok())
-}
-
-/// The state after the header of a checkpoint's `bytes` (read from `path`), if the header
-/// is this version's and build's, for `scene`.
-fn state<'a>(bytes: &'a [u8], path: &Path, scene: &str) -> Result<&'a [u8]> {
     let refuse = |reason: String| Error::Input {
         path: path.to_path_buf(),
         reason,
     };
-    let (header, rest): (Header, _) = postcard::take_from_bytes(bytes)
+    let (header, rest): (Header, _) = postcard::take_from_bytes(&bytes)
         .map_err(|e| refuse(format!("not a loess-dem checkpoint ({e})")))?;
     let ours = Header::of(scene);
     if (header.version.as_str(), header.format) != (ours.version.as_str(), ours.format) {
@@ -129,7 +113,7 @@ fn state<'a>(bytes: &'a [u8], path: &Path, scene: &str) -> Result<&'a [u8]> {
                 .into(),
         ));
     }
-    Ok(rest)
+    postcard::from_bytes(rest).map_err(|e| refuse(format!("damaged checkpoint ({e})")))
 }
 
 /// When a test writes a checkpoint: every so many minutes of wall time, every so much
