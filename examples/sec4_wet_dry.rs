@@ -187,12 +187,15 @@ fn draw(
             ),
             (&mut friction, |c: &CaseResult| c.friction_angle_deg),
         ] {
-            list.push(Series {
-                name: name.clone(),
-                points: ours(f),
-                style: Style::LineMarkers,
-                colour: j,
-            });
+            let points = ours(f);
+            if !points.is_empty() {
+                list.push(Series {
+                    name: name.clone(),
+                    points,
+                    style: Style::LineMarkers,
+                    colour: j,
+                });
+            }
         }
     }
     let chart = |title: &str, y: &str, series| Chart {
@@ -240,6 +243,10 @@ fn draw(
                 style: Style::Line,
                 colour: series.len(),
             });
+        }
+        // A density none of whose series has run yet (a partial --compare-only) has no panel.
+        if series.is_empty() {
+            continue;
         }
         panels.push(Chart {
             title: format!("ρd {} g/cm³, σ3 {s3} kPa", d.dry_density_g_cm3),
