@@ -103,7 +103,8 @@ pub fn read<T: DeserializeOwned>(path: &Path, scene: &str) -> Result<T> {
     }
     if header.build != ours.build {
         return Err(refuse(format!(
-            "written by a build of other code (source {}; this is {}): rerun the scene",
+            "written by a build of other code (source {}; this is {}): continue it with that \
+             build, or remove the folder and run the scene again",
             header.build, ours.build
         )));
     }
