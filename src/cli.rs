@@ -7,7 +7,6 @@ use loess_dem::output::progress::Bars;
 use loess_dem::protocol::Packings;
 use loess_dem::scene::{Scene, overrides, validate};
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
 
 /// loess-dem: 2D bonded-disc DEM of compacted loess (linear contact bond model with a bond rate).
 #[derive(Debug, Parser)]
@@ -48,11 +47,8 @@ pub enum Command {
         /// Clear a non-empty output folder first (without it, such a folder is refused).
         #[arg(long)]
         force: bool,
-        /// Keep generated packings in this folder, and take a packing from it when a later
-        /// run of this build asks for the same genesis (same seed, material, box, stiffness
-        /// and numerics): the run then skips genesis, with the same result.
-        #[arg(long, value_name = "DIR")]
-        packings: Option<PathBuf>,
+        #[command(flatten)]
+        store: PackingStore,
     },
     /// Continue an interrupted run from the checkpoints in its output folder; the result is
     /// the one the uninterrupted run gives.
@@ -97,11 +93,8 @@ pub enum Command {
         /// resumes its running cases where they were).
         #[arg(long, value_name = "EVERY")]
         checkpoint_every: Vec<String>,
-        /// Keep generated packings in this folder, and take a packing from it when a later
-        /// run of this build asks for the same genesis (same seed, material, box, stiffness
-        /// and numerics): the run then skips genesis, with the same result.
-        #[arg(long, value_name = "DIR")]
-        packings: Option<PathBuf>,
+        #[command(flatten)]
+        store: PackingStore,
     },
     /// Join the sweep.json of shard folders into one sweep.csv and sweep.json.
     Merge {
@@ -151,11 +144,8 @@ pub enum Command {
         /// one per shard).
         #[arg(long, value_name = "DIR")]
         from_sweep: Vec<PathBuf>,
-        /// Keep generated packings in this folder, and take a packing from it when a later
-        /// run of this build asks for the same genesis (same seed, material, box, stiffness
-        /// and numerics): the run then skips genesis, with the same result.
-        #[arg(long, value_name = "DIR")]
-        packings: Option<PathBuf>,
+        #[command(flatten)]
+        store: PackingStore,
     },
     /// The bond rate of a compacted loess after wet–dry cycles, from the laws fitted to the
     /// paper's Table 10, and the biaxial series run at it (paper §4).
@@ -199,8 +189,41 @@ pub enum Command {
     },
 }
 
+/// `--packings DIR`: where generated packings are kept across runs.
+#[derive(Debug, clap::Args)]
+pub struct PackingStore {
+    /// Keep generated packings in this folder, and take a packing from it when a later run
+    /// of this build asks for the same genesis (the same seed, material, box, generation
+    /// settings, stiffness, dashpots and numerics): the run then skips genesis, with the same
+    /// result.
+    #[arg(long, value_name = "DIR")]
+    packings: Option<PathBuf>,
+}
+
+/// Prints the library's warnings (`log::warn!`, e.g. a packing store that cannot be
+/// written) on stderr.
+struct Warnings;
+
+impl log::Log for Warnings {
+    fn enabled(&self, metadata: &log::Metadata) -> bool {
+        metadata.level() <= log::Level::Warn
+    }
+
+    fn log(&self, record: &log::Record) {
+        if self.enabled(record.metadata()) {
+            eprintln!("warning: {}", record.args());
+        }
+    }
+
+    fn flush(&self) {}
+}
+
 /// Runs the parsed command line.
 pub fn run(cli: Cli) -> Result<()> {
+    static WARNINGS: Warnings = Warnings;
+    if log::set_logger(&WARNINGS).is_ok() {
+        log::set_max_level(log::LevelFilter::Warn);
+    }
     match cli.command {
         Command::Run {
             scene,
@@ -211,7 +234,7 @@ pub fn run(cli: Cli) -> Result<()> {
             quiet,
             checkpoint_every,
             force,
-            packings,
+            store,
         } => {
             let mut s = load(&scene, &overrides)?;
             if let Some(seed) = seed {
@@ -222,7 +245,7 @@ pub fn run(cli: Cli) -> Result<()> {
                 threads,
                 checkpoint: job::checkpoint::Every::from_args(&checkpoint_every, &scene)?,
                 force,
-                packings: store(packings)?,
+                packings: Packings::store_at(store.packings.as_deref())?,
                 ..JobOptions::new(out_dir)
             };
             report(&options, quiet, |bars| job::run(&s, &scene, &options, bars))
@@ -249,14 +272,14 @@ pub fn run(cli: Cli) -> Result<()> {
             quiet,
             resume,
             checkpoint_every,
-            packings,
+            store,
         } => {
             let s = load(&scene, &overrides)?;
             let options = loess_dem::sweep::SweepOptions {
                 threads,
                 shard,
                 checkpoint: job::checkpoint::Every::from_args(&checkpoint_every, &scene)?,
-                packings: store(packings)?,
+                packings: Packings::store_at(store.packings.as_deref())?,
             };
             let out_dir = out.unwrap_or_else(|| Path::new("out").join(&s.name));
             install_interrupt_handler();
@@ -303,7 +326,7 @@ pub fn run(cli: Cli) -> Result<()> {
             force,
             write_start,
             from_sweep,
-            packings,
+            store,
         } => {
             let problem = loess_dem::calibrate::Problem::load(&calibration)?;
             if let Some(file) = write_start {
@@ -323,7 +346,7 @@ pub fn run(cli: Cli) -> Result<()> {
                 out: out.unwrap_or_else(|| Path::new("out/calibration").join(stem)),
                 force,
                 from_sweeps: from_sweep,
-                packings: store(packings)?,
+                packings: Packings::store_at(store.packings.as_deref())?,
             };
             install_interrupt_handler();
             let pool = job::thread_pool(threads, &calibration)?;
@@ -531,11 +554,6 @@ fn install_interrupt_handler() {
 }
 
 /// Reads a scene and applies the `--set` overrides.
-/// The packing store of a `--packings` folder, if one is given.
-fn store(dir: Option<PathBuf>) -> Result<Option<Arc<Packings>>> {
-    dir.map(|d| Packings::stored(d).map(Arc::new)).transpose()
-}
-
 fn load(path: &Path, assignments: &[String]) -> Result<Scene> {
     let mut scene = Scene::load(path)?;
     for a in assignments {

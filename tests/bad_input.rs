@@ -455,6 +455,16 @@ const CORPUS: &[Case] = &[
         &["limits.max_particles"],
     ),
     case("syntax error", "Scene(seed: 1,, )", &[], BAD, &["s.ron:1:"]),
+    Case {
+        command: "run",
+        ..case(
+            "packing store inside a file",
+            "Scene()",
+            &["--packings", "s.ron/store"],
+            BAD,
+            &["--packings", "s.ron/store", "folder"],
+        )
+    },
     case(
         "override of a variant not chosen",
         "Scene()",

@@ -224,5 +224,13 @@ fn a_stored_packing_is_the_genesis_bit_for_bit_and_a_damaged_one_is_made_again()
     // A damaged file (or one of another build) is generated again, and replaced.
     std::fs::write(files[0].path(), b"not a packing").unwrap();
     assert_eq!(from_store(&params, dir.path()), (own.clone(), true));
-    assert_eq!(from_store(&params, dir.path()), (own, false));
+    assert_eq!(from_store(&params, dir.path()), (own.clone(), false));
+    // A store that cannot be written (its folder replaced by a file) keeps nothing, and the
+    // run keeps its genesis.
+    let lost = dir.path().join("lost");
+    let store = protocol::Packings::stored(&lost).expect("the store folder is made");
+    std::fs::remove_dir(&lost).unwrap();
+    std::fs::write(&lost, b"").unwrap();
+    let (world, _) = protocol::prepare_shared(&params, &(), Some(&store)).expect("prepares");
+    assert_eq!(postcard::to_stdvec(&world).unwrap(), own);
 }

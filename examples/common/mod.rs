@@ -10,7 +10,6 @@ use loess_dem::protocol::Packings;
 use loess_dem::scene::{Scene, overrides};
 use loess_dem::sweep;
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
 
 /// Options of a paper example.
 #[derive(Debug, Parser)]
@@ -82,9 +81,10 @@ impl Args {
     pub fn sweep(&self, scene: &Scene, path: &Path, out: &Path) -> Result<sweep::SweepReport> {
         if self.compare_only {
             // Without a sweep.json (the sweep has not finished), the cases completed so far.
-            return match out.join("sweep.json").exists() {
-                true => sweep::read(out),
-                false => sweep::completed(scene, path, out),
+            return if out.join("sweep.json").exists() {
+                sweep::read(out)
+            } else {
+                sweep::completed(scene, path, out)
             };
         }
         let bars = Bars::new(self.quiet);
@@ -97,9 +97,7 @@ impl Args {
             threads: self.threads,
             shard: None,
             checkpoint: Every::from_args(&self.checkpoint_every, path)?,
-            packings: (self.packings.as_ref())
-                .map(|d| Packings::stored(d).map(Arc::new))
-                .transpose()?,
+            packings: Packings::store_at(self.packings.as_deref())?,
         };
         let result = run(scene, path, out, &options, &bars);
         bars.clear();

@@ -11,7 +11,7 @@ use crate::world::World;
 use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
 use std::hash::{DefaultHasher, Hash, Hasher};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
 
 /// The packed specimen before bonding, as genesis (or settling) left it.
@@ -48,11 +48,20 @@ impl Packings {
     /// replaced. Imported particle lists are only settled, and not stored.
     pub fn stored(dir: impl Into<PathBuf>) -> Result<Packings> {
         let dir = dir.into();
-        std::fs::create_dir_all(&dir).map_err(|e| Error::io(&dir, e))?;
+        std::fs::create_dir_all(&dir).map_err(|e| Error::Invalid {
+            path: dir.clone(),
+            field: "--packings".into(),
+            reason: format!("a packing store needs a folder it can make and write ({e})"),
+        })?;
         Ok(Packings {
             store: Some(dir),
             ..Packings::default()
         })
+    }
+
+    /// The store of a `--packings` folder, to share between runs, if a folder is given.
+    pub fn store_at(dir: Option<&Path>) -> Result<Option<Arc<Packings>>> {
+        dir.map(|d| Packings::stored(d).map(Arc::new)).transpose()
     }
 
     /// The store's file for genesis `key`, if there is a store and the packing is generated.
@@ -138,8 +147,10 @@ impl Packings {
             },
             None => {
                 let made = pack(params, monitor)?;
-                if let Some(f) = &file {
-                    checkpoint::write(f, &key, &made)?;
+                // A store that cannot take the packing (full, read-only) costs later runs a
+                // genesis, not this one its packing.
+                if let Some(Err(e)) = file.map(|f| checkpoint::write(&f, &key, &made)) {
+                    log::warn!("the packing store kept nothing: {e}");
                 }
                 made
             }
