@@ -131,6 +131,15 @@ fn shards_merge_into_the_single_machine_table_and_failures_are_kept() {
     };
     let so_far: Vec<_> = so_far.cases.iter().map(timeless).collect();
     assert_eq!(so_far, vec![timeless(&whole.cases[2])]);
+    // Case 2 at another bond rate is another scene: its folder's run is not its result.
+    let mut other = s.clone();
+    other.sweep.as_mut().unwrap().parameters[0].values = vec![1.0, 0.5];
+    assert!(
+        sweep::completed(&other, p, &folder)
+            .unwrap()
+            .cases
+            .is_empty()
+    );
     std::fs::rename(tmp.path().join("summary.json"), &summary).unwrap();
     std::fs::rename(tmp.path().join("sweep.json"), folder.join("sweep.json")).unwrap();
     for k in 0..2 {
