@@ -178,6 +178,8 @@ pub enum Command {
         /// Clear a non-empty output folder first.
         #[arg(long)]
         force: bool,
+        #[command(flatten)]
+        store: PackingStore,
     },
     /// Validate a scene and print what it derives, without running it.
     Check {
@@ -372,6 +374,7 @@ pub fn run(cli: Cli) -> Result<()> {
             threads,
             quiet,
             force,
+            store,
         } => {
             use loess_dem::calibrate::wet_dry;
             let laws = wet_dry::WetDry::paper();
@@ -414,6 +417,7 @@ pub fn run(cli: Cli) -> Result<()> {
             let options = JobOptions {
                 threads,
                 force,
+                packings: Packings::store_at(store.packings.as_deref())?,
                 ..JobOptions::new(out_dir)
             };
             report(&options, quiet, |bars| job::run(&s, &path, &options, bars))
