@@ -13,11 +13,13 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::{Duration, Instant};
 
-/// Layout version of the checkpoint files; with the program version, it must match.
+/// Layout version of the checkpoint files; with the program version and [`BUILD`], it must
+/// match.
 pub const FORMAT: u32 = 2;
 
-/// Fingerprint of the source (`src/`, `Cargo.lock`) this program was built from: any other
-/// build may step differently, so it continues from no checkpoint of this one.
+/// Fingerprint of what this program was built from (`src/`, `Cargo.toml`, `Cargo.lock`, the
+/// compiler and the target; `build.rs`): any other build may step differently, so it
+/// continues from no checkpoint of this one.
 pub const BUILD: &str = env!("LOESS_DEM_BUILD");
 
 /// What identifies a checkpoint's origin.

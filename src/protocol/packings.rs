@@ -27,7 +27,8 @@ pub struct Packing {
 }
 
 /// Packings shared by the cases of a sweep, keyed by what genesis reads: the cases that vary
-/// only the test, the bonds or the friction share one genesis (the same bits as their own).
+/// only the test, the bonds or the friction share one genesis (the same bits as their own);
+/// with a store ([`Packings::stored`]), later runs share it too.
 #[derive(Debug, Default)]
 pub struct Packings {
     slots: Mutex<HashMap<String, Arc<PackingSlot>>>,
