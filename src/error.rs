@@ -67,6 +67,10 @@ pub enum Error {
         /// What was detected, with the values.
         cause: String,
     },
+    /// A world whose state contradicts itself (its contact tables name bodies it does not
+    /// have), which the step refuses.
+    #[error("inconsistent world: {0}")]
+    State(String),
     /// SIGINT or SIGTERM stopped the job; its checkpoint lets `loess-dem resume` continue.
     #[error("interrupted at step {step}")]
     Interrupted {
@@ -117,9 +121,10 @@ impl Error {
             | Error::Invalid { .. }
             | Error::Input { .. }
             | Error::CsvFile { .. } => EXIT_BAD_INPUT,
-            Error::Generation(_) | Error::Instability { .. } | Error::Calibration(_) => {
-                EXIT_SIMULATION
-            }
+            Error::Generation(_)
+            | Error::Instability { .. }
+            | Error::State(_)
+            | Error::Calibration(_) => EXIT_SIMULATION,
             Error::CasesFailed { .. } => EXIT_PARTIAL,
             Error::Io { .. } => EXIT_IO,
             Error::Interrupted { .. } => EXIT_INTERRUPTED,

@@ -37,7 +37,7 @@ fn installed_bond_rate_is_exact_for_every_target() {
     for k in 0..=5 {
         let rate = 0.2 * k as f64;
         let mut w = world.clone();
-        w.contacts.iter_mut().for_each(|c| c.bond = Bond::None);
+        w.contacts.iter_mut().for_each(|(_, c)| c.bond = Bond::None);
         let counts = bonds::install(&mut w, &params.law, rate, gap);
         let n_c = counts.contacts_at_bonding as f64;
         let achieved = counts.installed as f64 / n_c;
@@ -48,8 +48,8 @@ fn installed_bond_rate_is_exact_for_every_target() {
         let bonded: Vec<(u32, u32)> = w
             .contacts
             .iter()
-            .filter(|c| c.is_bonded())
-            .map(|c| (c.i, c.j))
+            .filter(|(_, c)| c.is_bonded())
+            .map(|(p, _)| (p.i.0, p.j.0))
             .collect();
         assert_eq!(bonded.len(), counts.installed);
         assert!(
@@ -64,7 +64,7 @@ fn verlet_list_holds_every_pair_within_the_skin() {
     let params = common::params(&common::small_scene());
     let (world, _) = common::prepare(&params);
     let skin = params.numerics.skin_ratio * world.discs.mean_grain_radius();
-    let listed: Vec<(u32, u32)> = world.contacts.iter().map(|c| (c.i, c.j)).collect();
+    let listed: Vec<(u32, u32)> = world.contacts.iter().map(|(p, _)| (p.i.0, p.j.0)).collect();
     assert!(
         listed.windows(2).all(|w| w[0] < w[1]),
         "the table is sorted and unique"

@@ -52,7 +52,7 @@ fn lattice(local_damping: f64) -> (World, StepPipeline, loess_dem::step::StepPar
     let sp = step_params(&params, r);
     let mut pipeline = StepPipeline::new();
     pipeline.refresh(&mut world, &sp, 1e-9);
-    for c in &mut world.contacts {
+    for (_, c) in world.contacts.iter_mut() {
         let area = linear::bond_area(r, r);
         c.bond = Bond::Intact {
             gap0: 0.0,

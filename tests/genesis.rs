@@ -82,8 +82,8 @@ fn bonds_sit_on_contacts_and_start_stress_free() {
     // p0, round-off of `kn (overlap + gap0)`.
     let mean_force = params.generation.stress * 2.0 * mean_radius;
     let discs = &world.discs.discs;
-    for c in world.contacts.iter().filter(|c| c.is_bonded()) {
-        let g = geometry::disc_disc(&discs[c.i as usize], &discs[c.j as usize]);
+    for (p, c) in world.contacts.iter().filter(|(_, c)| c.is_bonded()) {
+        let g = geometry::disc_disc(&discs[p.i.index()], &discs[p.j.index()]);
         let f = law::evaluate(&mut c.clone(), &g, 0.0, 0);
         assert!(
             f.normal.abs() < 1e-9 * mean_force && f.shear == 0.0,

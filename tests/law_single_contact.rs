@@ -54,7 +54,7 @@ fn bonded(c: &mut Contact) {
 fn normal_force_is_kn_times_overlap() {
     for overlap in [1e-7, 1e-6, 5e-6] {
         let (a, b) = pair(-overlap);
-        let mut c = law::disc_pair(&law(), 0, 1, &a, &b, 0.5);
+        let mut c = law::disc_pair(&law(), &a, &b, 0.5);
         assert!((c.kn - kn_expected()).abs() < 1e-9 * kn_expected());
         assert!((c.ks - kn_expected() / KRATIO).abs() < 1e-9 * kn_expected());
         let f = law::evaluate(&mut c, &geometry::disc_disc(&a, &b), DT, 0);
@@ -71,7 +71,7 @@ fn normal_force_is_kn_times_overlap() {
 #[test]
 fn unbonded_pair_carries_no_tension() {
     let (a, b) = pair(1e-7);
-    let mut c = law::disc_pair(&law(), 0, 1, &a, &b, 0.5);
+    let mut c = law::disc_pair(&law(), &a, &b, 0.5);
     let f = law::evaluate(&mut c, &geometry::disc_disc(&a, &b), DT, 0);
     assert_eq!((f.normal, f.shear), (0.0, 0.0));
 }
@@ -80,7 +80,7 @@ fn unbonded_pair_carries_no_tension() {
 /// the force after the break.
 fn pull_apart(step: f64) -> (f64, law::ContactForce, BreakMode) {
     let (a, mut b) = pair(0.0);
-    let mut c = law::disc_pair(&law(), 0, 1, &a, &b, 0.5);
+    let mut c = law::disc_pair(&law(), &a, &b, 0.5);
     bonded(&mut c);
     let mut max_tension: f64 = 0.0;
     for _ in 0..100_000 {
@@ -118,7 +118,7 @@ fn bonded_pair_breaks_in_shear_at_cb_shears_times_area_then_obeys_coulomb() {
     let strength = law().cb_shears * area;
     let overlap = 1e-6;
     let (mut a, b) = pair(-overlap);
-    let mut c = law::disc_pair(&law(), 0, 1, &a, &b, 0.5);
+    let mut c = law::disc_pair(&law(), &a, &b, 0.5);
     bonded(&mut c);
     // Slide A along −y, i.e. B along +t relative to A, 0.1 % of the strength per step.
     a.vel = Vec2::new(0.0, -1e-3 * strength / (c.ks * DT));
@@ -152,7 +152,7 @@ fn bonded_pair_breaks_in_shear_at_cb_shears_times_area_then_obeys_coulomb() {
 fn unbonded_pair_slides_at_fric_times_normal_force() {
     let overlap = 2e-6;
     let (mut a, b) = pair(-overlap);
-    let mut c = law::disc_pair(&law(), 0, 1, &a, &b, 0.5);
+    let mut c = law::disc_pair(&law(), &a, &b, 0.5);
     // 20,000 steps of ks·v·dt slide 2 mm·s⁻¹·2 ms: far past the slip limit.
     a.vel = Vec2::new(0.0, 1e-2);
     let mut last = law::ContactForce::default();
@@ -173,7 +173,7 @@ fn unbonded_pair_slides_at_fric_times_normal_force() {
 fn bond_across_a_gap_is_stress_free_at_that_gap() {
     let gap = 3e-6;
     let (a, mut b) = pair(gap);
-    let mut c = law::disc_pair(&law(), 0, 1, &a, &b, 0.5);
+    let mut c = law::disc_pair(&law(), &a, &b, 0.5);
     let area = linear::bond_area(RA, RB);
     c.bond = Bond::Intact {
         gap0: gap,
@@ -192,7 +192,7 @@ fn direct_stiffnesses_are_used_as_given() {
     let mut l = law();
     l.stiffness = StiffnessModel::Direct { kn: 1e8, ks: 2.5e7 };
     let (a, b) = pair(-1e-6);
-    let c = law::disc_pair(&l, 0, 1, &a, &b, 0.5);
+    let c = law::disc_pair(&l, &a, &b, 0.5);
     assert_eq!((c.kn, c.ks), (1e8, 2.5e7));
     let mut c = c;
     let f = law::evaluate(&mut c, &geometry::disc_disc(&a, &b), DT, 0);

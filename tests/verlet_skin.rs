@@ -50,7 +50,7 @@ fn a_pair_bonded_across_a_gap_spinning_rigidly_has_no_shear() {
         d.vel = Vec2::new(-omega * x.y, omega * x.x);
         d.omega = omega;
     }
-    let mut c = law::disc_pair(&law, 0, 1, &a, &b, 0.5);
+    let mut c = law::disc_pair(&law, &a, &b, 0.5);
     c.bond = Bond::Intact {
         gap0: gap,
         tension: 1e9,

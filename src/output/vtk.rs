@@ -172,7 +172,7 @@ fn contacts(world: &World) -> PolyDataPiece {
     let shown: Vec<_> = world
         .contacts
         .iter()
-        .filter(|c| c.force_n != 0.0 || c.force_s != 0.0 || c.bond != Bond::None)
+        .filter(|(_, c)| c.force_n != 0.0 || c.force_s != 0.0 || c.bond != Bond::None)
         .collect();
     let state = |b: &Bond| match b {
         Bond::None => bond_state::NONE,
@@ -192,7 +192,7 @@ fn contacts(world: &World) -> PolyDataPiece {
         lines: Some(VertexNumbers::XML {
             connectivity: shown
                 .iter()
-                .flat_map(|c| [u64::from(c.i), u64::from(c.j)])
+                .flat_map(|(p, _)| [u64::from(p.i.0), u64::from(p.j.0)])
                 .collect(),
             offsets: (1..=shown.len() as u64).map(|k| 2 * k).collect(),
         }),
@@ -202,11 +202,15 @@ fn contacts(world: &World) -> PolyDataPiece {
             point: Vec::new(),
             cell: vec![
                 Attribute::scalars("force_n", 1)
-                    .with_data(shown.iter().map(|c| c.force_n).collect::<Vec<_>>()),
+                    .with_data(shown.iter().map(|(_, c)| c.force_n).collect::<Vec<_>>()),
                 Attribute::scalars("force_s", 1)
-                    .with_data(shown.iter().map(|c| c.force_s).collect::<Vec<_>>()),
-                Attribute::scalars("bond", 1)
-                    .with_data(shown.iter().map(|c| state(&c.bond)).collect::<Vec<_>>()),
+                    .with_data(shown.iter().map(|(_, c)| c.force_s).collect::<Vec<_>>()),
+                Attribute::scalars("bond", 1).with_data(
+                    shown
+                        .iter()
+                        .map(|(_, c)| state(&c.bond))
+                        .collect::<Vec<_>>(),
+                ),
             ],
         },
     }

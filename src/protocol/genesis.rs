@@ -15,7 +15,7 @@ use crate::step::{StepParams, StepPipeline};
 use crate::step::{law, neighbours};
 use crate::units::to_kpa;
 use crate::world::World;
-use crate::world::contacts::Contact;
+use crate::world::contacts::{Contact, DiscId};
 use crate::world::discs::Disc;
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
@@ -195,14 +195,14 @@ impl RadiusServo {
 fn stress_and_stiffness(world: &World) -> (f64, f64) {
     let discs = &world.discs.discs;
     let (mut stress, mut stiffness) = (0.0, 0.0);
-    for c in world.contacts.iter().filter(|c| c.force_n > 0.0) {
-        let (a, b) = (&discs[c.i as usize], &discs[c.j as usize]);
+    for (p, c) in world.contacts.iter().filter(|(_, c)| c.force_n > 0.0) {
+        let (a, b) = (&discs[p.i.index()], &discs[p.j.index()]);
         let l = (b.pos - a.pos).norm();
         stress += c.force_n * l;
         stiffness += law::stiffness(c).normal * (a.radius + b.radius).powi(2);
     }
-    for c in world.wall_contacts.iter().filter(|c| c.force_n > 0.0) {
-        let r = discs[c.j as usize].radius;
+    for (p, c) in world.wall_contacts.iter().filter(|(_, c)| c.force_n > 0.0) {
+        let r = discs[p.j.index()].radius;
         stress += c.force_n * r;
         stiffness += law::stiffness(c).normal * r * r;
     }
@@ -218,19 +218,19 @@ pub fn mean_stress(world: &World) -> f64 {
 /// Contacts of each grain that carry force or a bond, walls included.
 pub fn contacts_per_grain(world: &World) -> Vec<u32> {
     let mut n = vec![0u32; world.discs.grains];
-    for c in world
+    for (p, _) in world
         .contacts
         .iter()
-        .filter(|c| c.force_n > 0.0 || c.is_bonded())
+        .filter(|(_, c)| c.force_n > 0.0 || c.is_bonded())
     {
-        for k in [c.i as usize, c.j as usize] {
+        for k in [p.i.index(), p.j.index()] {
             if let Some(x) = n.get_mut(k) {
                 *x += 1;
             }
         }
     }
-    for c in world.wall_contacts.iter().filter(|c| c.force_n > 0.0) {
-        n[c.j as usize] += 1;
+    for (p, _) in world.wall_contacts.iter().filter(|(_, c)| c.force_n > 0.0) {
+        n[p.j.index()] += 1;
     }
     n
 }
@@ -581,8 +581,8 @@ fn grow_floaters(
     let counts = contacts_per_grain(world);
     let discs = &world.discs.discs;
     let mut gap = vec![f64::INFINITY; counts.len()];
-    for c in &world.contacts {
-        let (i, j) = (c.i as usize, c.j as usize);
+    for p in world.contacts.pairs() {
+        let (i, j) = (p.i.index(), p.j.index());
         if j < gap.len() {
             let g = (discs[j].pos - discs[i].pos).norm() - discs[i].radius - discs[j].radius;
             gap[i] = gap[i].min(g);
@@ -639,9 +639,9 @@ fn settle_properties(world: &mut World, params: &Params) {
 /// before and after a change of the radii must be made alike.
 fn rebuild_contacts(world: &mut World, law: &ContactLaw, radii: &[f64]) {
     let discs = &world.discs.discs;
-    let sized = |k: u32| Disc {
-        radius: radii[k as usize],
-        ..discs[k as usize]
+    let sized = |k: DiscId| Disc {
+        radius: radii[k.index()],
+        ..discs[k.index()]
     };
     let keep_history = |c: &mut Contact, fresh: Contact| {
         *c = Contact {
@@ -651,11 +651,11 @@ fn rebuild_contacts(world: &mut World, law: &ContactLaw, radii: &[f64]) {
             ..fresh
         }
     };
-    for c in &mut world.contacts {
-        let (a, b) = (sized(c.i), sized(c.j));
-        keep_history(c, law::disc_pair(law, c.i, c.j, &a, &b, c.mu));
+    for (p, c) in world.contacts.iter_mut() {
+        let (a, b) = (sized(p.i), sized(p.j));
+        keep_history(c, law::disc_pair(law, &a, &b, c.mu));
     }
-    for c in &mut world.wall_contacts {
-        keep_history(c, law::wall_pair(law, c.i, c.j, &sized(c.j), c.mu));
+    for (p, c) in world.wall_contacts.iter_mut() {
+        keep_history(c, law::wall_pair(law, &sized(p.j), c.mu));
     }
 }

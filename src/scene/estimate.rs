@@ -12,7 +12,8 @@ const SECONDS_PER_DISC_STEP: f64 = 100.0e-9;
 /// Bytes of one disc with its share of the contacts: state, force, Verlet reference, Rapier
 /// collider, about three pairs.
 fn bytes_per_disc() -> usize {
-    7 * 8 + 3 * 8 + 3 * 8 + 400 + 3 * std::mem::size_of::<crate::world::contacts::Contact>()
+    use crate::world::contacts::{Contact, Pair};
+    7 * 8 + 3 * 8 + 3 * 8 + 400 + 3 * (size_of::<Contact>() + size_of::<Pair>())
 }
 
 /// A run's needs, estimated from its parameters.

@@ -13,13 +13,13 @@ use rand::seq::SliceRandom;
 /// table must already hold every pair within `gap`. Returns the bond counts.
 pub fn install(world: &mut World, law: &ContactLaw, rate: f64, gap: f64) -> BondCounts {
     let discs = &world.discs;
-    let mut candidates: Vec<(usize, f64)> = world
-        .contacts
+    let (pairs, contacts) = world.contacts.records_mut();
+    let mut candidates: Vec<(usize, f64)> = pairs
         .iter()
         .enumerate()
-        .filter(|(_, c)| discs.is_grain(c.i as usize) && discs.is_grain(c.j as usize))
-        .map(|(k, c)| {
-            let (a, b) = (&discs.discs[c.i as usize], &discs.discs[c.j as usize]);
+        .filter(|(_, p)| discs.is_grain(p.i.index()) && discs.is_grain(p.j.index()))
+        .map(|(k, p)| {
+            let (a, b) = (&discs.discs[p.i.index()], &discs.discs[p.j.index()]);
             (k, (b.pos - a.pos).norm() - a.radius - b.radius)
         })
         .filter(|&(_, g)| g < gap)
@@ -31,10 +31,10 @@ pub fn install(world: &mut World, law: &ContactLaw, rate: f64, gap: f64) -> Bond
         ..BondCounts::default()
     };
     for &(k, g) in &candidates[..target] {
-        let c = &mut world.contacts[k];
+        let (p, c) = (pairs[k], &mut contacts[k]);
         let area = bond_area(
-            discs.discs[c.i as usize].radius,
-            discs.discs[c.j as usize].radius,
+            discs.discs[p.i.index()].radius,
+            discs.discs[p.j.index()].radius,
         );
         // Stress-free at installation: its reference is the pair's gap (or overlap, g < 0)
         // now, and its forces start from zero (SPEC §2).

@@ -10,7 +10,7 @@ use super::law::{self, ContactForce};
 use super::{CHUNK, worth_splitting};
 use crate::math::{Vec2, perp};
 use crate::world::Wrench;
-use crate::world::contacts::{BondCounts, Contact};
+use crate::world::contacts::{BondCounts, Contact, ContactTable, Pair, WallId};
 use crate::world::discs::Disc;
 use crate::world::walls::WallSet;
 use rayon::prelude::*;
@@ -23,8 +23,8 @@ pub struct PairForce {
     torque_b: f64,
 }
 
-/// The first overlap beyond the limit, as `(i, j, overlap / smaller radius)`.
-pub type Violation = Option<(u32, u32, f64)>;
+/// The first overlap beyond the limit, as its pair and `overlap / smaller radius`.
+pub type Violation = Option<(Pair, f64)>;
 
 /// What a part of the table found, merged in table order.
 #[derive(Debug, Clone, Copy, Default)]
@@ -43,9 +43,6 @@ impl Findings {
     }
 }
 
-/// What identifies a contact table: refresh count, length, first and last keys.
-type TableStamp = (u64, usize, (u32, u32), (u32, u32));
-
 /// The disc–disc pass and its scratch.
 ///
 /// Part `t` of the table holds the contacts whose disc A (the smaller index) lies in block
@@ -63,11 +60,12 @@ pub struct DiscPass {
     shared_sums: Vec<Wrench>,
 }
 
-/// The cut of one table into parts, rebuilt when the table or the number of parts changes
-/// (the table only changes at a neighbour refresh).
+/// The cut of one table into parts, rebuilt when the table's pairs or the number of parts
+/// change (the pairs only change at a neighbour refresh).
 #[derive(Debug, Default)]
 struct Layout {
-    built_for: Option<(TableStamp, usize)>,
+    /// The table's revision and the number of parts.
+    built_for: Option<(u64, usize)>,
     /// Part `t` covers discs `disc_cut[t]..disc_cut[t + 1]`.
     disc_cut: Vec<usize>,
     /// and contacts `contact_cut[t]..contact_cut[t + 1]`.
@@ -82,9 +80,10 @@ struct Layout {
     entries: Vec<u32>,
 }
 
-/// One part's share of the pass: its contacts, their slots in the buffer, and its block of
-/// discs' forces.
+/// One part's share of the pass: its pairs and their records, their slots in the buffer,
+/// and its block of discs' forces.
 struct Part<'a> {
+    pairs: &'a [Pair],
     contacts: &'a mut [Contact],
     buffer: &'a mut [PairForce],
     forces: &'a mut [Wrench],
@@ -97,41 +96,52 @@ impl DiscPass {
     /// into one part per thread of the current rayon pool when that is worth it
     /// (`worth_splitting`), else it is one part. Returns the first overlap beyond
     /// `max_overlap` of the smaller radius, in table order.
+    ///
+    /// Panics unless the table names only these discs and `forces` holds one per disc (what
+    /// [`World::check_tables`](crate::world::World::check_tables) tells beforehand): the pass
+    /// then reads the discs and forces without bounds checks.
     #[allow(clippy::too_many_arguments)]
     pub fn run(
         &mut self,
         discs: &[Disc],
-        contacts: &mut [Contact],
-        refreshes: u64,
+        contacts: &mut ContactTable,
         forces: &mut [Wrench],
         bonds: &mut BondCounts,
         dt: f64,
         step: u64,
         max_overlap: f64,
     ) -> Violation {
+        assert!(
+            contacts.disc_bound() <= discs.len() && forces.len() == discs.len(),
+            "the disc pass needs a table within the discs and one force per disc"
+        );
         let parts = if worth_splitting(contacts.len()) {
             rayon::current_num_threads().min(contacts.len() / CHUNK)
         } else {
             1
         };
-        self.layout.fit(discs.len(), contacts, refreshes, parts);
+        self.layout.fit(discs.len(), contacts, parts);
         let layout = &self.layout;
-        self.pair_forces
-            .resize(contacts.len(), PairForce::default());
+        let (pairs, records) = contacts.records_mut();
+        self.pair_forces.resize(pairs.len(), PairForce::default());
         let shared = &layout.shared;
+        // SAFETY: the table's discs are within `discs` and `forces` (asserted above), and the
+        // layout was fitted to these pairs and as many discs, so each part's pairs are the
+        // ones whose disc A lies in its block of forces.
         let found = if parts == 1 {
             let whole = Part {
-                contacts,
+                pairs,
+                contacts: records,
                 buffer: &mut self.pair_forces,
                 forces,
                 first_disc: 0,
             };
-            whole.run::<false>(discs, shared, dt, step, max_overlap)
+            unsafe { whole.run::<false>(discs, shared, dt, step, max_overlap) }
         } else {
             layout
-                .split(contacts, &mut self.pair_forces, forces)
+                .split(pairs, records, &mut self.pair_forces, forces)
                 .into_par_iter()
-                .map(|p| p.run::<true>(discs, shared, dt, step, max_overlap))
+                .map(|p| unsafe { p.run::<true>(discs, shared, dt, step, max_overlap) })
                 .reduce(Findings::default, Findings::then)
         };
         layout.sum_shared(&self.pair_forces, &mut self.shared_sums, forces);
@@ -144,7 +154,12 @@ impl Part<'_> {
     /// Evaluates the part's contacts in table order: an own disc's forces are added as each
     /// contact is done; a contact with a shared disc also leaves its forces in the buffer.
     /// `SPLIT` is false for the whole table as one part, which shares no disc.
-    fn run<const SPLIT: bool>(
+    ///
+    /// # Safety
+    /// Every pair's discs index `discs` and `shared`; every pair's disc A, and disc B unless
+    /// it is shared, lies in the part's block of forces (`first_disc..` for `forces.len()`
+    /// discs): a part of a [`Layout`] fitted to the table, or the whole table as one part.
+    unsafe fn run<const SPLIT: bool>(
         self,
         discs: &[Disc],
         shared: &[bool],
@@ -153,79 +168,81 @@ impl Part<'_> {
         max_overlap: f64,
     ) -> Findings {
         let Part {
+            pairs,
             contacts,
             buffer,
             forces,
             first_disc,
         } = self;
         forces.fill(Wrench::default());
-        evaluate(discs, contacts, dt, step, max_overlap, |k, c, p| {
-            let (i, j) = (c.i as usize, c.j as usize);
+        let block = first_disc..first_disc + forces.len();
+        let own = |d: usize| {
+            debug_assert!(block.contains(&d));
+            d - first_disc
+        };
+        let emit = |k: usize, pair: Pair, f: Option<PairForce>| {
+            let (i, j) = (pair.i.index(), pair.j.index());
             let (shared_i, shared_j) = if SPLIT {
-                (shared[i], shared[j])
+                // SAFETY: the pair's discs index `shared` (this function's contract).
+                unsafe { (*shared.get_unchecked(i), *shared.get_unchecked(j)) }
             } else {
                 (false, false)
             };
             if shared_i || shared_j {
-                buffer[k] = p.unwrap_or_default();
+                buffer[k] = f.unwrap_or_default();
             }
-            let Some(p) = p else { return };
+            let Some(f) = f else { return };
+            // SAFETY: an own disc of the pair lies in the part's block (the contract).
             if !shared_j {
-                let w = &mut forces[j - first_disc];
-                w.force += p.force;
-                w.torque -= p.torque_b;
+                let w = unsafe { forces.get_unchecked_mut(own(j)) };
+                w.force += f.force;
+                w.torque -= f.torque_b;
             }
             if !shared_i {
-                let w = &mut forces[i - first_disc];
-                w.force -= p.force;
-                w.torque -= p.torque_a;
+                let w = unsafe { forces.get_unchecked_mut(own(i)) };
+                w.force -= f.force;
+                w.torque -= f.torque_a;
             }
-        })
+        };
+        // SAFETY: the pairs' discs index `discs` (the contract).
+        unsafe { evaluate(discs, pairs, contacts, dt, step, max_overlap, emit) }
     }
 }
 
 impl Layout {
     /// Rebuilds the cut if the table or the number of parts is not the one it was built for.
-    fn fit(&mut self, discs: usize, contacts: &[Contact], refreshes: u64, parts: usize) {
-        let key = |c: Option<&Contact>| c.map_or((0, 0), Contact::key);
-        let stamp = (
-            refreshes,
-            contacts.len(),
-            key(contacts.first()),
-            key(contacts.last()),
-        );
-        if self.built_for == Some((stamp, parts)) && self.shared.len() == discs {
+    /// The table's pairs are sorted with `i < j` ([`ContactTable`]'s invariant), so the
+    /// contacts of a block of discs A are a run of the table.
+    fn fit(&mut self, discs: usize, table: &ContactTable, parts: usize) {
+        if self.built_for == Some((table.revision(), parts)) && self.shared.len() == discs {
             return;
         }
-        debug_assert!(
-            contacts.is_sorted_by_key(Contact::key) && contacts.iter().all(|c| c.i < c.j),
-            "the disc pass needs the table sorted by (i, j), with i < j"
-        );
+        let pairs = table.pairs();
         // Blocks of discs cut at the A disc of every `len / parts`-th contact.
         self.disc_cut = vec![0; parts + 1];
         self.disc_cut[parts] = discs;
         for t in 1..parts {
-            let at = contacts[t * contacts.len() / parts].i as usize;
+            let at = pairs[t * pairs.len() / parts].i.index();
             self.disc_cut[t] = at.max(self.disc_cut[t - 1]);
         }
         self.contact_cut = (self.disc_cut.iter())
-            .map(|&d| contacts.partition_point(|c| (c.i as usize) < d))
+            .map(|&d| pairs.partition_point(|p| p.i.index() < d))
             .collect();
         // A disc B beyond its contact's block is shared; a disc A never is by this contact.
         self.shared = vec![false; discs];
         for t in 0..parts {
-            for c in &contacts[self.contact_cut[t]..self.contact_cut[t + 1]] {
-                if c.j as usize >= self.disc_cut[t + 1] {
-                    self.shared[c.j as usize] = true;
+            for p in &pairs[self.contact_cut[t]..self.contact_cut[t + 1]] {
+                if p.j.index() >= self.disc_cut[t + 1] {
+                    self.shared[p.j.index()] = true;
                 }
             }
         }
-        self.index_shared(contacts);
-        self.built_for = Some((stamp, parts));
+        self.index_shared(pairs);
+        self.built_for = Some((table.revision(), parts));
     }
 
     /// Lists, for every shared disc, the contacts it takes part in, in table order.
-    fn index_shared(&mut self, contacts: &[Contact]) {
+    fn index_shared(&mut self, pairs: &[Pair]) {
         const OWN: u32 = u32::MAX;
         let mut slot = vec![OWN; self.shared.len()];
         self.shared_discs.clear();
@@ -233,10 +250,10 @@ impl Layout {
             slot[d] = self.shared_discs.len() as u32;
             self.shared_discs.push(d as u32);
         }
-        let ends = |c: &Contact| [(c.i, 0), (c.j, 1)].map(|(d, is_b)| (slot[d as usize], is_b));
+        let ends = |p: &Pair| [(p.i, 0), (p.j, 1)].map(|(d, is_b)| (slot[d.index()], is_b));
         self.start = vec![0; self.shared_discs.len() + 1];
-        for c in contacts {
-            for (s, _) in ends(c).into_iter().filter(|(s, _)| *s != OWN) {
+        for p in pairs {
+            for (s, _) in ends(p).into_iter().filter(|(s, _)| *s != OWN) {
                 self.start[s as usize + 1] += 1;
             }
         }
@@ -245,8 +262,8 @@ impl Layout {
         }
         let mut next = self.start.clone();
         self.entries = vec![0; *self.start.last().unwrap_or(&0) as usize];
-        for (k, c) in contacts.iter().enumerate() {
-            for (s, is_b) in ends(c).into_iter().filter(|(s, _)| *s != OWN) {
+        for (k, p) in pairs.iter().enumerate() {
+            for (s, is_b) in ends(p).into_iter().filter(|(s, _)| *s != OWN) {
                 let n = &mut next[s as usize];
                 self.entries[*n as usize] = 2 * k as u32 + is_b;
                 *n += 1;
@@ -257,6 +274,7 @@ impl Layout {
     /// The parts' disjoint slices of the table, the buffer and the forces.
     fn split<'a>(
         &self,
+        mut pairs: &'a [Pair],
         mut contacts: &'a mut [Contact],
         mut buffer: &'a mut [PairForce],
         mut forces: &'a mut [Wrench],
@@ -265,11 +283,13 @@ impl Layout {
         for t in 0..self.disc_cut.len() - 1 {
             let n_c = self.contact_cut[t + 1] - self.contact_cut[t];
             let n_d = self.disc_cut[t + 1] - self.disc_cut[t];
+            let (p, p_rest) = pairs.split_at(n_c);
             let (c, c_rest) = std::mem::take(&mut contacts).split_at_mut(n_c);
             let (b, b_rest) = std::mem::take(&mut buffer).split_at_mut(n_c);
             let (f, f_rest) = std::mem::take(&mut forces).split_at_mut(n_d);
-            (contacts, buffer, forces) = (c_rest, b_rest, f_rest);
+            (pairs, contacts, buffer, forces) = (p_rest, c_rest, b_rest, f_rest);
             parts.push(Part {
+                pairs: p,
                 contacts: c,
                 buffer: b,
                 forces: f,
@@ -314,20 +334,27 @@ impl Layout {
     }
 }
 
-/// The first phase on one run of contacts: each contact's geometry and law, handed to `emit`
-/// with its index in the run (`None`: no force).
+/// Each contact of a run of the table: its geometry and law, handed to `emit` with its index
+/// in the run and its pair (`None`: no force).
+///
+/// # Safety
+/// Every pair's discs index `discs`.
 #[inline(always)]
-fn evaluate(
+unsafe fn evaluate(
     discs: &[Disc],
+    pairs: &[Pair],
     contacts: &mut [Contact],
     dt: f64,
     step: u64,
     max_overlap: f64,
-    mut emit: impl FnMut(usize, &Contact, Option<PairForce>),
+    mut emit: impl FnMut(usize, Pair, Option<PairForce>),
 ) -> Findings {
     let mut found = Findings::default();
-    for (k, c) in contacts.iter_mut().enumerate() {
-        let (a, b) = (&discs[c.i as usize], &discs[c.j as usize]);
+    for (k, (&pair, c)) in pairs.iter().zip(contacts.iter_mut()).enumerate() {
+        let (i, j) = (pair.i.index(), pair.j.index());
+        debug_assert!(i < discs.len() && j < discs.len());
+        // SAFETY: the pair's discs index `discs` (this function's contract).
+        let (a, b) = unsafe { (discs.get_unchecked(i), discs.get_unchecked(j)) };
         let s = geometry::separation(a, b);
         let r_min = if a.radius < b.radius {
             a.radius
@@ -335,11 +362,11 @@ fn evaluate(
             b.radius
         };
         if s.overlap > max_overlap * r_min && found.violation.is_none() {
-            found.violation = Some((c.i, c.j, s.overlap / r_min));
+            found.violation = Some((pair, s.overlap / r_min));
         }
         if !law::carries_force(c, s.overlap) {
             law::release(c);
-            emit(k, c, None);
+            emit(k, pair, None);
             continue;
         }
         let g = s.geometry(a, b);
@@ -347,7 +374,7 @@ fn evaluate(
         if let Some(mode) = f.broke {
             found.breaks.record(mode);
         }
-        emit(k, c, pair_force(&g, &f));
+        emit(k, pair, pair_force(&g, &f));
     }
     found
 }
@@ -367,7 +394,7 @@ fn pair_force(g: &ContactGeometry, f: &ContactForce) -> Option<PairForce> {
 pub fn wall_pass(
     discs: &[Disc],
     walls: &mut WallSet,
-    contacts: &mut [Contact],
+    contacts: &mut ContactTable<WallId>,
     forces: &mut [Wrench],
     dt: f64,
     step: u64,
@@ -377,9 +404,10 @@ pub fn wall_pass(
         w.stiffness = 0.0;
         w.damping = 0.0;
     }
-    for c in contacts.iter_mut() {
-        let wall = &mut walls.walls[c.i as usize];
-        let disc = &discs[c.j as usize];
+    for (pair, c) in contacts.iter_mut() {
+        let wall = &mut walls.walls[pair.i.index()];
+        let j = pair.j.index();
+        let disc = &discs[j];
         let Some(g) = geometry::wall_disc(wall, disc) else {
             law::release(c);
             continue;
@@ -387,7 +415,6 @@ pub fn wall_pass(
         let Some(p) = pair_force(&g, &law::evaluate(c, &g, dt, step)) else {
             continue;
         };
-        let j = c.j as usize;
         forces[j].force += p.force;
         forces[j].torque -= p.torque_b;
         wall.force -= p.force;

@@ -14,6 +14,7 @@ pub mod servo;
 
 use crate::error::{Error, Result};
 use crate::params::{ContactLaw, ServoParams};
+use crate::world::contacts::{Contact, Pair, WallId};
 use crate::world::{World, Wrench};
 use neighbours::{BroadPhase, PairKinds};
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -168,6 +169,7 @@ impl StepPipeline {
         if neighbours::needs_refresh(world, params.skin) {
             self.refresh(world, params, params.skin);
         }
+        world.check_tables().map_err(Error::State)?;
         if world.clock.dt == 0.0 || world.clock.step.is_multiple_of(DT_EVERY) {
             world.clock.dt = params
                 .fixed_dt
@@ -179,7 +181,6 @@ impl StepPipeline {
         let overlap = self.disc_pass.run(
             &world.discs.discs,
             &mut world.contacts,
-            world.verlet.refreshes,
             &mut world.forces,
             &mut world.bonds,
             dt,
@@ -229,10 +230,10 @@ impl StepPipeline {
         self.timings = times;
         world.clock.step += 1;
         world.clock.time += dt;
-        if let Some((i, j, ratio)) = overlap {
+        if let Some((pair, ratio)) = overlap {
             return Err(Error::Instability {
                 step,
-                body: format!("discs {i} and {j}"),
+                body: format!("discs {} and {}", pair.i, pair.j),
                 cause: format!(
                     "overlap is {ratio:.3} of the smaller radius (limit {}); {}",
                     params.max_overlap_ratio,
@@ -271,12 +272,12 @@ pub fn critical_dt(world: &World, law: &ContactLaw) -> f64 {
     let mut k = vec![0.0f64; discs.len()];
     let mut k_rot = vec![0.0f64; discs.len()];
     // In contact now (overlapping, by the positions) or held by a bond.
-    let touching = |c: &&crate::world::contacts::Contact| {
-        let (a, b) = (&discs[c.i as usize], &discs[c.j as usize]);
+    let touching = |(p, c): &(Pair, &Contact)| {
+        let (a, b) = (&discs[p.i.index()], &discs[p.j.index()]);
         c.is_bonded() || (b.pos - a.pos).norm_squared() < (a.radius + b.radius).powi(2)
     };
-    for c in world.contacts.iter().filter(touching) {
-        let (i, j) = (c.i as usize, c.j as usize);
+    for (p, c) in world.contacts.iter().filter(touching) {
+        let (i, j) = (p.i.index(), p.j.index());
         let s = law::stiffness(c);
         k[i] += s.max();
         k[j] += s.max();
@@ -284,11 +285,11 @@ pub fn critical_dt(world: &World, law: &ContactLaw) -> f64 {
         k_rot[j] += s.shear * discs[j].radius.powi(2);
     }
     let walls = &world.walls.walls;
-    let on_wall = |c: &&crate::world::contacts::Contact| {
-        geometry::wall_query(&walls[c.i as usize], &discs[c.j as usize], 0.0).is_some()
+    let on_wall = |(p, _): &(Pair<WallId>, &Contact)| {
+        geometry::wall_query(&walls[p.i.index()], &discs[p.j.index()], 0.0).is_some()
     };
-    for c in world.wall_contacts.iter().filter(on_wall) {
-        let (j, s) = (c.j as usize, law::stiffness(c));
+    for (p, c) in world.wall_contacts.iter().filter(on_wall) {
+        let (j, s) = (p.j.index(), law::stiffness(c));
         k[j] += s.max();
         k_rot[j] += s.shear * discs[j].radius.powi(2);
     }

@@ -3,14 +3,15 @@
 //! Discs and walls are parentless Rapier colliders mirrored from the [`World`]. On a refresh
 //! (when the skin demands it) their poses are pushed to Rapier, `BroadPhaseBvh::update` reports
 //! the pairs whose boxes, loosened by half the skin, overlap, and the pairs closer than the skin
-//! are merged into the world's sorted contact tables, history kept. Rapier's solver and narrow
-//! phase are never called (see `RAPIER_NOTES.md`).
+//! are merged into the world's contact tables, history kept
+//! ([`ContactTable::merge`](crate::world::contacts::ContactTable::merge)). Rapier's solver and
+//! narrow phase are never called (see `RAPIER_NOTES.md`).
 
 use crate::math::to_glam;
 use crate::params::ContactLaw;
 use crate::step::{geometry, law};
 use crate::world::World;
-use crate::world::contacts::Contact;
+use crate::world::contacts::{DiscId, Pair, WallId};
 use crate::world::discs::DiscSet;
 use rapier2d_f64::dynamics::{IntegrationParameters, RigidBodySet};
 use rapier2d_f64::geometry::{
@@ -154,12 +155,12 @@ impl PairKinds {
 /// change of `kinds` or of the walls' friction between stages.
 pub fn set_friction(world: &mut World, kinds: &PairKinds) {
     let discs = &world.discs;
-    for c in &mut world.contacts {
-        c.mu = kinds.disc_friction(discs, c.i as usize, c.j as usize);
+    for (p, c) in world.contacts.iter_mut() {
+        c.mu = kinds.disc_friction(discs, p.i.index(), p.j.index());
     }
     let walls = &world.walls.walls;
-    for c in &mut world.wall_contacts {
-        c.mu = walls[c.i as usize].friction;
+    for (p, c) in world.wall_contacts.iter_mut() {
+        c.mu = walls[p.i.index()].friction;
     }
 }
 
@@ -174,8 +175,8 @@ pub fn refresh(
 ) {
     bp.update(world, range);
     let discs = &world.discs;
-    let mut disc_pairs: Vec<Contact> = Vec::with_capacity(world.contacts.len() + 16);
-    let mut wall_pairs: Vec<Contact> = Vec::with_capacity(world.wall_contacts.len() + 16);
+    let mut disc_pairs = Vec::with_capacity(world.contacts.len() + 16);
+    let mut wall_pairs = Vec::with_capacity(world.wall_contacts.len() + 16);
     // Grain–membrane contacts carry the membrane's normal dashpot.
     let membrane_law = ContactLaw {
         viscous_normal: kinds.membrane_damping,
@@ -196,21 +197,27 @@ pub fn refresh(
                     &membrane_law
                 };
                 let mu = kinds.disc_friction(discs, a, b);
-                disc_pairs.push(law::disc_pair(pair_law, a as u32, b as u32, da, db, mu));
+                let pair = Pair {
+                    i: DiscId::of(a),
+                    j: DiscId::of(b),
+                };
+                disc_pairs.push((pair, law::disc_pair(pair_law, da, db, mu)));
             }
         } else if a < bp.discs {
             let wall = &world.walls.walls[b - bp.discs];
             let disc = &discs.discs[a];
             if wall.active && discs.is_grain(a) && geometry::wall_query(wall, disc, range).is_some()
             {
-                let w = (b - bp.discs) as u32;
-                wall_pairs.push(law::wall_pair(law, w, a as u32, disc, wall.friction));
+                let pair = Pair {
+                    i: WallId((b - bp.discs) as u32),
+                    j: DiscId::of(a),
+                };
+                wall_pairs.push((pair, law::wall_pair(law, disc, wall.friction)));
             }
         }
     }
-    wall_pairs.sort_unstable_by_key(Contact::key);
-    world.contacts = merge(&world.contacts, disc_pairs);
-    world.wall_contacts = merge(&world.wall_contacts, wall_pairs);
+    world.contacts.merge(disc_pairs);
+    world.wall_contacts.merge(wall_pairs);
     let v = &mut world.verlet;
     v.disc_ref.clear();
     v.disc_ref.extend(discs.discs.iter().map(|d| d.pos));
@@ -222,26 +229,6 @@ pub fn refresh(
     v.max_disc_move = 0.0;
     v.max_growth = 0.0;
     v.refreshes += 1;
-}
-
-/// Merges the sorted fresh pairs with the old table: a pair found in both keeps its old
-/// record (history); an old intact bond is kept even when out of range.
-fn merge(old: &[Contact], fresh: Vec<Contact>) -> Vec<Contact> {
-    let mut out = Vec::with_capacity(fresh.len());
-    let mut o = old.iter().peekable();
-    for f in fresh {
-        while let Some(prev) = o.next_if(|p| p.key() < f.key()) {
-            if prev.is_bonded() {
-                out.push(*prev);
-            }
-        }
-        match o.next_if(|p| p.key() == f.key()) {
-            Some(prev) => out.push(*prev),
-            None => out.push(f),
-        }
-    }
-    out.extend(o.filter(|p| p.is_bonded()).copied());
-    out
 }
 
 /// Whether the skin demands a refresh: two discs, each moved and grown by at most

@@ -1,7 +1,86 @@
-//! The persistent contact table: one record per neighbour pair, sorted, carrying the contact's
-//! properties and history (shear force, bond state).
+//! The persistent contact tables: one record per neighbour pair, sorted by pair, carrying the
+//! contact's properties and history (shear force, bond state). The pairs and the records are
+//! two arrays of one [`ContactTable`], so that a pass changes the records while the pairs,
+//! which its cut and its reads rely on, stay as the table built them.
 
 use serde::{Deserialize, Serialize};
+use std::fmt;
+use std::sync::atomic::{AtomicU64, Ordering};
+
+/// A disc's index in the world's disc set.
+#[derive(
+    Debug, Clone, Copy, Default, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize,
+)]
+#[serde(transparent)]
+pub struct DiscId(pub u32);
+
+/// A wall's index in the world's wall set.
+#[derive(
+    Debug, Clone, Copy, Default, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize,
+)]
+#[serde(transparent)]
+pub struct WallId(pub u32);
+
+/// The index type of a contact's first body: a disc, or a wall.
+pub trait BodyId: Copy + Ord + fmt::Debug {
+    /// Whether the first body is a disc too, so that a pair is ordered `i < j`.
+    const DISC: bool;
+    /// Its index in its set.
+    fn index(self) -> usize;
+}
+
+impl BodyId for DiscId {
+    const DISC: bool = true;
+    #[inline(always)]
+    fn index(self) -> usize {
+        DiscId::index(self)
+    }
+}
+
+impl BodyId for WallId {
+    const DISC: bool = false;
+    #[inline(always)]
+    fn index(self) -> usize {
+        WallId::index(self)
+    }
+}
+
+impl DiscId {
+    /// The id of disc `k`.
+    #[inline(always)]
+    pub fn of(k: usize) -> Self {
+        DiscId(k as u32)
+    }
+
+    /// Its index in the disc set.
+    #[inline(always)]
+    pub fn index(self) -> usize {
+        self.0 as usize
+    }
+}
+
+impl WallId {
+    /// Its index in the wall set.
+    #[inline(always)]
+    pub fn index(self) -> usize {
+        self.0 as usize
+    }
+}
+
+impl fmt::Display for DiscId {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        self.0.fmt(f)
+    }
+}
+
+/// The two bodies of a contact: disc–disc (`i < j`) or wall–disc (`i` the wall, `j` the disc).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+pub struct Pair<A = DiscId> {
+    /// First body: the disc of smaller index, or the wall.
+    pub i: A,
+    /// Second body, a disc.
+    pub j: DiscId,
+}
 
 /// How a bond broke.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -36,13 +115,9 @@ pub enum Bond {
     },
 }
 
-/// One neighbour pair: disc–disc (`i < j`, disc indices) or wall–disc (`i` wall, `j` disc).
+/// One contact's properties and history, as the contact law reads and advances them.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Contact {
-    /// First body (smaller disc index, or the wall index).
-    pub i: u32,
-    /// Second body (a disc index).
-    pub j: u32,
     /// Normal stiffness [N/m].
     pub kn: f64,
     /// Shear stiffness [N/m].
@@ -67,11 +142,205 @@ impl Contact {
     pub fn is_bonded(&self) -> bool {
         matches!(self.bond, Bond::Intact { .. })
     }
+}
 
-    /// Sort key `(i, j)`.
+/// A sorted table of contacts, disc–disc (`ContactTable<DiscId>`) or wall–disc
+/// (`ContactTable<WallId>`): the pairs strictly increasing (so one record per pair), `i < j`
+/// between discs, and one record per pair in a second array. Only the table changes its
+/// pairs, by a [`merge`](Self::merge), so what it knows of them (the largest disc index, a
+/// revision) holds until then; a table read from a file is checked on the way in.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(
+    try_from = "Records<A>",
+    bound(deserialize = "A: BodyId + Deserialize<'de>")
+)]
+pub struct ContactTable<A = DiscId> {
+    pairs: Vec<Pair<A>>,
+    contacts: Vec<Contact>,
+    /// One past the largest disc index of any pair (0 when empty).
+    disc_bound: usize,
+    /// One past the largest first-body index (0 when empty).
+    first_bound: usize,
+    /// Unique in the process to this set of pairs (a clone shares it).
+    revision: u64,
+}
+
+/// A table as it is written: the pairs and their records.
+#[derive(Serialize, Deserialize)]
+struct Records<A> {
+    pairs: Vec<Pair<A>>,
+    contacts: Vec<Contact>,
+}
+
+/// A table written from borrowed arrays, the same fields as [`Records`].
+#[derive(Serialize)]
+struct RecordsRef<'a, A> {
+    pairs: &'a [Pair<A>],
+    contacts: &'a [Contact],
+}
+
+impl<A: BodyId + Serialize> Serialize for ContactTable<A> {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        RecordsRef {
+            pairs: &self.pairs,
+            contacts: &self.contacts,
+        }
+        .serialize(s)
+    }
+}
+
+impl<A: BodyId> TryFrom<Records<A>> for ContactTable<A> {
+    type Error = String;
+
+    fn try_from(r: Records<A>) -> Result<Self, String> {
+        if r.pairs.len() != r.contacts.len() {
+            return Err(format!(
+                "contact table of {} pairs but {} records",
+                r.pairs.len(),
+                r.contacts.len()
+            ));
+        }
+        check_order(&r.pairs)?;
+        Ok(Self::from_sorted(r.pairs, r.contacts))
+    }
+}
+
+/// Whether `pairs` are strictly increasing, and ordered `i < j` between discs.
+fn check_order<A: BodyId>(pairs: &[Pair<A>]) -> Result<(), String> {
+    if let Some(k) = pairs.windows(2).position(|w| w[0] >= w[1]) {
+        return Err(format!(
+            "contact table out of order at pair {}: {:?} after {:?}",
+            k + 1,
+            pairs[k + 1],
+            pairs[k]
+        ));
+    }
+    if A::DISC
+        && let Some(p) = pairs.iter().find(|p| p.i.index() >= p.j.index())
+    {
+        return Err(format!("contact pair {p:?} is not ordered i < j"));
+    }
+    Ok(())
+}
+
+impl<A: BodyId> Default for ContactTable<A> {
+    fn default() -> Self {
+        Self::from_sorted(Vec::new(), Vec::new())
+    }
+}
+
+impl<A: BodyId> PartialEq for ContactTable<A> {
+    fn eq(&self, other: &Self) -> bool {
+        self.pairs == other.pairs && self.contacts == other.contacts
+    }
+}
+
+/// A revision no table of this process has had.
+fn new_revision() -> u64 {
+    static NEXT: AtomicU64 = AtomicU64::new(1);
+    NEXT.fetch_add(1, Ordering::Relaxed)
+}
+
+impl<A: BodyId> ContactTable<A> {
+    /// A table of pairs already in order (checked in debug builds).
+    fn from_sorted(pairs: Vec<Pair<A>>, contacts: Vec<Contact>) -> Self {
+        debug_assert!(check_order(&pairs).is_ok() && pairs.len() == contacts.len());
+        let bound = |max: Option<usize>| max.map_or(0, |m| m + 1);
+        ContactTable {
+            disc_bound: bound(pairs.iter().map(|p| p.j.index()).max()),
+            first_bound: bound(pairs.iter().map(|p| p.i.index()).max()),
+            revision: new_revision(),
+            pairs,
+            contacts,
+        }
+    }
+
+    /// Merges the fresh records of a neighbour refresh (one per pair, in any order): a pair
+    /// found in both keeps its old record (history); an old intact bond is kept even when its
+    /// pair is not among the fresh ones; every other old record is dropped.
+    pub fn merge(&mut self, mut fresh: Vec<(Pair<A>, Contact)>) {
+        fresh.sort_unstable_by_key(|(p, _)| *p);
+        let mut pairs = Vec::with_capacity(fresh.len());
+        let mut contacts = Vec::with_capacity(fresh.len());
+        let mut keep = |p: Pair<A>, c: Contact| {
+            pairs.push(p);
+            contacts.push(c);
+        };
+        let old = self.pairs.iter().copied();
+        let mut old = old.zip(self.contacts.iter().copied()).peekable();
+        for (p, c) in fresh {
+            while let Some((q, prev)) = old.next_if(|(q, _)| *q < p) {
+                if prev.is_bonded() {
+                    keep(q, prev);
+                }
+            }
+            match old.next_if(|(q, _)| *q == p) {
+                Some((_, prev)) => keep(p, prev),
+                None => keep(p, c),
+            }
+        }
+        old.filter(|(_, c)| c.is_bonded())
+            .for_each(|(q, c)| keep(q, c));
+        *self = Self::from_sorted(pairs, contacts);
+    }
+
+    /// Number of records.
     #[inline]
-    pub fn key(&self) -> (u32, u32) {
-        (self.i, self.j)
+    pub fn len(&self) -> usize {
+        self.pairs.len()
+    }
+
+    /// Whether the table holds no record.
+    #[inline]
+    pub fn is_empty(&self) -> bool {
+        self.pairs.is_empty()
+    }
+
+    /// The pairs, in order.
+    #[inline]
+    pub fn pairs(&self) -> &[Pair<A>] {
+        &self.pairs
+    }
+
+    /// The records, in the pairs' order.
+    #[inline]
+    pub fn contacts(&self) -> &[Contact] {
+        &self.contacts
+    }
+
+    /// The pairs, and the records to change.
+    #[inline]
+    pub fn records_mut(&mut self) -> (&[Pair<A>], &mut [Contact]) {
+        (&self.pairs, &mut self.contacts)
+    }
+
+    /// Each pair with its record, in order.
+    pub fn iter(&self) -> impl DoubleEndedIterator<Item = (Pair<A>, &Contact)> + '_ {
+        self.pairs.iter().copied().zip(&self.contacts)
+    }
+
+    /// Each pair with its record to change, in order.
+    pub fn iter_mut(&mut self) -> impl DoubleEndedIterator<Item = (Pair<A>, &mut Contact)> + '_ {
+        self.pairs.iter().copied().zip(&mut self.contacts)
+    }
+
+    /// One past the largest disc index of any pair: the table reads discs `0..disc_bound()`.
+    #[inline]
+    pub fn disc_bound(&self) -> usize {
+        self.disc_bound
+    }
+
+    /// One past the largest first-body index of any pair.
+    #[inline]
+    pub fn first_bound(&self) -> usize {
+        self.first_bound
+    }
+
+    /// Unique in this process to the table's current pairs: a layout built for one revision
+    /// fits every table that has it.
+    #[inline]
+    pub fn revision(&self) -> u64 {
+        self.revision
     }
 }
 

@@ -11,7 +11,7 @@ pub mod walls;
 use crate::math::Vec2;
 use crate::params::THICKNESS;
 use crate::step::law;
-use contacts::{BondCounts, Contact};
+use contacts::{BondCounts, Contact, ContactTable, DiscId, WallId};
 use discs::DiscSet;
 use membrane::Membrane;
 use rand_chacha::ChaCha8Rng;
@@ -110,9 +110,9 @@ pub struct World {
     /// The membrane, when on.
     pub membrane: Option<Membrane>,
     /// Disc–disc neighbour pairs, sorted by `(i, j)`.
-    pub contacts: Vec<Contact>,
+    pub contacts: ContactTable<DiscId>,
     /// Wall–disc neighbour pairs, sorted by `(wall, disc)`.
-    pub wall_contacts: Vec<Contact>,
+    pub wall_contacts: ContactTable<WallId>,
     /// Bond bookkeeping.
     pub bonds: BondCounts,
     /// Per-disc force accumulators, cleared at the start of every step.
@@ -134,8 +134,8 @@ impl World {
             discs,
             walls,
             membrane: None,
-            contacts: Vec::new(),
-            wall_contacts: Vec::new(),
+            contacts: ContactTable::default(),
+            wall_contacts: ContactTable::default(),
             bonds: BondCounts::default(),
             forces: Vec::new(),
             clock: Clock::default(),
@@ -146,6 +146,30 @@ impl World {
             verlet: VerletState::default(),
             rng,
         }
+    }
+
+    /// Whether the contact tables name only bodies the world has: what the step's passes
+    /// rely on to read discs and walls unchecked. An error names the first table that does
+    /// not, e.g. one read from a damaged file.
+    pub fn check_tables(&self) -> std::result::Result<(), String> {
+        let (discs, walls) = (self.discs.len(), self.walls.walls.len());
+        let beyond = |table: &str, kind: &str, bound: usize, n: usize| {
+            Err(format!(
+                "the {table} table names {kind} {}, but the world has {n} {kind}s",
+                bound - 1
+            ))
+        };
+        let (pairs, walled) = (&self.contacts, &self.wall_contacts);
+        if pairs.disc_bound() > discs {
+            return beyond("disc–disc contact", "disc", pairs.disc_bound(), discs);
+        }
+        if walled.disc_bound() > discs {
+            return beyond("wall contact", "disc", walled.disc_bound(), discs);
+        }
+        if walled.first_bound() > walls {
+            return beyond("wall contact", "wall", walled.first_bound(), walls);
+        }
+        Ok(())
     }
 
     /// Height between the platen faces [m].
@@ -227,8 +251,8 @@ impl World {
     pub fn grain_contacts(&self) -> usize {
         self.contacts
             .iter()
-            .filter(|c| {
-                self.discs.is_grain(c.j as usize) && (Self::carries_force(c) || c.is_bonded())
+            .filter(|(p, c)| {
+                self.discs.is_grain(p.j.index()) && (Self::carries_force(c) || c.is_bonded())
             })
             .count()
     }
@@ -241,8 +265,9 @@ impl World {
         let unbalanced: f64 = self.forces[..grains].iter().map(|w| w.force.norm()).sum();
         let (sum, count) = self
             .contacts
+            .contacts()
             .iter()
-            .chain(&self.wall_contacts)
+            .chain(self.wall_contacts.contacts())
             .filter(|c| Self::carries_force(c))
             .fold((0.0, 0usize), |(s, n), c| (s + c.force_n.abs(), n + 1));
         let mean_contact = if count > 0 { sum / count as f64 } else { 0.0 };
@@ -262,8 +287,9 @@ impl World {
     /// law counts it ([`law::elastic_energy`]).
     pub fn elastic_energy(&self) -> f64 {
         self.contacts
+            .contacts()
             .iter()
-            .chain(&self.wall_contacts)
+            .chain(self.wall_contacts.contacts())
             .map(law::elastic_energy)
             .sum()
     }

@@ -67,22 +67,20 @@ pub fn elastic_energy(c: &Contact) -> f64 {
 
 /// A fresh disc–disc record: stiffness by [`linear::stiffness`], friction `mu`, dashpots from
 /// the reduced mass; unbonded and without history.
-pub fn disc_pair(law: &ContactLaw, i: u32, j: u32, a: &Disc, b: &Disc, mu: f64) -> Contact {
+pub fn disc_pair(law: &ContactLaw, a: &Disc, b: &Disc, mu: f64) -> Contact {
     let (kn, ks) = linear::stiffness(&law.stiffness, a.radius, Some(b.radius));
     let reduced_mass = a.mass * b.mass / (a.mass + b.mass);
-    record(law, i, j, kn, ks, mu, reduced_mass)
+    record(law, kn, ks, mu, reduced_mass)
 }
 
 /// A fresh wall–disc record (`L = R` in the deformability method).
-pub fn wall_pair(law: &ContactLaw, wall: u32, j: u32, disc: &Disc, mu: f64) -> Contact {
+pub fn wall_pair(law: &ContactLaw, disc: &Disc, mu: f64) -> Contact {
     let (kn, ks) = linear::stiffness(&law.stiffness, disc.radius, None);
-    record(law, wall, j, kn, ks, mu, disc.mass)
+    record(law, kn, ks, mu, disc.mass)
 }
 
-fn record(law: &ContactLaw, i: u32, j: u32, kn: f64, ks: f64, mu: f64, mass: f64) -> Contact {
+fn record(law: &ContactLaw, kn: f64, ks: f64, mu: f64, mass: f64) -> Contact {
     Contact {
-        i,
-        j,
         kn,
         ks,
         mu,
