@@ -44,19 +44,19 @@ pub struct MaterialParams {
     pub bands: Vec<Band>,
 }
 
-/// One size band [m].
+/// One size band \[m\].
 #[derive(Debug, Clone, Copy)]
 pub struct Band {
-    /// Smallest diameter [m].
+    /// Smallest diameter \[m\].
     pub d_min: f64,
-    /// Largest diameter [m].
+    /// Largest diameter \[m\].
     pub d_max: f64,
     /// Number fraction of the band.
     pub fraction: f64,
 }
 
 impl MaterialParams {
-    /// Mean diameter D of Eq. 7: band mid-points weighted by the fractions [m].
+    /// Mean diameter D of Eq. 7: band mid-points weighted by the fractions \[m\].
     pub fn mean_diameter(&self) -> f64 {
         self.bands
             .iter()
@@ -64,7 +64,7 @@ impl MaterialParams {
             .sum()
     }
 
-    /// Smallest diameter of the distribution [m].
+    /// Smallest diameter of the distribution \[m\].
     pub fn min_diameter(&self) -> f64 {
         self.bands
             .iter()
@@ -72,7 +72,7 @@ impl MaterialParams {
             .fold(f64::INFINITY, f64::min)
     }
 
-    /// Largest diameter of the distribution [m].
+    /// Largest diameter of the distribution \[m\].
     pub fn max_diameter(&self) -> f64 {
         self.bands.iter().map(|b| b.d_max).fold(0.0, f64::max)
     }
@@ -81,11 +81,11 @@ impl MaterialParams {
 /// Specimen box and where its particles come from.
 #[derive(Debug, Clone)]
 pub struct SpecimenParams {
-    /// Width [m].
+    /// Width \[m\].
     pub width: f64,
-    /// Height [m].
+    /// Height \[m\].
     pub height: f64,
-    /// Explicit particles `(centre, radius)` [m], or `None` to generate.
+    /// Explicit particles `(centre, radius)` \[m\], or `None` to generate.
     pub particles: Option<Vec<(Vec2, f64)>>,
     /// Grain friction of an imported packing's relaxation.
     pub relax_friction: f64,
@@ -94,7 +94,7 @@ pub struct SpecimenParams {
 /// Material genesis in SI (SPEC §1).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GenerationParams {
-    /// Isotropic stress p0 held by the radius servo [Pa].
+    /// Isotropic stress p0 held by the radius servo \[Pa\].
     pub stress: f64,
     /// Relative error of the mean stress that counts as p0.
     pub stress_tolerance: f64,
@@ -114,7 +114,7 @@ pub struct GenerationParams {
     pub fixed_rotation: bool,
 }
 
-/// Out-of-plane thickness of every disc [m] (PFC 2D convention, SPEC §1).
+/// Out-of-plane thickness of every disc \[m\] (PFC 2D convention, SPEC §1).
 pub const THICKNESS: f64 = 1.0;
 
 /// How contact spring stiffnesses are set.
@@ -122,7 +122,7 @@ pub const THICKNESS: f64 = 1.0;
 pub enum StiffnessModel {
     /// `kn = Emod A_c / L`, `ks = kn / kratio` (SPEC §2).
     Deformability {
-        /// Effective modulus [Pa].
+        /// Effective modulus \[Pa\].
         emod: f64,
         /// kn / ks.
         kratio: f64,
@@ -143,9 +143,9 @@ pub struct ContactLaw {
     pub stiffness: StiffnessModel,
     /// Coulomb friction coefficient between grains.
     pub fric: f64,
-    /// Tensile bond strength as a stress [Pa].
+    /// Tensile bond strength as a stress \[Pa\].
     pub cb_tens: f64,
-    /// Shear bond strength as a stress [Pa].
+    /// Shear bond strength as a stress \[Pa\].
     pub cb_shears: f64,
     /// Normal dashpot, fraction of critical damping (0 = off).
     pub viscous_normal: f64,
@@ -169,7 +169,7 @@ pub struct BondingParams {
 pub enum LateralParams {
     /// Membrane of disc chains.
     Membrane {
-        /// Membrane disc radius [m].
+        /// Membrane disc radius \[m\].
         radius: f64,
         /// Lateral link stiffness [N/m].
         link_stiffness: f64,
@@ -199,7 +199,7 @@ pub struct BoundaryParams {
 pub struct ProtocolParams {
     /// Test kind.
     pub test: TestKind,
-    /// Confining pressures [Pa].
+    /// Confining pressures \[Pa\].
     pub confining: Vec<f64>,
     /// Platen speed [m/s].
     pub loading_rate: f64,
@@ -239,7 +239,7 @@ pub struct ServoParams {
 pub struct NumericsParams {
     /// dt / dt_critical.
     pub dt_safety: f64,
-    /// A fixed time step [s], overriding the automatic one.
+    /// A fixed time step \[s\], overriding the automatic one.
     pub fixed_dt: Option<f64>,
     /// Verlet skin as a fraction of the mean radius.
     pub skin_ratio: f64,

@@ -38,19 +38,19 @@ pub struct CaseResult {
     pub case: Case,
     /// Its output folder, relative to the sweep's.
     pub folder: String,
-    /// Confining pressures that finished [kPa].
+    /// Confining pressures that finished \[kPa\].
     pub confining_kpa: Vec<f64>,
-    /// Strength at each of them [kPa].
+    /// Strength at each of them \[kPa\].
     pub strength_kpa: Vec<f64>,
-    /// Modulus of the first test [kPa].
+    /// Modulus of the first test \[kPa\].
     pub modulus_kpa: Option<f64>,
-    /// Mohr–Coulomb cohesion [kPa].
+    /// Mohr–Coulomb cohesion \[kPa\].
     pub cohesion_kpa: Option<f64>,
     /// Mohr–Coulomb friction angle [°].
     pub friction_angle_deg: Option<f64>,
     /// R² of the Mohr–Coulomb fit.
     pub r2: Option<f64>,
-    /// Wall-clock time of the case [s].
+    /// Wall-clock time of the case \[s\].
     pub wall_seconds: f64,
     /// The error that stopped the case, if any.
     pub error: Option<String>,

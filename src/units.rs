@@ -8,22 +8,22 @@ pub const MM: f64 = 1.0e-3;
 /// Density of water ρw [kg/m³], the unit of the specific gravity.
 pub const WATER_DENSITY: f64 = 1.0e3;
 
-/// A stress [Pa] in kPa.
+/// A stress \[Pa\] in kPa.
 pub fn to_kpa(pa: f64) -> f64 {
     pa / KPA
 }
 
-/// A stress [kPa] in Pa.
+/// A stress \[kPa\] in Pa.
 pub fn from_kpa(kpa: f64) -> f64 {
     kpa * KPA
 }
 
-/// A length [m] in mm.
+/// A length \[m\] in mm.
 pub fn to_mm(m: f64) -> f64 {
     m / MM
 }
 
-/// A length [mm] in m.
+/// A length \[mm\] in m.
 pub fn from_mm(mm: f64) -> f64 {
     mm * MM
 }

@@ -75,18 +75,27 @@ fn a_table_read_from_a_file_is_checked() {
     ]);
     let text = ron::to_string(&table).unwrap();
     let back: ContactTable = ron::from_str(&text).unwrap();
-    assert!(back == table && back.disc_bound() == 3, "a valid table reads back");
+    assert!(
+        back == table && back.disc_bound() == 3,
+        "a valid table reads back"
+    );
     let bad = |from: &str, to: &str, expect: &str| {
         let edited = text.replacen(from, to, 1);
         assert_ne!(edited, text, "the edit `{from}` → `{to}` applies");
-        let e = ron::from_str::<ContactTable>(&edited).unwrap_err().to_string();
+        let e = ron::from_str::<ContactTable>(&edited)
+            .unwrap_err()
+            .to_string();
         assert!(e.contains(expect), "`{from}` → `{to}`: {e}");
     };
     // The second pair (0, 2) becomes (0, 0): out of order, then (0, 1) → (2, 1): i > j.
     bad("(i:0,j:2)", "(i:0,j:0)", "out of order");
     bad("(i:0,j:1)", "(i:2,j:3)", "out of order");
     bad("(i:0,j:2)", "(i:2,j:2)", "not ordered i < j");
-    bad("(i:0,j:2)]", "(i:0,j:2),(i:0,j:3)]", "3 pairs but 2 records");
+    bad(
+        "(i:0,j:2)]",
+        "(i:0,j:2),(i:0,j:3)]",
+        "3 pairs but 2 records",
+    );
 }
 
 #[test]

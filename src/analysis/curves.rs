@@ -21,9 +21,9 @@ pub const SOFTENING_DROP: f64 = 0.01;
 /// Strength of a curve.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Strength {
-    /// Deviatoric stress at failure [kPa].
+    /// Deviatoric stress at failure \[kPa\].
     pub strength_kpa: f64,
-    /// Measured axial stress σ1 at failure [kPa].
+    /// Measured axial stress σ1 at failure \[kPa\].
     pub sigma1_kpa: f64,
     /// Axial strain at failure.
     pub strain: f64,
@@ -57,7 +57,7 @@ pub fn strength(records: &[Record]) -> Option<Strength> {
     )
 }
 
-/// Modulus [kPa]: slope of a least-squares line of `q − q0` against the axial strain over the
+/// Modulus \[kPa\]: slope of a least-squares line of `q − q0` against the axial strain over the
 /// records before the curve first reaches `window[1]` of the strength, from the first reaching
 /// `window[0]` of it (q0 is the deviator at the start of shearing).
 pub fn modulus(records: &[Record], strength_kpa: f64, window: [f64; 2]) -> Option<f64> {

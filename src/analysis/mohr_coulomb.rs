@@ -6,15 +6,15 @@ use serde::{Deserialize, Serialize};
 /// Cohesion and friction angle of a least-squares envelope.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct MohrCoulomb {
-    /// Cohesion c [kPa].
+    /// Cohesion c \[kPa\].
     pub cohesion_kpa: f64,
-    /// Friction angle φ [degrees].
+    /// Friction angle φ \[degrees\].
     pub friction_angle_deg: f64,
     /// R² of the line σ1f = a σ3 + b.
     pub r2: f64,
 }
 
-/// Fits `σ1f = a σ3 + b` to `(σ3, σ1f)` pairs [kPa]; `φ = 2 atan(√a) − 90°`, `c = b / (2√a)`.
+/// Fits `σ1f = a σ3 + b` to `(σ3, σ1f)` pairs \[kPa\]; `φ = 2 atan(√a) − 90°`, `c = b / (2√a)`.
 /// Refuses, with the reason, fewer than three pressures, pressures that span less than
 /// [`MIN_SPAN_KPA`] (the slope would be noise over a vanishing difference) and a strength that
 /// does not rise with σ3 (`a <= 0`: no friction angle).
@@ -63,6 +63,6 @@ pub fn fit(points: &[(f64, f64)]) -> Result<MohrCoulomb, String> {
     })
 }
 
-/// Smallest span of the confining pressures that a fit accepts [kPa] (the scene's pressures
+/// Smallest span of the confining pressures that a fit accepts \[kPa\] (the scene's pressures
 /// must differ by at least as much).
 pub const MIN_SPAN_KPA: f64 = crate::scene::validate::MIN_PRESSURE_GAP_KPA;

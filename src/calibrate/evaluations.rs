@@ -16,9 +16,9 @@ pub struct Evaluation {
     pub seed: u64,
     /// Its misfit (docs/calibration.md; [`super::misfit::FAILED`] for a failed run).
     pub misfit: f64,
-    /// Strength at each lab confining pressure [kPa] (`None` for a failed run).
+    /// Strength at each lab confining pressure \[kPa\] (`None` for a failed run).
     pub strength_kpa: Vec<Option<f64>>,
-    /// Wall-clock time [s].
+    /// Wall-clock time \[s\].
     pub wall_seconds: f64,
     /// The error of a failed run, or `None`.
     pub error: Option<String>,

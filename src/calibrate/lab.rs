@@ -21,7 +21,7 @@ pub const MIN_POINTS: usize = 3;
 /// One laboratory test: its confining pressure and its curve.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LabCurve {
-    /// Confining pressure σ3 [kPa].
+    /// Confining pressure σ3 \[kPa\].
     pub confining_kpa: f64,
     /// `(axial strain, deviatoric stress [kPa])`, strain increasing.
     pub points: Vec<(f64, f64)>,
@@ -30,7 +30,7 @@ pub struct LabCurve {
 }
 
 impl LabCurve {
-    /// The largest deviatoric stress of the curve [kPa].
+    /// The largest deviatoric stress of the curve \[kPa\].
     pub fn peak_kpa(&self) -> f64 {
         self.points.iter().map(|p| p.1).fold(0.0, f64::max)
     }

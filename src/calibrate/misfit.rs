@@ -74,7 +74,7 @@ fn rms(
     (squares / n.max(1) as f64).sqrt()
 }
 
-/// The lab curve's initial modulus [kPa], fitted in the same window as the simulation's.
+/// The lab curve's initial modulus \[kPa\], fitted in the same window as the simulation's.
 pub fn lab_modulus(lab: &LabCurve, window: [f64; 2]) -> Option<f64> {
     let records: Vec<Record> = lab
         .points

@@ -81,11 +81,11 @@ pub struct Report {
     pub misfit_per_seed: Vec<f64>,
     /// Seeds of the replicates.
     pub seeds: Vec<u64>,
-    /// Lab confining pressures [kPa].
+    /// Lab confining pressures \[kPa\].
     pub confining_kpa: Vec<f64>,
-    /// Lab peak deviatoric stress at each [kPa].
+    /// Lab peak deviatoric stress at each \[kPa\].
     pub lab_peak_kpa: Vec<f64>,
-    /// The best point's strength at each, mean over the seeds [kPa].
+    /// The best point's strength at each, mean over the seeds \[kPa\].
     pub strength_kpa: Vec<f64>,
     /// Distinct points evaluated at every seed.
     pub evaluations: usize,
@@ -97,7 +97,7 @@ pub struct Report {
     pub method: Method,
     /// Why the search ended.
     pub stop: Stop,
-    /// Wall-clock time of this invocation [s].
+    /// Wall-clock time of this invocation \[s\].
     pub wall_seconds: f64,
 }
 

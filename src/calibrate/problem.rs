@@ -279,7 +279,7 @@ impl Problem {
         }
     }
 
-    /// The pressures of the lab curves [kPa].
+    /// The pressures of the lab curves \[kPa\].
     pub fn confining_kpa(&self) -> Vec<f64> {
         self.lab.iter().map(|l| l.confining_kpa).collect()
     }

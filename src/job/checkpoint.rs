@@ -65,7 +65,7 @@ pub fn specimen_path(out: &Path) -> PathBuf {
     dir(out).join("specimen.bin")
 }
 
-/// The checkpoint file of the test at `confining` [Pa].
+/// The checkpoint file of the test at `confining` \[Pa\].
 pub fn test_path(out: &Path, confining: f64) -> PathBuf {
     dir(out).join(format!("test_{}kpa.bin", to_kpa(confining)))
 }

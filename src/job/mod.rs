@@ -30,17 +30,17 @@ use std::time::Instant;
 /// The analysed outcome of one test.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct TestSummary {
-    /// Confining pressure [kPa].
+    /// Confining pressure \[kPa\].
     pub confining_kpa: f64,
-    /// Deviatoric stress at failure [kPa].
+    /// Deviatoric stress at failure \[kPa\].
     pub strength_kpa: f64,
-    /// Measured axial stress σ1 at failure [kPa] (the Mohr–Coulomb fit's σ1f).
+    /// Measured axial stress σ1 at failure \[kPa\] (the Mohr–Coulomb fit's σ1f).
     pub sigma1_at_strength_kpa: f64,
     /// Axial strain at failure.
     pub strain_at_strength: f64,
     /// `"softening"` or `"hardening"`.
     pub curve_type: curves::CurveType,
-    /// Modulus of the initial linear part [kPa].
+    /// Modulus of the initial linear part \[kPa\].
     pub modulus_kpa: Option<f64>,
     /// Fit window of the modulus, as fractions of the strength.
     pub modulus_window: [f64; 2],
@@ -56,17 +56,17 @@ pub struct TestSummary {
     pub consolidation_steps: u64,
     /// Why consolidation ended.
     pub consolidation_stop: StopReason,
-    /// Time step of shearing [s].
+    /// Time step of shearing \[s\].
     pub dt_s: f64,
-    /// Duration of the platens' ramp-up to the loading rate [s].
+    /// Duration of the platens' ramp-up to the loading rate \[s\].
     pub ramp_s: f64,
     /// Neighbour list refreshes over the test.
     pub neighbour_refreshes: u64,
-    /// Mean measured lateral stress over the shear records [kPa].
+    /// Mean measured lateral stress over the shear records \[kPa\].
     pub sigma3_mean_kpa: f64,
     /// Largest relative deviation of a record's measured σ3 from the target.
     pub sigma3_max_error: f64,
-    /// Wall-clock time of this test [s].
+    /// Wall-clock time of this test \[s\].
     pub wall_seconds: f64,
 }
 
@@ -79,17 +79,17 @@ pub const OEDOMETER_STRAINS: [f64; 6] = [0.0025, 0.005, 0.01, 0.02, 0.05, 0.1];
 pub struct OedometerPoint {
     /// Axial strain of the record.
     pub axial_strain: f64,
-    /// Mean axial stress of the two platens [kPa].
+    /// Mean axial stress of the two platens \[kPa\].
     pub sigma1_kpa: f64,
-    /// Axial stress on the top platen [kPa].
+    /// Axial stress on the top platen \[kPa\].
     pub sigma_top_kpa: f64,
-    /// Axial stress on the bottom platen [kPa].
+    /// Axial stress on the bottom platen \[kPa\].
     pub sigma_bottom_kpa: f64,
-    /// Lateral stress on the fixed walls [kPa].
+    /// Lateral stress on the fixed walls \[kPa\].
     pub sigma3_kpa: f64,
     /// K0 = σ3 / σ1.
     pub k0: f64,
-    /// Constrained modulus, the secant `(σ1 − σ1,0) / ε_a` from the start [kPa].
+    /// Constrained modulus, the secant `(σ1 − σ1,0) / ε_a` from the start \[kPa\].
     pub constrained_modulus_kpa: f64,
 }
 
@@ -100,9 +100,9 @@ pub struct OedometerSummary {
     pub points: Vec<OedometerPoint>,
     /// Steps of the loading.
     pub steps: u64,
-    /// Time step [s].
+    /// Time step \[s\].
     pub dt_s: f64,
-    /// Wall-clock time of the test [s].
+    /// Wall-clock time of the test \[s\].
     pub wall_seconds: f64,
 }
 
@@ -158,7 +158,7 @@ pub struct Summary {
     pub seed: u64,
     /// Grains in the specimen.
     pub particles: usize,
-    /// Wall-clock time of the whole job [s].
+    /// Wall-clock time of the whole job \[s\].
     pub wall_seconds: f64,
     /// Density scaling factor used (1 = physical density).
     pub density_scaling: f64,
@@ -204,7 +204,7 @@ pub fn ran(dir: &Path, scene: &Scene) -> bool {
 /// A test that stopped with an error.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct FailedTest {
-    /// Confining pressure [kPa].
+    /// Confining pressure \[kPa\].
     pub confining_kpa: f64,
     /// The error.
     pub error: String,

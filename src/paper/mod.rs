@@ -14,15 +14,15 @@ pub use compare::Comparison;
 /// A quantity a study compares; its name is the stem of the `paper_table.csv` columns.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Quantity {
-    /// Macroscopic modulus of the first test [kPa].
+    /// Macroscopic modulus of the first test \[kPa\].
     Modulus,
-    /// Strength of the first test (the peak for a softening curve) [kPa].
+    /// Strength of the first test (the peak for a softening curve) \[kPa\].
     Strength,
-    /// Mohr–Coulomb cohesion [kPa].
+    /// Mohr–Coulomb cohesion \[kPa\].
     Cohesion,
     /// Mohr–Coulomb friction angle [°].
     FrictionAngle,
-    /// Wall time of the case [min] (the paper's PFC time, Table 9; different machines).
+    /// Wall time of the case \[min\] (the paper's PFC time, Table 9; different machines).
     Minutes,
 }
 

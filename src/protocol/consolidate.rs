@@ -16,7 +16,7 @@ pub struct Consolidation {
 }
 
 impl Consolidation {
-    /// Starts consolidating `world` to `confining` [Pa] with the lateral boundary `lateral`.
+    /// Starts consolidating `world` to `confining` \[Pa\] with the lateral boundary `lateral`.
     pub fn start(world: &mut World, confining: f64, lateral: LateralDrive) -> Self {
         world.control.platens = PlatenDrive::Servo { target: confining };
         world.control.lateral = lateral;

@@ -66,7 +66,7 @@ pub struct FrictionStage {
     pub friction: f64,
     /// Porosity at its equilibrium.
     pub porosity: f64,
-    /// Mean stress at its equilibrium [kPa].
+    /// Mean stress at its equilibrium \[kPa\].
     pub stress_kpa: f64,
     /// Floater fraction at its equilibrium.
     pub floater_fraction: f64,
@@ -86,7 +86,7 @@ pub struct GenesisReport {
     pub porosity: f64,
     /// Grain friction μ_g at the end.
     pub friction: f64,
-    /// Mean stress at the end [kPa] (Love's formula over the contacts).
+    /// Mean stress at the end \[kPa\] (Love's formula over the contacts).
     pub stress_kpa: f64,
     /// Mechanical coordination: force-carrying contacts per grain, floaters excluded.
     pub mechanical_coordination: f64,
@@ -98,7 +98,7 @@ pub struct GenesisReport {
     pub stages: Vec<FrictionStage>,
     /// Steps of genesis.
     pub steps: u64,
-    /// Wall time of genesis [s].
+    /// Wall time of genesis \[s\].
     pub seconds: f64,
     /// How the last equilibrium ended.
     pub stop: StopReason,
@@ -210,7 +210,8 @@ fn stress_and_stiffness(world: &World) -> (f64, f64) {
     (stress / area, stiffness / area)
 }
 
-/// Mean stress of the contact network [Pa] (Love's formula, see [`stress_and_stiffness`]).
+/// Mean stress of the contact network \[Pa\]: Love's formula `p = Σ F_n l / 2A` over the
+/// force-carrying contacts (`l` the branch length, `A` the enclosed area).
 pub fn mean_stress(world: &World) -> f64 {
     stress_and_stiffness(world).0
 }

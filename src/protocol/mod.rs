@@ -1,5 +1,5 @@
 //! The test stages (SPEC §4): generate → bond → membrane → consolidate → shear. Genesis runs
-//! the step pipeline under [`run_stage`]; a test is a [`TestState`] stepped stage by stage,
+//! the step pipeline under `run_stage`; a test is a [`TestState`] stepped stage by stage,
 //! which an [`Observer`] can checkpoint between any two steps. Each stage ends with a
 //! [`StopReason`].
 
@@ -44,18 +44,18 @@ const REFERENCE_STRESS: f64 = crate::units::KPA;
 pub struct SpecimenReport {
     /// Grains.
     pub particles: usize,
-    /// Smallest and largest grain radius [m].
+    /// Smallest and largest grain radius \[m\].
     pub radius_range_m: [f64; 2],
     /// Porosity in the box when the bonds were installed.
     pub porosity: f64,
     /// Mechanical coordination when the bonds were installed (force-carrying contacts per
     /// grain, floaters excluded).
     pub coordination: f64,
-    /// Mean stress when the bonds were installed [kPa] (Love's formula over the contacts).
+    /// Mean stress when the bonds were installed \[kPa\] (Love's formula over the contacts).
     pub stress_kpa: f64,
     /// Steps of the generation stage.
     pub steps: u64,
-    /// Wall time of the generation stage [s].
+    /// Wall time of the generation stage \[s\].
     pub seconds: f64,
     /// How the generation stage's last equilibrium ended.
     pub stop: StopReason,
@@ -280,7 +280,7 @@ fn attach_membrane(
     });
 }
 
-/// Duration of the platens' ramp-up [s]: `loading_ramp_transits` elastic wave transits of
+/// Duration of the platens' ramp-up \[s\]: `loading_ramp_transits` elastic wave transits of
 /// the specimen height, at the bar speed `sqrt(E / ρ)` with `E` the contact modulus (Emod,
 /// or kn / t for given stiffnesses) and `ρ` the bulk density of the grains.
 pub fn ramp_time(params: &Params, world: &World) -> f64 {
@@ -341,7 +341,7 @@ fn set_boundaries(world: &mut World, confining: f64, params: &Params) -> Lateral
     lateral
 }
 
-/// Runs one test on a copy of the bonded specimen: consolidation to `confining` [Pa], then
+/// Runs one test on a copy of the bonded specimen: consolidation to `confining` \[Pa\], then
 /// shearing to the final strain, with `observer` told of each record.
 pub fn run_test(
     world: World,

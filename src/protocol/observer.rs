@@ -20,7 +20,7 @@ impl Monitor for () {
 /// A running test's observer: its progress, each record as it is made, and when to write a
 /// checkpoint or stop. Every method but `progress` does nothing by default.
 pub trait Observer: Monitor {
-    /// A new record of the test at `confining` [Pa].
+    /// A new record of the test at `confining` \[Pa\].
     fn record(&self, _confining: f64, _record: &Record) -> Result<()> {
         Ok(())
     }

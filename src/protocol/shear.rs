@@ -22,11 +22,11 @@ pub struct Shearing {
     pub next: f64,
     /// Steps taken so far.
     pub steps: u64,
-    /// Largest deviatoric stress recorded after the ramp [kPa].
+    /// Largest deviatoric stress recorded after the ramp \[kPa\].
     pub peak: f64,
-    /// Time at the start of shearing [s].
+    /// Time at the start of shearing \[s\].
     pub t0: f64,
-    /// Duration of the platens' ramp-up [s].
+    /// Duration of the platens' ramp-up \[s\].
     pub ramp: f64,
     /// How consolidation ended, and its steps.
     pub consolidation: (StopReason, u64),

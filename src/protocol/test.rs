@@ -17,7 +17,7 @@ use serde::{Deserialize, Serialize};
 /// One biaxial (or oedometer) test's outcome, before analysis.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct TestRun {
-    /// Confining pressure [Pa].
+    /// Confining pressure \[Pa\].
     pub confining: f64,
     /// Records of the shearing stage.
     pub records: Vec<Record>,
@@ -27,9 +27,9 @@ pub struct TestRun {
     pub steps: [u64; 2],
     /// Neighbour refreshes over the test.
     pub refreshes: u64,
-    /// Time step of the shear stage [s].
+    /// Time step of the shear stage \[s\].
     pub dt: f64,
-    /// Duration of the platens' ramp-up [s].
+    /// Duration of the platens' ramp-up \[s\].
     pub ramp: f64,
 }
 
@@ -45,7 +45,7 @@ pub enum Stage {
 /// A test in progress: its world, its boundary and its stage.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct TestState {
-    /// Confining pressure [Pa].
+    /// Confining pressure \[Pa\].
     pub confining: f64,
     /// The world of this test.
     pub world: World,
@@ -67,7 +67,7 @@ pub enum TestCheckpoint {
 }
 
 impl TestCheckpoint {
-    /// Confining pressure of the test [Pa].
+    /// Confining pressure of the test \[Pa\].
     pub fn confining(&self) -> f64 {
         match self {
             TestCheckpoint::Running(s) => s.confining,
@@ -77,7 +77,7 @@ impl TestCheckpoint {
 }
 
 impl TestState {
-    /// A test at `confining` [Pa] on a copy of the bonded specimen: boundaries on, ready to
+    /// A test at `confining` \[Pa\] on a copy of the bonded specimen: boundaries on, ready to
     /// consolidate (the oedometer starts shearing from the generated state).
     pub fn start(
         mut world: World,

@@ -18,27 +18,27 @@ use serde::{Deserialize, Serialize};
 /// One row of `curves.csv` (SPEC §4); column names are the field names.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Record {
-    /// Confining pressure of the test [kPa] (the target).
+    /// Confining pressure of the test \[kPa\] (the target).
     pub confining_kpa: f64,
     /// Step count of the world.
     pub step: u64,
-    /// Time since the start of shearing [s].
+    /// Time since the start of shearing \[s\].
     pub time_s: f64,
     /// Axial strain `(H0 − H) / H0`.
     pub axial_strain: f64,
     /// Volumetric strain `(A0 − A) / A0` of the enclosed area (compression positive).
     pub volumetric_strain: f64,
-    /// Axial stress σ1 [kPa], mean over the steps since the previous record.
+    /// Axial stress σ1 \[kPa\], mean over the steps since the previous record.
     pub sigma1_kpa: f64,
-    /// Lateral stress σ3 measured on the boundary [kPa], mean over the same steps.
+    /// Lateral stress σ3 measured on the boundary \[kPa\], mean over the same steps.
     pub sigma3_kpa: f64,
-    /// Deviatoric stress `σ1 − σ3` [kPa].
+    /// Deviatoric stress `σ1 − σ3` \[kPa\].
     pub deviatoric_kpa: f64,
-    /// Axial stress on the top platen alone [kPa], mean over the same steps (0 when read
+    /// Axial stress on the top platen alone \[kPa\], mean over the same steps (0 when read
     /// from a file written before the column existed).
     #[serde(default)]
     pub sigma_top_kpa: f64,
-    /// Axial stress on the bottom platen alone [kPa], mean over the same steps.
+    /// Axial stress on the bottom platen alone \[kPa\], mean over the same steps.
     #[serde(default)]
     pub sigma_bottom_kpa: f64,
     /// Bonds still intact.
@@ -101,7 +101,7 @@ impl StressMeter {
         }
     }
 
-    /// The confining pressure of the test measured [Pa].
+    /// The confining pressure of the test measured \[Pa\].
     pub fn confining(&self) -> f64 {
         self.confining
     }

@@ -23,18 +23,18 @@ pub struct Estimate {
     pub grains: f64,
     /// Membrane discs on both sides (0 with rigid walls).
     pub membrane_discs: f64,
-    /// Smallest radius of the grains [m].
+    /// Smallest radius of the grains \[m\].
     pub min_radius: f64,
     /// Critical time step: the smallest grain with four neighbours of its size, or a
-    /// membrane disc with its two links and two grains [s].
+    /// membrane disc with its two links and two grains \[s\].
     pub dt_crit: f64,
-    /// The time step: `dt_s`, or `dt_safety × dt_crit` [s].
+    /// The time step: `dt_s`, or `dt_safety × dt_crit` \[s\].
     pub dt: f64,
     /// Steps of the shearing (or oedometric loading) of one test.
     pub shear_steps: f64,
-    /// Memory of every test of the run and of the specimen [bytes].
+    /// Memory of every test of the run and of the specimen \[bytes\].
     pub memory_bytes: f64,
-    /// Core time of the shearing of every test [s].
+    /// Core time of the shearing of every test \[s\].
     pub core_seconds: f64,
 }
 

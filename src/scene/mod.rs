@@ -54,7 +54,7 @@ pub struct Limits {
     /// Most time steps the shearing of one test is estimated to take, and the most
     /// `protocol.max_stage_steps` may allow.
     pub max_steps: f64,
-    /// Most memory the tests of one run are estimated to hold at once [GiB].
+    /// Most memory the tests of one run are estimated to hold at once \[GiB\].
     pub max_memory_gib: f64,
     /// Most cases of a sweep.
     pub max_sweep_cases: u64,
@@ -181,16 +181,16 @@ pub enum Porosity2d {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SizeBand {
-    /// Smallest diameter of the band [mm], before the size factor.
+    /// Smallest diameter of the band \[mm\], before the size factor.
     pub d_min_mm: f64,
-    /// Largest diameter of the band [mm], before the size factor.
+    /// Largest diameter of the band \[mm\], before the size factor.
     pub d_max_mm: f64,
     /// Fraction of the particles in this band (the fractions are normalised to sum to 1).
     pub fraction: f64,
 }
 
 impl SizeBand {
-    /// A band from its diameters [mm] and fraction.
+    /// A band from its diameters \[mm\] and fraction.
     pub fn new(d_min_mm: f64, d_max_mm: f64, fraction: f64) -> Self {
         SizeBand {
             d_min_mm,
@@ -204,9 +204,9 @@ impl SizeBand {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct Specimen {
-    /// Specimen width [mm] (39.1 mm in the paper).
+    /// Specimen width \[mm\] (39.1 mm in the paper).
     pub width_mm: f64,
-    /// Specimen height [mm] (80 mm in the paper).
+    /// Specimen height \[mm\] (80 mm in the paper).
     pub height_mm: f64,
     /// Where the particles come from.
     pub particles: Particles,
@@ -246,7 +246,7 @@ pub enum Particles {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct Generation {
-    /// Isotropic stress p0 installed and held by the radius servo [kPa].
+    /// Isotropic stress p0 installed and held by the radius servo \[kPa\].
     pub stress_kpa: f64,
     /// The mean stress counts as installed within this relative error of p0.
     pub stress_tolerance: f64,
@@ -319,7 +319,7 @@ impl Default for Contact {
 pub enum Stiffness {
     /// PFC's deformability method: `kn = Emod A_c / L`, `ks = kn / kratio`.
     Deformability {
-        /// Effective modulus Emod [kPa].
+        /// Effective modulus Emod \[kPa\].
         emod_kpa: f64,
         /// Normal-to-shear stiffness ratio kn/ks.
         kratio: f64,
@@ -337,9 +337,9 @@ pub enum Stiffness {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct Bond {
-    /// Tensile bond strength cb_tens [kPa]; force strength `cb_tens · A_c`.
+    /// Tensile bond strength cb_tens \[kPa\]; force strength `cb_tens · A_c`.
     pub cb_tens_kpa: f64,
-    /// Shear bond strength cb_shears [kPa]; force strength `cb_shears · A_c`.
+    /// Shear bond strength cb_shears \[kPa\]; force strength `cb_shears · A_c`.
     pub cb_shears_kpa: f64,
     /// Bond rate BR = bonded / all contacts at installation (Eq. 6), in [0, 1].
     pub bond_rate: f64,
@@ -453,7 +453,7 @@ impl Default for MembraneSpec {
 pub struct Protocol {
     /// Which test.
     pub test: TestKind,
-    /// Confining pressures σ3 [kPa]; one biaxial test each, run in parallel.
+    /// Confining pressures σ3 \[kPa\]; one biaxial test each, run in parallel.
     pub confining_kpa: Vec<f64>,
     /// Speed of each moving platen toward the specimen centre during shearing [m/s].
     pub loading_rate_m_s: f64,
@@ -532,7 +532,7 @@ pub enum TestKind {
 pub struct Numerics {
     /// Time step as a fraction of the critical time step, in (0, 1].
     pub dt_safety: f64,
-    /// A fixed time step [s] instead of `dt_safety × dt_crit`, for side-by-side comparisons
+    /// A fixed time step \[s\] instead of `dt_safety × dt_crit`, for side-by-side comparisons
     /// with other codes; `None` = automatic.
     pub dt_s: Option<f64>,
     /// Verlet skin as a fraction of the mean radius.
@@ -595,7 +595,7 @@ impl Default for Output {
     }
 }
 
-/// Largest scene file read [bytes]: a scene is a page of text, not a data file.
+/// Largest scene file read \[bytes\]: a scene is a page of text, not a data file.
 pub const MAX_SCENE_BYTES: u64 = 1 << 20;
 
 impl Scene {

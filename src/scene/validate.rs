@@ -12,7 +12,7 @@ use crate::specimen::porosity;
 use crate::units::{KPA, MM, WATER_DENSITY};
 use std::path::Path;
 
-/// Smallest difference between two confining pressures [kPa]: closer ones make the
+/// Smallest difference between two confining pressures \[kPa\]: closer ones make the
 /// Mohr–Coulomb fit ill-conditioned (its slope is the strength difference over the pressure
 /// difference).
 pub const MIN_PRESSURE_GAP_KPA: f64 = 1.0;

@@ -7,7 +7,7 @@ use crate::world::World;
 use crate::world::contacts::{Bond, BondCounts};
 use rand::seq::SliceRandom;
 
-/// Bonds `round(rate · N_c)` of the grain–grain pairs whose surface gap is below `gap` [m]
+/// Bonds `round(rate · N_c)` of the grain–grain pairs whose surface gap is below `gap` \[m\]
 /// (the contacts at the end of genesis), chosen uniformly with the world's random stream,
 /// each stress-free as it stands; unbonded contacts keep their force. The world's contact
 /// table must already hold every pair within `gap`. Returns the bond counts.

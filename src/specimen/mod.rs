@@ -20,7 +20,7 @@ pub const GROWTH_START: f64 = 0.5;
 pub struct Specimen {
     /// The world: grains at their start radii inside four fixed walls.
     pub world: World,
-    /// Final radius of every grain [m].
+    /// Final radius of every grain \[m\].
     pub target_radii: Vec<f64>,
 }
 

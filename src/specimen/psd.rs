@@ -9,7 +9,7 @@ pub fn particle_count(area: f64, porosity_2d: f64, mean_diameter: f64) -> usize 
         .round() as usize
 }
 
-/// Draws `count` diameters [m]: the band counts follow the fractions (largest remainders),
+/// Draws `count` diameters \[m\]: the band counts follow the fractions (largest remainders),
 /// and diameters are uniform within a band.
 pub fn sample_diameters(material: &MaterialParams, count: usize, rng: &mut impl Rng) -> Vec<f64> {
     let exact: Vec<f64> = material

@@ -11,15 +11,15 @@ use parry2d_f64::shape::{Ball, Cuboid};
 pub struct ContactGeometry {
     /// Unit normal from A to B.
     pub normal: Vec2,
-    /// Overlap `U_n` [m], positive in compression, negative for a gap.
+    /// Overlap `U_n` \[m\], positive in compression, negative for a gap.
     pub overlap: f64,
     /// Closing speed along the normal [m/s], positive when approaching.
     pub closing_speed: f64,
     /// Sliding speed of B relative to A along the tangent `perp(normal)` [m/s].
     pub sliding_speed: f64,
-    /// Lever arm of the contact point from A's centre [m] (0 for a wall).
+    /// Lever arm of the contact point from A's centre \[m\] (0 for a wall).
     pub arm_a: f64,
-    /// Lever arm of the contact point from B's centre [m].
+    /// Lever arm of the contact point from B's centre \[m\].
     pub arm_b: f64,
 }
 
@@ -31,7 +31,7 @@ pub struct Separation {
     offset: Vec2,
     /// Centre distance [m].
     distance: f64,
-    /// Overlap `U_n` [m], positive in compression, negative for a gap.
+    /// Overlap `U_n` \[m\], positive in compression, negative for a gap.
     pub overlap: f64,
 }
 
@@ -94,7 +94,7 @@ pub fn wall_disc(wall: &Wall, disc: &Disc) -> Option<ContactGeometry> {
     })
 }
 
-/// parry's cuboid–ball contact query within `prediction` [m] of touching, in the world frame
+/// parry's cuboid–ball contact query within `prediction` \[m\] of touching, in the world frame
 /// (walls are not rotated). The typed query, not the `dyn Shape` dispatcher: the dispatcher's
 /// downcasts cost more than the whole disc–disc law.
 #[inline]

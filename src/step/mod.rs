@@ -64,9 +64,9 @@ pub struct StepParams {
     pub servo: ServoParams,
     /// Time step as a fraction of the critical one.
     pub dt_safety: f64,
-    /// A fixed time step [s] instead, when set.
+    /// A fixed time step \[s\] instead, when set.
     pub fixed_dt: Option<f64>,
-    /// Verlet skin [m].
+    /// Verlet skin \[m\].
     pub skin: f64,
     /// Overlap / smaller radius that counts as an instability.
     pub max_overlap_ratio: f64,
@@ -97,7 +97,7 @@ pub struct StepPipeline {
     _counted: Counted,
 }
 
-/// Wall time spent in each stage of the step, summed over the steps timed [s].
+/// Wall time spent in each stage of the step, summed over the steps timed \[s\].
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct StageTimes {
     /// Neighbour refreshes (Rapier's broad phase and the table merge) and the new time step.
@@ -152,7 +152,7 @@ impl StepPipeline {
         self.timings
     }
 
-    /// Refreshes the neighbour lists now, searching `range` [m] (at least the skin).
+    /// Refreshes the neighbour lists now, searching `range` \[m\] (at least the skin).
     pub fn refresh(&mut self, world: &mut World, params: &StepParams, range: f64) {
         let length_unit = 2.0 * world.discs.mean_grain_radius();
         let bp = match &mut self.broad_phase {

@@ -164,7 +164,7 @@ pub fn set_friction(world: &mut World, kinds: &PairKinds) {
     }
 }
 
-/// Refreshes the Verlet lists of `world`: every pair closer than `range` [m] plus every pair
+/// Refreshes the Verlet lists of `world`: every pair closer than `range` \[m\] plus every pair
 /// with an intact bond, history carried over; then resets the skin reference.
 pub fn refresh(
     bp: &mut BroadPhase,

@@ -98,12 +98,12 @@ pub enum Bond {
     None,
     /// An intact contact bond.
     Intact {
-        /// Reference gap: the bond is stress-free at this surface gap [m] (negative: an
+        /// Reference gap: the bond is stress-free at this surface gap \[m\] (negative: an
         /// overlap).
         gap0: f64,
-        /// Tensile strength as a force `cb_tens A_c` [N].
+        /// Tensile strength as a force `cb_tens A_c` \[N\].
         tension: f64,
-        /// Shear strength as a force `cb_shears A_c` [N].
+        /// Shear strength as a force `cb_shears A_c` \[N\].
         shear: f64,
     },
     /// A bond that broke, with how and at which step.
@@ -128,9 +128,9 @@ pub struct Contact {
     pub cn: f64,
     /// Shear dashpot coefficient [N s/m].
     pub cs: f64,
-    /// Elastic normal force of the last step [N] (positive in compression).
+    /// Elastic normal force of the last step \[N\] (positive in compression).
     pub force_n: f64,
-    /// Shear force along the tangent `perp(n)` [N], the incremental history.
+    /// Shear force along the tangent `perp(n)` \[N\], the incremental history.
     pub force_s: f64,
     /// Bond state.
     pub bond: Bond,

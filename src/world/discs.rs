@@ -7,17 +7,17 @@ use serde::{Deserialize, Serialize};
 /// State of one disc of unit thickness (SPEC §1).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Disc {
-    /// Centre [m].
+    /// Centre \[m\].
     pub pos: Vec2,
     /// Velocity [m/s].
     pub vel: Vec2,
-    /// Rotation angle [rad].
+    /// Rotation angle \[rad\].
     pub angle: f64,
     /// Angular velocity [rad/s].
     pub omega: f64,
-    /// Radius [m].
+    /// Radius \[m\].
     pub radius: f64,
-    /// Inertial mass [kg] (after density scaling).
+    /// Inertial mass \[kg\] (after density scaling).
     pub mass: f64,
     /// Moment of inertia `m R² / 2` [kg m²] (after density scaling).
     pub inertia: f64,
@@ -76,12 +76,12 @@ impl DiscSet {
         &self.discs[..self.grains]
     }
 
-    /// Mean grain radius [m].
+    /// Mean grain radius \[m\].
     pub fn mean_grain_radius(&self) -> f64 {
         self.grains().iter().map(|d| d.radius).sum::<f64>() / self.grains.max(1) as f64
     }
 
-    /// Total grain area [m²].
+    /// Total grain area \[m²\].
     pub fn grain_area(&self) -> f64 {
         self.grains()
             .iter()

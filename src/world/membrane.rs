@@ -18,7 +18,7 @@ pub struct Chain {
     pub first: usize,
     /// Fraction of the height between the platen faces at which each disc sits.
     pub fractions: Vec<f64>,
-    /// Lateral force the grains press on this chain with in the last step [N].
+    /// Lateral force the grains press on this chain with in the last step \[N\].
     pub grain_force: f64,
 }
 
@@ -34,13 +34,13 @@ impl Chain {
 pub struct Membrane {
     /// Left and right chains.
     pub chains: [Chain; 2],
-    /// Membrane disc radius [m].
+    /// Membrane disc radius \[m\].
     pub radius: f64,
     /// Lateral link stiffness between neighbours [N/m].
     pub link_stiffness: f64,
     /// Dashpot coefficient of the links [N s/m]; internal to the chain, so it damps the
     /// chain's own waves without biasing the pressure it passes on.
     pub link_damping: f64,
-    /// Confining pressure σ3 applied by Eq. 14 [Pa].
+    /// Confining pressure σ3 applied by Eq. 14 \[Pa\].
     pub pressure: f64,
 }

@@ -21,7 +21,7 @@ use walls::{WallRole, WallSet};
 /// Force and torque accumulated on one disc during a step.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct Wrench {
-    /// Force [N].
+    /// Force \[N\].
     pub force: Vec2,
     /// Torque [N m].
     pub torque: f64,
@@ -32,9 +32,9 @@ pub struct Wrench {
 pub struct Clock {
     /// Steps taken.
     pub step: u64,
-    /// Time [s].
+    /// Time \[s\].
     pub time: f64,
-    /// Current time step [s].
+    /// Current time step \[s\].
     pub dt: f64,
 }
 
@@ -50,9 +50,9 @@ pub enum PlatenDrive {
         /// Only the top platen moves (oedometer).
         top_only: bool,
     },
-    /// Stress servo to a target axial stress [Pa].
+    /// Stress servo to a target axial stress \[Pa\].
     Servo {
-        /// Target stress [Pa].
+        /// Target stress \[Pa\].
         target: f64,
     },
 }
@@ -64,10 +64,10 @@ pub enum LateralDrive {
     Fixed,
     /// Rigid walls under a proportional–integral stress servo.
     Servo {
-        /// Target stress [Pa].
+        /// Target stress \[Pa\].
         target: f64,
         /// The servo's integral: the sum of the stress errors over the steps, divided by the
-        /// integral time in steps [Pa].
+        /// integral time in steps \[Pa\].
         integral: f64,
     },
     /// The membrane, loaded by its own pressure.
@@ -92,9 +92,9 @@ pub struct VerletState {
     pub radius_ref: Vec<f64>,
     /// Wall centres at the last refresh.
     pub wall_ref: Vec<Vec2>,
-    /// Largest disc displacement since the last refresh [m].
+    /// Largest disc displacement since the last refresh \[m\].
     pub max_disc_move: f64,
-    /// Largest radius growth since the last refresh [m] (generation only).
+    /// Largest radius growth since the last refresh \[m\] (generation only).
     pub max_growth: f64,
     /// Number of refreshes so far.
     pub refreshes: u64,
@@ -172,12 +172,12 @@ impl World {
         Ok(())
     }
 
-    /// Height between the platen faces [m].
+    /// Height between the platen faces \[m\].
     pub fn height(&self) -> f64 {
         self.walls.get(WallRole::Top).face() - self.walls.get(WallRole::Bottom).face()
     }
 
-    /// Width of the specimen [m]: between the membrane's inner surfaces (mean over each chain)
+    /// Width of the specimen \[m\]: between the membrane's inner surfaces (mean over each chain)
     /// or between the lateral wall faces.
     pub fn width(&self) -> f64 {
         match &self.membrane {
@@ -192,7 +192,7 @@ impl World {
         }
     }
 
-    /// Area enclosed by the boundary [m²]: the membrane polygon (shoelace over the chains'
+    /// Area enclosed by the boundary \[m²\]: the membrane polygon (shoelace over the chains'
     /// inner surfaces) or the wall box.
     pub fn enclosed_area(&self) -> f64 {
         let Some(m) = &self.membrane else {
@@ -214,7 +214,7 @@ impl World {
         0.5 * twice.abs()
     }
 
-    /// Axial stress σ1 [Pa]: mean platen reaction over the current width (SPEC §4).
+    /// Axial stress σ1 \[Pa\]: mean platen reaction over the current width (SPEC §4).
     pub fn axial_stress(&self) -> f64 {
         let f = 0.5
             * (self.walls.get(WallRole::Bottom).normal_force()
@@ -222,13 +222,13 @@ impl World {
         f / (self.width() * THICKNESS)
     }
 
-    /// The axial stress on one platen [Pa]: its reaction over the current width (with
+    /// The axial stress on one platen \[Pa\]: its reaction over the current width (with
     /// frictional lateral walls the top and bottom ones differ).
     pub fn platen_stress(&self, role: WallRole) -> f64 {
         self.walls.get(role).normal_force() / (self.width() * THICKNESS)
     }
 
-    /// Lateral stress σ3 measured on the boundary [Pa]: the grains' push on the membrane chains
+    /// Lateral stress σ3 measured on the boundary \[Pa\]: the grains' push on the membrane chains
     /// or the lateral walls, mean of both sides, over the current height.
     pub fn lateral_stress(&self) -> f64 {
         let f = match &self.membrane {
@@ -258,7 +258,7 @@ impl World {
     }
 
     /// Unbalanced-force ratio of the last step: mean unbalanced grain force over mean normal
-    /// contact force, the latter floored at `floor` [N] so that a force-free loose packing
+    /// contact force, the latter floored at `floor` \[N\] so that a force-free loose packing
     /// reads as balanced. Computed from the force buffer and the contact records on demand.
     pub fn unbalanced_ratio(&self, floor: f64) -> f64 {
         let grains = self.discs.grains.min(self.forces.len());
@@ -274,7 +274,7 @@ impl World {
         unbalanced / grains.max(1) as f64 / mean_contact.max(floor)
     }
 
-    /// Kinetic energy of all discs [J], translation and rotation, at the current velocities.
+    /// Kinetic energy of all discs \[J\], translation and rotation, at the current velocities.
     pub fn kinetic_energy(&self) -> f64 {
         self.discs
             .discs
@@ -283,7 +283,7 @@ impl World {
             .sum()
     }
 
-    /// Elastic energy stored in the contacts [J] at the last step's forces, as the contact
+    /// Elastic energy stored in the contacts \[J\] at the last step's forces, as the contact
     /// law counts it ([`law::elastic_energy`]).
     pub fn elastic_energy(&self) -> f64 {
         self.contacts

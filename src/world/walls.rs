@@ -21,9 +21,9 @@ pub enum WallRole {
 pub struct Wall {
     /// Its side.
     pub role: WallRole,
-    /// Centre of the cuboid [m].
+    /// Centre of the cuboid \[m\].
     pub centre: Vec2,
-    /// Half extents of the cuboid [m].
+    /// Half extents of the cuboid \[m\].
     pub half_extents: Vec2,
     /// Velocity [m/s].
     pub velocity: Vec2,
@@ -31,7 +31,7 @@ pub struct Wall {
     pub friction: f64,
     /// Whether grains interact with it (lateral walls are retired when the membrane goes on).
     pub active: bool,
-    /// Force exerted by the grains on the wall in the last step [N].
+    /// Force exerted by the grains on the wall in the last step \[N\].
     pub force: Vec2,
     /// Sum of the normal stiffnesses of its contacts in the last step [N/m] (servo gain).
     pub stiffness: f64,
@@ -58,7 +58,7 @@ impl Wall {
         if n.x == 0.0 { c.y } else { c.x }
     }
 
-    /// Normal force the grains press on the wall with [N] (positive in compression).
+    /// Normal force the grains press on the wall with \[N\] (positive in compression).
     pub fn normal_force(&self) -> f64 {
         -self.force.dot(&self.inward_normal())
     }

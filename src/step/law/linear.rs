@@ -20,7 +20,7 @@ pub fn stiffness(model: &StiffnessModel, ra: f64, rb: Option<f64>) -> (f64, f64)
     }
 }
 
-/// Contact area `A_c = 2 min(R_A, R_B) t` [m²] that turns bond stresses into forces.
+/// Contact area `A_c = 2 min(R_A, R_B) t` \[m²\] that turns bond stresses into forces.
 #[inline]
 pub fn bond_area(ra: f64, rb: f64) -> f64 {
     2.0 * ra.min(rb) * THICKNESS

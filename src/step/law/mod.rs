@@ -11,12 +11,12 @@ use crate::step::geometry::ContactGeometry;
 use crate::world::contacts::{Bond, BreakMode, Contact};
 use crate::world::discs::Disc;
 
-/// Forces on body B along the normal (positive pushes B away from A) and the tangent [N].
+/// Forces on body B along the normal (positive pushes B away from A) and the tangent \[N\].
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct ContactForce {
-    /// Normal force, dashpot included [N].
+    /// Normal force, dashpot included \[N\].
     pub normal: f64,
-    /// Shear force along `perp(n)`, dashpot included [N].
+    /// Shear force along `perp(n)`, dashpot included \[N\].
     pub shear: f64,
     /// The bond failure that happened this step, if any.
     pub broke: Option<BreakMode>,
@@ -58,7 +58,7 @@ pub fn pair_stiffness(law: &ContactLaw, ra: f64, rb: Option<f64>) -> Stiffness {
     Stiffness { normal, shear }
 }
 
-/// Elastic energy stored in contact `c` [J] at its last forces: `F_n² / 2kn + F_s² / 2ks`
+/// Elastic energy stored in contact `c` \[J\] at its last forces: `F_n² / 2kn + F_s² / 2ks`
 /// (bonds included; a spring of zero stiffness stores none).
 pub fn elastic_energy(c: &Contact) -> f64 {
     let spring = |f: f64, k: f64| if k > 0.0 { f * f / (2.0 * k) } else { 0.0 };
