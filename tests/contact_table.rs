@@ -87,7 +87,8 @@ fn a_table_read_from_a_file_is_checked() {
             .to_string();
         assert!(e.contains(expect), "`{from}` → `{to}`: {e}");
     };
-    // The second pair (0, 2) becomes (0, 0): out of order, then (0, 1) → (2, 1): i > j.
+    // Out of order: the second pair (0, 2) becomes (0, 0), or the first (0, 1) becomes
+    // (2, 3); not ordered i < j: (0, 2) becomes (2, 2); and a pair without its record.
     bad("(i:0,j:2)", "(i:0,j:0)", "out of order");
     bad("(i:0,j:1)", "(i:2,j:3)", "out of order");
     bad("(i:0,j:2)", "(i:2,j:2)", "not ordered i < j");
@@ -121,9 +122,26 @@ fn a_step_refuses_a_table_that_names_a_missing_disc() {
     match pipeline.step(&mut world, &sp) {
         Err(e @ Error::State(_)) => assert!(
             e.to_string()
-                .contains("table names disc 1, but the world has 1 discs"),
+                .contains("table names disc 1, beyond the world's disc count 1"),
             "{e}"
         ),
         other => panic!("the step must refuse the world: {other:?}"),
     }
+}
+
+/// The disc pass reads discs on the table's word, so a refresh that hands the table a disc
+/// pair out of order (here 3 before 1) is refused in every build, not only in debug ones.
+#[test]
+#[should_panic(expected = "not ordered i < j")]
+fn a_merge_refuses_a_pair_out_of_order() {
+    ContactTable::default().merge(vec![(pair(3, 1), record(0.0, false))]);
+}
+
+#[test]
+#[should_panic(expected = "out of order")]
+fn a_merge_refuses_a_pair_given_twice() {
+    ContactTable::default().merge(vec![
+        (pair(0, 1), record(0.0, false)),
+        (pair(0, 1), record(1.0, false)),
+    ]);
 }

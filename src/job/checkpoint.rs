@@ -15,7 +15,7 @@ use std::time::{Duration, Instant};
 
 /// Layout version of the checkpoint files; with the program version and [`BUILD`], it must
 /// match.
-pub const FORMAT: u32 = 2;
+pub const FORMAT: u32 = 3;
 
 /// Fingerprint of what this program was built from (`src/`, `Cargo.toml`, `Cargo.lock`, the
 /// compiler and the target; `build.rs`): any other build may step differently, so it

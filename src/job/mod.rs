@@ -298,15 +298,30 @@ impl Saved {
         let params = validate::validate(&scene, &scene_path)?;
         let ron = scene.to_ron();
         let specimen_file = checkpoint::specimen_path(out);
+        // A world that names bodies it does not have is refused here, naming its file.
+        let consistent = |path: &Path, world: &crate::world::World| {
+            world.check_tables().map_err(|reason| Error::Input {
+                path: path.to_path_buf(),
+                reason,
+            })
+        };
         let specimen = match specimen_file.exists() {
-            true => Some(checkpoint::read(&specimen_file, &ron)?),
+            true => {
+                let s: checkpoint::SpecimenCheckpoint = checkpoint::read(&specimen_file, &ron)?;
+                consistent(&specimen_file, &s.world)?;
+                Some(s)
+            }
             false => None,
         };
         let mut tests = Vec::new();
         for &s3 in &params.protocol.confining {
             let path = checkpoint::test_path(out, s3);
             if path.exists() {
-                tests.push((s3, checkpoint::read(&path, &ron)?));
+                let test: TestCheckpoint = checkpoint::read(&path, &ron)?;
+                if let TestCheckpoint::Running(state) = &test {
+                    consistent(&path, &state.world)?;
+                }
+                tests.push((s3, test));
             }
         }
         Ok(Saved {

@@ -140,8 +140,10 @@ impl Packings {
             return Ok(p.clone());
         }
         let file = self.file(params, &key);
-        // A missing file, or one of another build or genesis, is made again.
-        let made = match file.as_deref().and_then(|f| checkpoint::read(f, &key).ok()) {
+        // A missing file, or one of another build or genesis, or damaged, is made again.
+        let read = |f: &Path| checkpoint::read::<Packing>(f, &key).ok();
+        let made = match (file.as_deref().and_then(read)).filter(|p| p.world.check_tables().is_ok())
+        {
             Some(stored) => Packing {
                 stored: true,
                 ..stored

@@ -97,7 +97,8 @@ impl DiscPass {
     /// (`worth_splitting`), else it is one part. Returns the first overlap beyond
     /// `max_overlap` of the smaller radius, in table order.
     ///
-    /// Panics unless the table names only these discs and `forces` holds one per disc (what
+    /// # Panics
+    /// Unless the table names only these discs and `forces` holds one per disc (what
     /// [`World::check_tables`](crate::world::World::check_tables) tells beforehand): the pass
     /// then reads the discs and forces without bounds checks.
     #[allow(clippy::too_many_arguments)]
@@ -210,9 +211,9 @@ impl Part<'_> {
 }
 
 impl Layout {
-    /// Rebuilds the cut if the table or the number of parts is not the one it was built for.
-    /// The table's pairs are sorted with `i < j` ([`ContactTable`]'s invariant), so the
-    /// contacts of a block of discs A are a run of the table.
+    /// Rebuilds the cut if the table's pairs (its revision), the number of parts or the number
+    /// of discs changed. The pairs are sorted with `i < j` ([`ContactTable`]'s invariant), so
+    /// the contacts of a block of discs A are a run of the table.
     fn fit(&mut self, discs: usize, table: &ContactTable, parts: usize) {
         if self.built_for == Some((table.revision(), parts)) && self.shared.len() == discs {
             return;

@@ -209,7 +209,7 @@ pub fn refresh(
             if wall.active && discs.is_grain(a) && geometry::wall_query(wall, disc, range).is_some()
             {
                 let pair = Pair {
-                    i: WallId((b - bp.discs) as u32),
+                    i: WallId::of(b - bp.discs),
                     j: DiscId::of(a),
                 };
                 wall_pairs.push((pair, law::wall_pair(law, disc, wall.friction)));

@@ -46,9 +46,10 @@ impl BodyId for WallId {
 }
 
 impl DiscId {
-    /// The id of disc `k`.
+    /// The id of disc `k` (below `u32::MAX`, which a scene's limits keep far off).
     #[inline(always)]
     pub fn of(k: usize) -> Self {
+        debug_assert!(k < u32::MAX as usize);
         DiscId(k as u32)
     }
 
@@ -60,6 +61,13 @@ impl DiscId {
 }
 
 impl WallId {
+    /// The id of wall `k`.
+    #[inline(always)]
+    pub fn of(k: usize) -> Self {
+        debug_assert!(k < u32::MAX as usize);
+        WallId(k as u32)
+    }
+
     /// Its index in the wall set.
     #[inline(always)]
     pub fn index(self) -> usize {
@@ -165,8 +173,8 @@ pub struct ContactTable<A = DiscId> {
     revision: u64,
 }
 
-/// A table as it is written: the pairs and their records.
-#[derive(Serialize, Deserialize)]
+/// A table as it is read: the pairs and their records.
+#[derive(Deserialize)]
 struct Records<A> {
     pairs: Vec<Pair<A>>,
     contacts: Vec<Contact>,
@@ -242,9 +250,14 @@ fn new_revision() -> u64 {
 }
 
 impl<A: BodyId> ContactTable<A> {
-    /// A table of pairs already in order (checked in debug builds).
+    /// A table of pairs already in order. The order is checked in every build, since the
+    /// disc pass reads discs unchecked on the bound taken here; it costs one pass over the
+    /// pairs at a refresh.
     fn from_sorted(pairs: Vec<Pair<A>>, contacts: Vec<Contact>) -> Self {
-        debug_assert!(check_order(&pairs).is_ok() && pairs.len() == contacts.len());
+        assert_eq!(pairs.len(), contacts.len(), "one record per pair");
+        if let Err(e) = check_order(&pairs) {
+            panic!("a contact table needs its pairs in order: {e}");
+        }
         let bound = |max: Option<usize>| max.map_or(0, |m| m + 1);
         ContactTable {
             disc_bound: bound(pairs.iter().map(|p| p.j.index()).max()),
@@ -258,6 +271,9 @@ impl<A: BodyId> ContactTable<A> {
     /// Merges the fresh records of a neighbour refresh (one per pair, in any order): a pair
     /// found in both keeps its old record (history); an old intact bond is kept even when its
     /// pair is not among the fresh ones; every other old record is dropped.
+    ///
+    /// # Panics
+    /// If `fresh` holds a pair twice, or a disc pair not ordered `i < j`.
     pub fn merge(&mut self, mut fresh: Vec<(Pair<A>, Contact)>) {
         fresh.sort_unstable_by_key(|(p, _)| *p);
         let mut pairs = Vec::with_capacity(fresh.len());

@@ -148,14 +148,14 @@ impl World {
         }
     }
 
-    /// Whether the contact tables name only bodies the world has: what the step's passes
-    /// rely on to read discs and walls unchecked. An error names the first table that does
-    /// not, e.g. one read from a damaged file.
+    /// Whether the contact tables name only bodies the world has: what the disc–disc pass
+    /// relies on to read the discs unchecked. An error names the first table that does not,
+    /// e.g. one read from a damaged file.
     pub fn check_tables(&self) -> std::result::Result<(), String> {
         let (discs, walls) = (self.discs.len(), self.walls.walls.len());
         let beyond = |table: &str, kind: &str, bound: usize, n: usize| {
             Err(format!(
-                "the {table} table names {kind} {}, but the world has {n} {kind}s",
+                "the {table} table names {kind} {}, beyond the world's {kind} count {n}",
                 bound - 1
             ))
         };
