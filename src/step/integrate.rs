@@ -9,10 +9,12 @@ use crate::world::{VerletState, Wrench};
 use rayon::prelude::*;
 
 /// Local damping force of one degree of freedom: `F − α |F| sign(v)`, `sign(0) = 0` (SPEC §2).
+/// `copysign` gives `±α|F|` exactly as the product with `±1` does, in fewer instructions than
+/// making the sign a number; a resting (or not-a-number) velocity takes no damping.
 #[inline(always)]
 fn damped(force: f64, velocity: f64, alpha: f64) -> f64 {
-    let sign = (velocity > 0.0) as i32 as f64 - (velocity < 0.0) as i32 as f64;
-    force - alpha * force.abs() * sign
+    let damping = (alpha * force.abs()).copysign(velocity);
+    force - if velocity.abs() > 0.0 { damping } else { 0.0 }
 }
 
 /// A disc moving more than this fraction of its radius in one step is unstable.
