@@ -346,3 +346,31 @@ fn sigterm_during_genesis_stops_the_run_at_once() {
     assert_eq!(out.status.code(), Some(130), "{stderr}");
     assert!(stderr.contains("genesis is not checkpointed"), "{stderr}");
 }
+
+/// A writer killed between its write and its rename leaves a temporary file; a packing store
+/// shared by many runs (a cluster's) would gather them. Opening the store removes those
+/// older than `STALE_WRITE`, and leaves a fresh one (a writer at work) and the packings.
+#[test]
+fn a_packing_store_removes_what_killed_writers_left() {
+    use loess_dem::job::checkpoint::STALE_WRITE;
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("stale_store");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let old = std::time::SystemTime::now() - 2 * STALE_WRITE;
+    let file = |name: &str, modified: Option<std::time::SystemTime>| {
+        let f = std::fs::File::create(dir.join(name)).unwrap();
+        if let Some(t) = modified {
+            f.set_modified(t).unwrap();
+        }
+    };
+    file("0123.bin.4242.0.tmp", Some(old));
+    file("0123.bin.4243.0.tmp", None);
+    file("0123.bin", Some(old));
+    protocol::Packings::stored(&dir).unwrap();
+    let mut left: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .collect();
+    left.sort();
+    assert_eq!(left, ["0123.bin", "0123.bin.4243.0.tmp"]);
+}

@@ -86,6 +86,27 @@ pub fn write<T: Serialize>(path: &Path, scene: &str, value: &T) -> Result<()> {
     std::fs::rename(&tmp, path).map_err(io)
 }
 
+/// How old a temporary file of [`write`] must be to count as a killed writer's: a writer
+/// writes it in one call and renames it at once.
+pub const STALE_WRITE: Duration = Duration::from_secs(600);
+
+/// Removes the temporary files that writers killed between their write and their rename
+/// left in `dir` (older than [`STALE_WRITE`]); what cannot be read or removed is left.
+pub fn remove_stale_writes(dir: &Path) {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return;
+    };
+    for entry in entries.flatten() {
+        let path = entry.path();
+        let stale = (entry.metadata().and_then(|m| m.modified()).ok())
+            .and_then(|t| t.elapsed().ok())
+            .is_some_and(|age| age > STALE_WRITE);
+        if stale && path.extension().is_some_and(|e| e == "tmp") {
+            let _ = std::fs::remove_file(&path);
+        }
+    }
+}
+
 /// Reads the checkpoint at `path`, refusing one written by another version or for another
 /// scene than `scene`.
 pub fn read<T: DeserializeOwned>(path: &Path, scene: &str) -> Result<T> {

@@ -46,7 +46,9 @@ impl Packings {
     /// taken from there by any later run of a build of the same source
     /// ([`checkpoint::BUILD`]) that asks for the same genesis: the packing then has the bits
     /// the genesis would give. A file of another build or another genesis is made again and
-    /// replaced. Imported particle lists are only settled, and not stored.
+    /// replaced. Imported particle lists are only settled, and not stored. The temporary
+    /// files of writers killed before their rename are removed
+    /// ([`checkpoint::remove_stale_writes`]).
     pub fn stored(dir: impl Into<PathBuf>) -> Result<Packings> {
         let dir = dir.into();
         std::fs::create_dir_all(&dir).map_err(|e| Error::Invalid {
@@ -54,6 +56,7 @@ impl Packings {
             field: "--packings".into(),
             reason: format!("a packing store needs a folder it can make and write ({e})"),
         })?;
+        checkpoint::remove_stale_writes(&dir);
         Ok(Packings {
             store: Some(dir),
             ..Packings::default()
