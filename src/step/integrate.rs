@@ -37,10 +37,13 @@ pub fn grains(
     };
     let refs = &verlet.disc_ref[..discs.len()];
     let moved = if worth_splitting(discs.len()) {
+        // As many equal chunks as threads: every disc costs the same, and chunks of a fixed
+        // length split unevenly (1,553 grains in chunks of 512 give the threads 1,024 and 529).
+        let len = CHUNK.max(discs.len().div_ceil(rayon::current_num_threads()));
         discs
-            .par_chunks_mut(CHUNK)
-            .zip(forces.par_chunks(CHUNK))
-            .zip(refs.par_chunks(CHUNK))
+            .par_chunks_mut(len)
+            .zip(forces.par_chunks(len))
+            .zip(refs.par_chunks(len))
             .map(chunk)
             .reduce(Motion::default, Motion::merge)
     } else {
