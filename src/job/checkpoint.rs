@@ -86,7 +86,7 @@ pub fn write<T: Serialize>(path: &Path, scene: &str, value: &T) -> Result<()> {
     std::fs::rename(&tmp, path).map_err(io)
 }
 
-/// How old a temporary file of [`write`] must be to count as a killed writer's: a writer
+/// How old a temporary file of [`write()`] must be to count as a killed writer's: a writer
 /// writes it in one call and renames it at once.
 pub const STALE_WRITE: Duration = Duration::from_secs(600);
 
