@@ -7,20 +7,6 @@ use serde::{Deserialize, Serialize};
 use std::fmt;
 use std::sync::atomic::{AtomicU64, Ordering};
 
-/// A disc's index in the world's disc set.
-#[derive(
-    Debug, Clone, Copy, Default, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize,
-)]
-#[serde(transparent)]
-pub struct DiscId(pub u32);
-
-/// A wall's index in the world's wall set.
-#[derive(
-    Debug, Clone, Copy, Default, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize,
-)]
-#[serde(transparent)]
-pub struct WallId(pub u32);
-
 /// The index type of a contact's first body: a disc, or a wall.
 pub trait BodyId: Copy + Ord + fmt::Debug {
     /// Whether the first body is a disc too, so that a pair is ordered `i < j`.
@@ -29,51 +15,50 @@ pub trait BodyId: Copy + Ord + fmt::Debug {
     fn index(self) -> usize;
 }
 
-impl BodyId for DiscId {
-    const DISC: bool = true;
-    #[inline(always)]
-    fn index(self) -> usize {
-        DiscId::index(self)
-    }
+/// An id type: a transparent `u32` index into one set of bodies.
+macro_rules! body_id {
+    ($(#[$doc:meta])* $name:ident, set $set:literal, disc $disc:literal) => {
+        $(#[$doc])*
+        #[derive(
+            Debug, Clone, Copy, Default, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize,
+            Deserialize,
+        )]
+        #[serde(transparent)]
+        pub struct $name(pub u32);
+
+        impl $name {
+            #[doc = concat!("The id of ", $set, " `k`.")]
+            #[inline(always)]
+            pub fn of(k: usize) -> Self {
+                debug_assert!(k < u32::MAX as usize);
+                $name(k as u32)
+            }
+
+            #[doc = concat!("Its index in the ", $set, " set.")]
+            #[inline(always)]
+            pub fn index(self) -> usize {
+                self.0 as usize
+            }
+        }
+
+        impl BodyId for $name {
+            const DISC: bool = $disc;
+            #[inline(always)]
+            fn index(self) -> usize {
+                $name::index(self)
+            }
+        }
+    };
 }
 
-impl BodyId for WallId {
-    const DISC: bool = false;
-    #[inline(always)]
-    fn index(self) -> usize {
-        WallId::index(self)
-    }
-}
-
-impl DiscId {
-    /// The id of disc `k` (below `u32::MAX`, which a scene's limits keep far off).
-    #[inline(always)]
-    pub fn of(k: usize) -> Self {
-        debug_assert!(k < u32::MAX as usize);
-        DiscId(k as u32)
-    }
-
-    /// Its index in the disc set.
-    #[inline(always)]
-    pub fn index(self) -> usize {
-        self.0 as usize
-    }
-}
-
-impl WallId {
-    /// The id of wall `k`.
-    #[inline(always)]
-    pub fn of(k: usize) -> Self {
-        debug_assert!(k < u32::MAX as usize);
-        WallId(k as u32)
-    }
-
-    /// Its index in the wall set.
-    #[inline(always)]
-    pub fn index(self) -> usize {
-        self.0 as usize
-    }
-}
+body_id!(
+    /// A disc's index in the world's disc set.
+    DiscId, set "disc", disc true
+);
+body_id!(
+    /// A wall's index in the world's wall set.
+    WallId, set "wall", disc false
+);
 
 impl fmt::Display for DiscId {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
@@ -201,15 +186,7 @@ impl<A: BodyId> TryFrom<Records<A>> for ContactTable<A> {
     type Error = String;
 
     fn try_from(r: Records<A>) -> Result<Self, String> {
-        if r.pairs.len() != r.contacts.len() {
-            return Err(format!(
-                "contact table of {} pairs but {} records",
-                r.pairs.len(),
-                r.contacts.len()
-            ));
-        }
-        check_order(&r.pairs)?;
-        Ok(Self::from_sorted(r.pairs, r.contacts))
+        Self::checked(r.pairs, r.contacts)
     }
 }
 
@@ -250,22 +227,33 @@ fn new_revision() -> u64 {
 }
 
 impl<A: BodyId> ContactTable<A> {
-    /// A table of pairs already in order. The order is checked in every build, since the
-    /// disc pass reads discs unchecked on the bound taken here; it costs one pass over the
-    /// pairs at a refresh.
-    fn from_sorted(pairs: Vec<Pair<A>>, contacts: Vec<Contact>) -> Self {
-        assert_eq!(pairs.len(), contacts.len(), "one record per pair");
-        if let Err(e) = check_order(&pairs) {
-            panic!("a contact table needs its pairs in order: {e}");
+    /// The table of these pairs and records, if there is one record per pair and the pairs
+    /// are in order. Checked whenever the pairs change, in every build, since the disc pass
+    /// reads discs unchecked on the bound taken here; it costs one pass over the pairs at a
+    /// refresh or a file read.
+    fn checked(pairs: Vec<Pair<A>>, contacts: Vec<Contact>) -> Result<Self, String> {
+        if pairs.len() != contacts.len() {
+            return Err(format!(
+                "contact table of {} pairs but {} records",
+                pairs.len(),
+                contacts.len()
+            ));
         }
+        check_order(&pairs)?;
         let bound = |max: Option<usize>| max.map_or(0, |m| m + 1);
-        ContactTable {
+        Ok(ContactTable {
             disc_bound: bound(pairs.iter().map(|p| p.j.index()).max()),
             first_bound: bound(pairs.iter().map(|p| p.i.index()).max()),
             revision: new_revision(),
             pairs,
             contacts,
-        }
+        })
+    }
+
+    /// The table of pairs the code itself put in order; panics if they are not.
+    fn from_sorted(pairs: Vec<Pair<A>>, contacts: Vec<Contact>) -> Self {
+        Self::checked(pairs, contacts)
+            .unwrap_or_else(|e| panic!("a contact table needs its pairs in order: {e}"))
     }
 
     /// Merges the fresh records of a neighbour refresh (one per pair, in any order): a pair
