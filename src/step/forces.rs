@@ -51,8 +51,9 @@ impl Findings {
 /// in table order. A disc that a contact of an earlier part also touches is *shared*: its
 /// contributions go to a per-contact buffer and are summed after the parts, in table order.
 /// Since the grains are numbered in rows, only the discs within a row or two of a cut (and
-/// the membrane's, numbered last) are shared. On one part nothing is shared, and the pass is
-/// the serial one without a buffer.
+/// the membrane's, numbered last) are shared. The few contacts that touch them are marked,
+/// part by part, and the stretches of contacts between two marks run as the serial pass
+/// does. On one part nothing is shared, and the pass is the serial one without a buffer.
 #[derive(Debug, Default)]
 pub struct DiscPass {
     layout: Layout,
@@ -64,14 +65,15 @@ pub struct DiscPass {
 /// change (the pairs only change at a neighbour refresh).
 #[derive(Debug, Default)]
 struct Layout {
-    /// The table's revision and the number of parts.
-    built_for: Option<(u64, usize)>,
+    /// The table's revision, the number of parts and of discs.
+    built_for: Option<(u64, usize, usize)>,
     /// Part `t` covers discs `disc_cut[t]..disc_cut[t + 1]`.
     disc_cut: Vec<usize>,
     /// and contacts `contact_cut[t]..contact_cut[t + 1]`.
     contact_cut: Vec<usize>,
-    /// Whether each disc is shared.
-    shared: Vec<bool>,
+    /// Part `t`'s marks are `marks[mark_cut[t]..mark_cut[t + 1]]`, the last [`Mark::END`].
+    marks: Vec<Mark>,
+    mark_cut: Vec<usize>,
     /// The shared discs, ascending; shared disc `s`'s entries are
     /// `entries[start[s]..start[s + 1]]`.
     shared_discs: Vec<u32>,
@@ -80,10 +82,29 @@ struct Layout {
     entries: Vec<u32>,
 }
 
-/// One part's share of the pass: its pairs and their records, their slots in the buffer,
-/// and its block of discs' forces.
+/// A contact that touches a shared disc: its index in its part, and which of its discs are
+/// shared.
+#[derive(Debug, Clone, Copy)]
+struct Mark {
+    contact: u32,
+    shared_i: bool,
+    shared_j: bool,
+}
+
+impl Mark {
+    /// The end of a part's marks: no contact has its index.
+    const END: Mark = Mark {
+        contact: u32::MAX,
+        shared_i: false,
+        shared_j: false,
+    };
+}
+
+/// One part's share of the pass: its pairs and their records, its marks, their slots in the
+/// buffer, and its block of discs' forces.
 struct Part<'a> {
     pairs: &'a [Pair],
+    marks: &'a [Mark],
     contacts: &'a mut [Contact],
     buffer: &'a mut [PairForce],
     forces: &'a mut [Wrench],
@@ -125,24 +146,24 @@ impl DiscPass {
         let layout = &self.layout;
         let (pairs, records) = contacts.records_mut();
         self.pair_forces.resize(pairs.len(), PairForce::default());
-        let shared = &layout.shared;
         // SAFETY: the table's discs are within `discs` and `forces` (asserted above), and the
         // layout was fitted to these pairs and as many discs, so each part's pairs are the
         // ones whose disc A lies in its block of forces.
         let found = if parts == 1 {
             let whole = Part {
                 pairs,
+                marks: &layout.marks,
                 contacts: records,
                 buffer: &mut self.pair_forces,
                 forces,
                 first_disc: 0,
             };
-            unsafe { whole.run::<false>(discs, shared, dt, step, max_overlap) }
+            unsafe { whole.run::<false>(discs, dt, step, max_overlap) }
         } else {
             layout
                 .split(pairs, records, &mut self.pair_forces, forces)
                 .into_par_iter()
-                .map(|p| unsafe { p.run::<true>(discs, shared, dt, step, max_overlap) })
+                .map(|p| unsafe { p.run::<true>(discs, dt, step, max_overlap) })
                 .reduce(Findings::default, Findings::then)
         };
         layout.sum_shared(&self.pair_forces, &mut self.shared_sums, forces);
@@ -153,60 +174,114 @@ impl DiscPass {
 
 impl Part<'_> {
     /// Evaluates the part's contacts in table order: an own disc's forces are added as each
-    /// contact is done; a contact with a shared disc also leaves its forces in the buffer.
-    /// `SPLIT` is false for the whole table as one part, which shares no disc.
+    /// contact is done. The whole table as one part is the serial pass. In a part of a cut,
+    /// the stretches of unmarked contacts between two marks run as the serial pass does; a
+    /// marked contact (one with a shared disc) leaves its forces in the buffer and adds them
+    /// to its own discs only.
     ///
     /// # Safety
-    /// Every pair's discs index `discs` and `shared`; every pair's disc A, and disc B unless
-    /// it is shared, lies in the part's block of forces (`first_disc..` for `forces.len()`
-    /// discs): a part of a [`Layout`] fitted to the table, or the whole table as one part.
+    /// Every pair's discs index `discs`; every pair's disc A, and disc B, unless its mark says
+    /// it is shared, lie in the part's block of forces (`first_disc..` for `forces.len()`
+    /// discs): a part of a [`Layout`] fitted to the table (`SPLIT`), or the whole table as
+    /// one part.
+    #[inline(always)]
     unsafe fn run<const SPLIT: bool>(
         self,
         discs: &[Disc],
-        shared: &[bool],
         dt: f64,
         step: u64,
         max_overlap: f64,
     ) -> Findings {
         let Part {
             pairs,
+            marks,
             contacts,
             buffer,
             forces,
             first_disc,
         } = self;
         forces.fill(Wrench::default());
-        let block = first_disc..first_disc + forces.len();
-        let own = |d: usize| {
-            debug_assert!(block.contains(&d));
-            d - first_disc
-        };
-        let emit = |k: usize, pair: Pair, f: Option<PairForce>| {
-            let (i, j) = (pair.i.index(), pair.j.index());
-            let (shared_i, shared_j) = if SPLIT {
-                // SAFETY: the pair's discs index `shared` (this function's contract).
-                unsafe { (*shared.get_unchecked(i), *shared.get_unchecked(j)) }
-            } else {
-                (false, false)
+        let mut block = Block { forces, first_disc };
+        // SAFETY (every `evaluate` and `add` below): the pairs' discs index `discs`, and their
+        // own discs lie in the block (the contract).
+        if !SPLIT {
+            let both = unsafe { block.onto_both() };
+            return unsafe { evaluate(discs, pairs, contacts, dt, step, max_overlap, both) };
+        }
+        let mut found = Findings::default();
+        let mut from = 0;
+        for mark in marks {
+            let to = (mark.contact as usize).min(pairs.len());
+            let (p, c) = (&pairs[from..to], &mut contacts[from..to]);
+            let both = unsafe { block.onto_both() };
+            found = found.then(unsafe { evaluate(discs, p, c, dt, step, max_overlap, both) });
+            if to == pairs.len() {
+                break;
+            }
+            let marked = |pair: Pair, f: Option<PairForce>| {
+                buffer[to] = f.unwrap_or_default();
+                if let Some(f) = f {
+                    unsafe { block.add(pair, &f, !mark.shared_i, !mark.shared_j) };
+                }
             };
-            if shared_i || shared_j {
-                buffer[k] = f.unwrap_or_default();
+            let (p, c) = (&pairs[to..=to], &mut contacts[to..=to]);
+            found = found.then(unsafe { evaluate(discs, p, c, dt, step, max_overlap, marked) });
+            from = to + 1;
+        }
+        found
+    }
+}
+
+/// A part's block of discs' forces: discs `first_disc..first_disc + forces.len()`.
+struct Block<'a> {
+    forces: &'a mut [Wrench],
+    first_disc: usize,
+}
+
+impl Block<'_> {
+    /// Adds a contact's forces onto its discs that are asked for: the force onto B, its
+    /// opposite onto A, and each its torque.
+    ///
+    /// # Safety
+    /// Each disc asked for lies in the block.
+    #[inline(always)]
+    unsafe fn add(&mut self, pair: Pair, f: &PairForce, onto_i: bool, onto_j: bool) {
+        // SAFETY: the discs asked for lie in the block (this function's contract).
+        if onto_j {
+            let w = unsafe { self.own(pair.j.index()) };
+            w.force += f.force;
+            w.torque -= f.torque_b;
+        }
+        if onto_i {
+            let w = unsafe { self.own(pair.i.index()) };
+            w.force -= f.force;
+            w.torque -= f.torque_a;
+        }
+    }
+
+    /// An `emit` for [`evaluate`] that adds every contact's forces onto both its discs.
+    ///
+    /// # Safety
+    /// Both discs of every pair it is handed lie in the block.
+    #[inline(always)]
+    unsafe fn onto_both(&mut self) -> impl FnMut(Pair, Option<PairForce>) {
+        |pair, f| {
+            if let Some(f) = f {
+                // SAFETY: both discs lie in the block (this function's contract).
+                unsafe { self.add(pair, &f, true, true) };
             }
-            let Some(f) = f else { return };
-            // SAFETY: an own disc of the pair lies in the part's block (the contract).
-            if !shared_j {
-                let w = unsafe { forces.get_unchecked_mut(own(j)) };
-                w.force += f.force;
-                w.torque -= f.torque_b;
-            }
-            if !shared_i {
-                let w = unsafe { forces.get_unchecked_mut(own(i)) };
-                w.force -= f.force;
-                w.torque -= f.torque_a;
-            }
-        };
-        // SAFETY: the pairs' discs index `discs` (the contract).
-        unsafe { evaluate(discs, pairs, contacts, dt, step, max_overlap, emit) }
+        }
+    }
+
+    /// Disc `d`'s forces.
+    ///
+    /// # Safety
+    /// Disc `d` lies in the block.
+    #[inline(always)]
+    unsafe fn own(&mut self, d: usize) -> &mut Wrench {
+        debug_assert!((self.first_disc..self.first_disc + self.forces.len()).contains(&d));
+        // SAFETY: `d` lies in the block (this function's contract).
+        unsafe { self.forces.get_unchecked_mut(d - self.first_disc) }
     }
 }
 
@@ -215,7 +290,8 @@ impl Layout {
     /// of discs changed. The pairs are sorted with `i < j` ([`ContactTable`]'s invariant), so
     /// the contacts of a block of discs A are a run of the table.
     fn fit(&mut self, discs: usize, table: &ContactTable, parts: usize) {
-        if self.built_for == Some((table.revision(), parts)) && self.shared.len() == discs {
+        let key = (table.revision(), parts, discs);
+        if self.built_for == Some(key) {
             return;
         }
         let pairs = table.pairs();
@@ -230,24 +306,50 @@ impl Layout {
             .map(|&d| pairs.partition_point(|p| p.i.index() < d))
             .collect();
         // A disc B beyond its contact's block is shared; a disc A never is by this contact.
-        self.shared = vec![false; discs];
+        let mut shared = vec![false; discs];
         for t in 0..parts {
             for p in &pairs[self.contact_cut[t]..self.contact_cut[t + 1]] {
                 if p.j.index() >= self.disc_cut[t + 1] {
-                    self.shared[p.j.index()] = true;
+                    shared[p.j.index()] = true;
                 }
             }
         }
-        self.index_shared(pairs);
-        self.built_for = Some((table.revision(), parts));
+        self.mark(pairs, &shared);
+        self.index_shared(pairs, &shared);
+        self.built_for = Some(key);
+    }
+
+    /// Marks, part by part, the contacts that touch a shared disc.
+    fn mark(&mut self, pairs: &[Pair], shared: &[bool]) {
+        assert!(
+            pairs.len() < u32::MAX as usize,
+            "contact indices fit a mark"
+        );
+        self.marks.clear();
+        self.mark_cut = vec![0];
+        for run in self.contact_cut.windows(2) {
+            for (k, p) in pairs[run[0]..run[1]].iter().enumerate() {
+                let (shared_i, shared_j) = (shared[p.i.index()], shared[p.j.index()]);
+                if shared_i || shared_j {
+                    let contact = k as u32;
+                    self.marks.push(Mark {
+                        contact,
+                        shared_i,
+                        shared_j,
+                    });
+                }
+            }
+            self.marks.push(Mark::END);
+            self.mark_cut.push(self.marks.len());
+        }
     }
 
     /// Lists, for every shared disc, the contacts it takes part in, in table order.
-    fn index_shared(&mut self, pairs: &[Pair]) {
+    fn index_shared(&mut self, pairs: &[Pair], shared: &[bool]) {
         const OWN: u32 = u32::MAX;
-        let mut slot = vec![OWN; self.shared.len()];
+        let mut slot = vec![OWN; shared.len()];
         self.shared_discs.clear();
-        for (d, _) in self.shared.iter().enumerate().filter(|(_, s)| **s) {
+        for (d, _) in shared.iter().enumerate().filter(|(_, s)| **s) {
             slot[d] = self.shared_discs.len() as u32;
             self.shared_discs.push(d as u32);
         }
@@ -274,7 +376,7 @@ impl Layout {
 
     /// The parts' disjoint slices of the table, the buffer and the forces.
     fn split<'a>(
-        &self,
+        &'a self,
         mut pairs: &'a [Pair],
         mut contacts: &'a mut [Contact],
         mut buffer: &'a mut [PairForce],
@@ -291,6 +393,7 @@ impl Layout {
             (pairs, contacts, buffer, forces) = (p_rest, c_rest, b_rest, f_rest);
             parts.push(Part {
                 pairs: p,
+                marks: &self.marks[self.mark_cut[t]..self.mark_cut[t + 1]],
                 contacts: c,
                 buffer: b,
                 forces: f,
@@ -335,8 +438,8 @@ impl Layout {
     }
 }
 
-/// Each contact of a run of the table: its geometry and law, handed to `emit` with its index
-/// in the run and its pair (`None`: no force).
+/// Each contact of a run of the table: its geometry and law, handed to `emit` with its pair
+/// (`None`: no force).
 ///
 /// # Safety
 /// Every pair's discs index `discs`.
@@ -348,10 +451,10 @@ unsafe fn evaluate(
     dt: f64,
     step: u64,
     max_overlap: f64,
-    mut emit: impl FnMut(usize, Pair, Option<PairForce>),
+    mut emit: impl FnMut(Pair, Option<PairForce>),
 ) -> Findings {
     let mut found = Findings::default();
-    for (k, (&pair, c)) in pairs.iter().zip(contacts.iter_mut()).enumerate() {
+    for (&pair, c) in pairs.iter().zip(contacts.iter_mut()) {
         let (i, j) = (pair.i.index(), pair.j.index());
         debug_assert!(i < discs.len() && j < discs.len());
         // SAFETY: the pair's discs index `discs` (this function's contract).
@@ -367,7 +470,7 @@ unsafe fn evaluate(
         }
         if !law::carries_force(c, s.overlap) {
             law::release(c);
-            emit(k, pair, None);
+            emit(pair, None);
             continue;
         }
         let g = s.geometry(a, b);
@@ -375,7 +478,7 @@ unsafe fn evaluate(
         if let Some(mode) = f.broke {
             found.breaks.record(mode);
         }
-        emit(k, pair, pair_force(&g, &f));
+        emit(pair, pair_force(&g, &f));
     }
     found
 }
