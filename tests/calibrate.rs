@@ -211,6 +211,75 @@ fn the_latin_hypercube_uses_every_stratum_of_every_axis_once() {
     assert_eq!(points, search::latin_hypercube(n, 3, 5), "seeded");
 }
 
+/// A quadratic bowl with its vertex at (0.3, 0.7), keeping every point it is asked for.
+#[derive(Default)]
+struct Bowl(std::cell::RefCell<Vec<Vec<f64>>>);
+
+impl search::Objective for Bowl {
+    fn misfits(&self, points: &[Vec<f64>]) -> loess_dem::Result<Vec<f64>> {
+        self.0.borrow_mut().extend(points.iter().cloned());
+        Ok(points
+            .iter()
+            .map(|u| (u[0] - 0.3).powi(2) + (u[1] - 0.7).powi(2))
+            .collect())
+    }
+}
+
+impl Bowl {
+    /// The distinct points asked for.
+    fn distinct(&self) -> usize {
+        let bits = |u: &Vec<f64>| u.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        let asked: std::collections::HashSet<_> = self.0.borrow().iter().map(bits).collect();
+        asked.len()
+    }
+}
+
+fn bowl_settings(budget: usize) -> search::Settings {
+    search::Settings {
+        dims: 2,
+        start_points: 1,
+        budget,
+        resolution: 0.001,
+        tolerance: 1e-7,
+        seed: 1,
+        method: search::Method::Auto,
+    }
+}
+
+#[test]
+fn nelder_mead_stops_at_the_budget_even_inside_its_first_simplex() {
+    // One start point and a first simplex of three: budgets 1 and 2 end inside the simplex,
+    // which `argmin` evaluates without handing an error back.
+    for budget in 1..=5 {
+        let bowl = Bowl::default();
+        let stop = search::run(&bowl_settings(budget), &bowl).unwrap();
+        assert_eq!(stop, search::Stop::Budget, "budget {budget}");
+        assert!(
+            bowl.distinct() <= budget,
+            "budget {budget}: {} points",
+            bowl.distinct()
+        );
+    }
+}
+
+#[test]
+fn nelder_mead_finds_the_vertex_of_a_bowl() {
+    let bowl = Bowl::default();
+    let stop = search::run(&bowl_settings(200), &bowl).unwrap();
+    assert_eq!(stop, search::Stop::Converged);
+    let points = bowl.0.borrow();
+    let best = points
+        .iter()
+        .min_by(|a, b| ((a[0] - 0.3).hypot(a[1] - 0.7)).total_cmp(&(b[0] - 0.3).hypot(b[1] - 0.7)))
+        .unwrap();
+    // The grid step is 0.001: the vertex is on it, and the simplex's misfits agree to
+    // 1e-7, about 3e-4 of distance from the vertex.
+    assert!(
+        (best[0] - 0.3).abs() < 0.005 && (best[1] - 0.7).abs() < 0.005,
+        "{best:?}"
+    );
+}
+
 #[test]
 fn the_log_reads_back_and_drops_a_line_cut_by_a_kill() {
     let dir = tempfile::tempdir().unwrap();

@@ -138,6 +138,23 @@ impl Cost<'_> {
         drop(seen);
         Ok(self.objective.misfits(&[u])?[0])
     }
+
+    /// Simulates `points` side by side if the budget holds all of them that are new, and
+    /// says whether it did.
+    fn admit(&self, points: &[Vec<f64>]) -> Result<bool> {
+        let points: Vec<Vec<f64>> = points.iter().map(|u| self.settings.snap(u)).collect();
+        let mut seen = self.seen.borrow_mut();
+        let new: HashSet<Vec<u64>> = (points.iter().map(|u| bits(u)))
+            .filter(|k| !seen.contains(k))
+            .collect();
+        if seen.len() + new.len() > self.settings.budget {
+            return Ok(false);
+        }
+        seen.extend(new);
+        drop(seen);
+        self.objective.misfits(&points)?;
+        Ok(true)
+    }
 }
 
 impl CostFunction for Cost<'_> {
@@ -204,6 +221,11 @@ pub fn run(settings: &Settings, objective: &dyn Objective) -> Result<Stop> {
         }
         _ => {
             let simplex = simplex(&start[best], settings);
+            // Nelder–Mead unwraps the misfits of its first simplex (`argmin` 0.10), so they
+            // are simulated here, side by side, and it finds them cached.
+            if !cost.admit(&simplex)? {
+                return Ok(Stop::Budget);
+            }
             let solver = NelderMead::new(simplex)
                 .with_sd_tolerance(settings.tolerance)
                 .map_err(|e| Error::Calibration(e.to_string()))?;
