@@ -1,10 +1,11 @@
-//! Paper §4, the calibration itself: synthetic lab curves at σ3 = 100 kPa made by our own
-//! model at a known bond rate (0.65) on one specimen (seed 7) are fitted back on two others
-//! (seeds 1 and 2): the bond rate alone, then the bond rate and the bond shear strength
-//! together (truth 500 kPa). Prints the recovered values against the truth; writes each
-//! calibration's folder (`calibration.json`, `evaluations.csv`, figures) and the calibration
-//! files, which `loess-dem calibrate` runs again as they are.
-//! `cargo run --release --example sec4_calibrate [-- --quick] [-- --one]`
+//! Paper §4, the calibration itself: synthetic lab curves made by our own model at a known
+//! bond rate (0.65) on one specimen (seed 7) are fitted back on two others (seeds 1 and 2):
+//! the bond rate alone from σ3 = 100 kPa, then the bond rate and the bond shear strength
+//! together (truth 500 kPa) from σ3 = 100 and 400 kPa (at one pressure a lower bond rate
+//! with stronger bonds gives the same curve). Prints the recovered values against the truth;
+//! writes each calibration's folder (`calibration.json`, `evaluations.csv`, figures) and the
+//! calibration files, which `loess-dem calibrate` runs again as they are.
+//! `cargo run --release --example sec4_calibrate [-- --quick] [-- --one | --two]`
 
 use clap::Parser;
 use loess_dem::calibrate::lab::{self, LabCurve};
@@ -22,8 +23,11 @@ struct Args {
     #[arg(long)]
     quick: bool,
     /// Only the one-parameter calibration.
-    #[arg(long)]
+    #[arg(long, conflicts_with = "two")]
     one: bool,
+    /// Only the two-parameter calibration.
+    #[arg(long)]
+    two: bool,
     /// Output folder [default: out/paper/sec4_calibrate, with `_quick` for --quick].
     #[arg(long)]
     out: Option<PathBuf>,
@@ -52,64 +56,52 @@ fn run(args: &Args) -> Result<()> {
     } else {
         "size_factor=19.1"
     };
-    // σ3 = 100 kPa alone: at 300 kPa friction carries the peak, and the specimens' own
-    // scatter there is worth more bond rate than the whole range (docs/reproduction.md, §4).
-    let set: Vec<String> = [size, "protocol.confining_kpa=[100]", "final_strain=0.03"]
-        .map(String::from)
-        .to_vec();
     let out = args.out.clone().unwrap_or_else(|| {
         let suffix = if args.quick { "_quick" } else { "" };
         PathBuf::from(format!("out/paper/sec4_calibrate{suffix}"))
     });
     std::fs::create_dir_all(&out).map_err(|e| loess_dem::Error::io(&out, e))?;
+    let bond_rate = Parameter {
+        key: "bond_rate".into(),
+        min: 0.2,
+        max: 1.0,
+    };
+    let strength = Parameter {
+        key: "cb_shears_kpa".into(),
+        min: 200.0,
+        max: 1000.0,
+    };
+    // The bond rate from σ3 = 100 kPa alone: at 300 kPa friction carries the peak, and the
+    // specimens' own scatter there is worth more bond rate than the whole range. The two
+    // parameters need a second, high pressure, where friction caps what a bond adds, so
+    // that many weak bonds no longer pass for fewer strong ones (docs/reproduction.md, §4).
+    let mut runs = Vec::new();
+    if !args.two {
+        runs.push(("bond_rate", vec![bond_rate.clone()], 20, "[100]", "lab.csv"));
+    }
+    if !args.one {
+        runs.push((
+            "bond_rate_and_strength",
+            vec![bond_rate, strength],
+            40,
+            "[100, 400]",
+            "lab_100_400.csv",
+        ));
+    }
     let pool = loess_dem::job::thread_pool(args.threads, &base_path)?;
     pool.install(|| {
-        let lab_path = out.join("lab.csv");
-        let mut truth = Scene::load(&base_path)?;
-        for s in &set {
-            overrides::apply(&mut truth, s, &base_path)?;
-        }
-        truth.seed = LAB_SEED;
-        overrides::set_number(&mut truth, "bond_rate", BOND_RATE, &base_path)?;
-        overrides::set_number(&mut truth, "cb_shears_kpa", SHEAR_STRENGTH_KPA, &base_path)?;
-        if !lab_path.exists() {
-            let t0 = std::time::Instant::now();
-            let sim = loess_dem::job::simulate(&truth, &base_path, &(), None)?;
-            let curves: Vec<LabCurve> = sim
-                .curves
-                .iter()
-                .zip(&truth.protocol.confining_kpa)
-                .map(|(records, &s3)| LabCurve {
-                    confining_kpa: s3,
-                    points: records.iter().map(|r| (r.axial_strain, r.deviatoric_kpa)).collect(),
-                    volumetric: Some(records.iter().map(|r| r.volumetric_strain).collect()),
-                })
-                .collect();
-            write_text(&lab_path, &lab::to_csv(&curves))?;
-            println!(
-                "synthetic lab curves: BR {BOND_RATE}, cb_shears {SHEAR_STRENGTH_KPA} kPa, seed {LAB_SEED}, {} discs, {:.0} s",
-                sim.summary.particles,
-                t0.elapsed().as_secs_f64()
-            );
-        }
-        let bond_rate = Parameter {
-            key: "bond_rate".into(),
-            min: 0.2,
-            max: 1.0,
-        };
-        let strength = Parameter {
-            key: "cb_shears_kpa".into(),
-            min: 200.0,
-            max: 1000.0,
-        };
-        let mut runs = vec![("bond_rate", vec![bond_rate.clone()], 20)];
-        if !args.one {
-            runs.push(("bond_rate_and_strength", vec![bond_rate, strength], 40));
-        }
-        for (name, parameters, budget) in runs {
+        for (name, parameters, budget, confining, lab_name) in runs {
+            let set: Vec<String> =
+                [size, &format!("protocol.confining_kpa={confining}"), "final_strain=0.03"]
+                    .map(String::from)
+                    .to_vec();
+            let lab_path = out.join(lab_name);
+            if !lab_path.exists() {
+                write_lab(&base_path, &set, &lab_path)?;
+            }
             let calibration = Calibration {
                 scene: base_path.clone(),
-                set: set.clone(),
+                set,
                 lab: std::path::absolute(&lab_path).map_err(|e| loess_dem::Error::io(&lab_path, e))?,
                 parameters,
                 seeds: vec![1, 2],
@@ -146,4 +138,39 @@ fn run(args: &Args) -> Result<()> {
         }
         Ok(())
     })
+}
+
+/// Writes the synthetic lab curves: the base scene with `set`, on the lab's specimen, at the
+/// true parameters.
+fn write_lab(base_path: &Path, set: &[String], lab_path: &Path) -> Result<()> {
+    let mut truth = Scene::load(base_path)?;
+    for s in set {
+        overrides::apply(&mut truth, s, base_path)?;
+    }
+    truth.seed = LAB_SEED;
+    overrides::set_number(&mut truth, "bond_rate", BOND_RATE, base_path)?;
+    overrides::set_number(&mut truth, "cb_shears_kpa", SHEAR_STRENGTH_KPA, base_path)?;
+    let t0 = std::time::Instant::now();
+    let sim = loess_dem::job::simulate(&truth, base_path, &(), None)?;
+    let curves: Vec<LabCurve> = sim
+        .curves
+        .iter()
+        .zip(&truth.protocol.confining_kpa)
+        .map(|(records, &s3)| LabCurve {
+            confining_kpa: s3,
+            points: records
+                .iter()
+                .map(|r| (r.axial_strain, r.deviatoric_kpa))
+                .collect(),
+            volumetric: Some(records.iter().map(|r| r.volumetric_strain).collect()),
+        })
+        .collect();
+    write_text(lab_path, &lab::to_csv(&curves))?;
+    println!(
+        "synthetic lab curves {}: BR {BOND_RATE}, cb_shears {SHEAR_STRENGTH_KPA} kPa, seed {LAB_SEED}, {} discs, {:.0} s",
+        lab_path.display(),
+        sim.summary.particles,
+        t0.elapsed().as_secs_f64()
+    );
+    Ok(())
 }
