@@ -1,14 +1,15 @@
 //! Paper §4, the calibration itself: synthetic lab curves made by our own model at a known
 //! bond rate (0.65) on one specimen (seed 7) are fitted back on two others (seeds 1 and 2):
 //! the bond rate alone from σ3 = 100 kPa, then the bond rate and the bond shear strength
-//! together (truth 500 kPa) from σ3 = 100 and 400 kPa (at one pressure a lower bond rate
-//! with stronger bonds gives the same curve). Prints the recovered values against the truth;
+//! together (truth 500 kPa) from σ3 = 100 and 400 kPa and the initial modulus (from q(ε)
+//! alone a lower bond rate with stronger bonds gives the same curve). Prints the recovered values against the truth;
 //! writes each calibration's folder (`calibration.json`, `evaluations.csv`, figures) and the
 //! calibration files, which `loess-dem calibrate` runs again as they are.
 //! `cargo run --release --example sec4_calibrate [-- --quick] [-- --one | --two]`
 
 use clap::Parser;
 use loess_dem::calibrate::lab::{self, LabCurve};
+use loess_dem::calibrate::misfit::Objective;
 use loess_dem::calibrate::{self, Calibration, Parameter, Problem};
 use loess_dem::error::Result;
 use loess_dem::output::progress::Bars;
@@ -73,24 +74,40 @@ fn run(args: &Args) -> Result<()> {
     };
     // The bond rate from σ3 = 100 kPa alone: at 300 kPa friction carries the peak, and the
     // specimens' own scatter there is worth more bond rate than the whole range. The two
-    // parameters need a second, high pressure, where friction caps what a bond adds, so
-    // that many weak bonds no longer pass for fewer strong ones (docs/reproduction.md, §4).
+    // parameters trade along a valley of q(ε), at one pressure and at two: many weak bonds
+    // pass for fewer strong ones. The initial modulus tells them apart (more bonded contacts
+    // stiffen the specimen before any bond breaks), so it joins the objective, and a second,
+    // high pressure keeps the bond strength's hold on the peak (docs/reproduction.md, §4).
     let mut runs = Vec::new();
     if !args.two {
-        runs.push(("bond_rate", vec![bond_rate.clone()], 20, "[100]", "lab.csv"));
+        let objective = Objective::default();
+        runs.push((
+            "bond_rate",
+            vec![bond_rate.clone()],
+            20,
+            "[100]",
+            "lab.csv",
+            objective,
+        ));
     }
     if !args.one {
+        let objective = Objective {
+            modulus_weight: 1.0,
+            ..Objective::default()
+        };
+        let parameters = vec![bond_rate, strength];
         runs.push((
             "bond_rate_and_strength",
-            vec![bond_rate, strength],
+            parameters,
             40,
             "[100, 400]",
             "lab_100_400.csv",
+            objective,
         ));
     }
     let pool = loess_dem::job::thread_pool(args.threads, &base_path)?;
     pool.install(|| {
-        for (name, parameters, budget, confining, lab_name) in runs {
+        for (name, parameters, budget, confining, lab_name, objective) in runs {
             let set: Vec<String> =
                 [size, &format!("protocol.confining_kpa={confining}"), "final_strain=0.03"]
                     .map(String::from)
@@ -105,6 +122,7 @@ fn run(args: &Args) -> Result<()> {
                 lab: std::path::absolute(&lab_path).map_err(|e| loess_dem::Error::io(&lab_path, e))?,
                 parameters,
                 seeds: vec![1, 2],
+                objective,
                 budget,
                 resolution: 0.005,
                 ..Calibration::default()
