@@ -170,18 +170,8 @@ fn write_lab(base_path: &Path, set: &[String], lab_path: &Path) -> Result<()> {
     overrides::set_number(&mut truth, "cb_shears_kpa", SHEAR_STRENGTH_KPA, base_path)?;
     let t0 = std::time::Instant::now();
     let sim = loess_dem::job::simulate(&truth, base_path, &(), None)?;
-    let curves: Vec<LabCurve> = sim
-        .curves
-        .iter()
-        .zip(&truth.protocol.confining_kpa)
-        .map(|(records, &s3)| LabCurve {
-            confining_kpa: s3,
-            points: records
-                .iter()
-                .map(|r| (r.axial_strain, r.deviatoric_kpa))
-                .collect(),
-            volumetric: Some(records.iter().map(|r| r.volumetric_strain).collect()),
-        })
+    let curves: Vec<LabCurve> = (sim.curves.iter().zip(&truth.protocol.confining_kpa))
+        .map(|(records, &s3)| LabCurve::simulated(s3, records))
         .collect();
     write_text(lab_path, &lab::to_csv(&curves))?;
     println!(

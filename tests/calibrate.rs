@@ -417,17 +417,8 @@ fn reduced_scene() -> Scene {
 fn synthetic_lab(scene: &Scene) -> Vec<LabCurve> {
     let sim = loess_dem::job::simulate(scene, Path::new("<test>"), &(), Some(common::packings()))
         .unwrap();
-    sim.curves
-        .iter()
-        .zip(&scene.protocol.confining_kpa)
-        .map(|(records, &s3)| LabCurve {
-            confining_kpa: s3,
-            points: records
-                .iter()
-                .map(|r| (r.axial_strain, r.deviatoric_kpa))
-                .collect(),
-            volumetric: None,
-        })
+    (sim.curves.iter().zip(&scene.protocol.confining_kpa))
+        .map(|(records, &s3)| LabCurve::simulated(s3, records))
         .collect()
 }
 

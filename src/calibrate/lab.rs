@@ -2,6 +2,7 @@
 //! pressure.
 
 use crate::error::{Error, Result};
+use crate::records::Record;
 use std::path::Path;
 
 /// Largest lab curve file read [bytes].
@@ -30,6 +31,18 @@ pub struct LabCurve {
 }
 
 impl LabCurve {
+    /// A simulated test's curve, as synthetic lab data: its records' q(ε) and εv(ε).
+    pub fn simulated(confining_kpa: f64, records: &[Record]) -> Self {
+        LabCurve {
+            confining_kpa,
+            points: records
+                .iter()
+                .map(|r| (r.axial_strain, r.deviatoric_kpa))
+                .collect(),
+            volumetric: Some(records.iter().map(|r| r.volumetric_strain).collect()),
+        }
+    }
+
     /// The largest deviatoric stress of the curve \[kPa\].
     pub fn peak_kpa(&self) -> f64 {
         self.points.iter().map(|p| p.1).fold(0.0, f64::max)
