@@ -2,9 +2,10 @@
 //! bond rate (0.65) on one specimen (seed 7) are fitted back on two others (seeds 1 and 2):
 //! the bond rate alone from σ3 = 100 kPa, then the bond rate and the bond shear strength
 //! together (truth 500 kPa) from σ3 = 100 and 400 kPa and the initial modulus (from q(ε)
-//! alone a lower bond rate with stronger bonds gives the same curve). Prints the recovered values against the truth;
-//! writes each calibration's folder (`calibration.json`, `evaluations.csv`, figures) and the
-//! calibration files, which `loess-dem calibrate` runs again as they are.
+//! alone a lower bond rate with stronger bonds gives the same curve). Prints the recovered
+//! values against the truth; writes each calibration's folder (`calibration.json`,
+//! `evaluations.csv`, figures) and the calibration files, which `loess-dem calibrate` runs
+//! again as they are.
 //! `cargo run --release --example sec4_calibrate [-- --quick] [-- --one | --two]`
 
 use clap::Parser;

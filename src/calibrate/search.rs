@@ -125,35 +125,28 @@ struct Cost<'a> {
 }
 
 impl Cost<'_> {
+    /// The misfit of `u`, or `BudgetSpent` when it is new and the budget is spent.
     fn misfit(&self, u: &[f64]) -> std::result::Result<f64, argmin::core::Error> {
-        let u = self.settings.snap(u);
-        let key = bits(&u);
-        let mut seen = self.seen.borrow_mut();
-        if !seen.contains(&key) {
-            if seen.len() >= self.settings.budget {
-                return Err(BudgetSpent.into());
-            }
-            seen.insert(key);
+        match self.admit(&[u.to_vec()])? {
+            Some(misfits) => Ok(misfits[0]),
+            None => Err(BudgetSpent.into()),
         }
-        drop(seen);
-        Ok(self.objective.misfits(&[u])?[0])
     }
 
-    /// Simulates `points` side by side if the budget holds all of them that are new, and
-    /// says whether it did.
-    fn admit(&self, points: &[Vec<f64>]) -> Result<bool> {
+    /// The misfits of `points`, simulated side by side, if the budget holds all of them
+    /// that are new; `None` (and nothing simulated) if it does not.
+    fn admit(&self, points: &[Vec<f64>]) -> Result<Option<Vec<f64>>> {
         let points: Vec<Vec<f64>> = points.iter().map(|u| self.settings.snap(u)).collect();
         let mut seen = self.seen.borrow_mut();
         let new: HashSet<Vec<u64>> = (points.iter().map(|u| bits(u)))
             .filter(|k| !seen.contains(k))
             .collect();
         if seen.len() + new.len() > self.settings.budget {
-            return Ok(false);
+            return Ok(None);
         }
         seen.extend(new);
         drop(seen);
-        self.objective.misfits(&points)?;
-        Ok(true)
+        self.objective.misfits(&points).map(Some)
     }
 }
 
@@ -223,7 +216,7 @@ pub fn run(settings: &Settings, objective: &dyn Objective) -> Result<Stop> {
             let simplex = simplex(&start[best], settings);
             // Nelder–Mead unwraps the misfits of its first simplex (`argmin` 0.10), so they
             // are simulated here, side by side, and it finds them cached.
-            if !cost.admit(&simplex)? {
+            if cost.admit(&simplex)?.is_none() {
                 return Ok(Stop::Budget);
             }
             let solver = NelderMead::new(simplex)
