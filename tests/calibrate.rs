@@ -393,6 +393,29 @@ fn calibration_files_with_errors_are_refused_with_the_field() {
     assert!(e.contains("syntax.ron:1:"), "{e}");
 }
 
+#[test]
+fn parameters_are_described_to_the_decimals_their_grid_resolves() {
+    // Grid steps of 0.004 (bond rate over [0.2, 1.0]) and 4 kPa (over [200, 1000] kPa).
+    let dir = tempfile::tempdir().unwrap();
+    let lab = vec![LabCurve {
+        confining_kpa: 100.0,
+        points: vec![(0.0, 0.0), (0.01, 50.0), (0.02, 60.0)],
+        volumetric: None,
+    }];
+    let mut c = calibration(dir.path(), &common::small_scene(), &lab);
+    c.parameters.push(Parameter {
+        key: "cb_shears_kpa".into(),
+        min: 200.0,
+        max: 1000.0,
+    });
+    c.resolution = 0.005;
+    let problem = Problem::new(c, &dir.path().join("cal.ron")).unwrap();
+    assert_eq!(
+        problem.describe(&[0.63614, 519.87]),
+        "bond_rate 0.636, cb_shears_kpa 520"
+    );
+}
+
 /// The reduced specimen (about 1,550 discs) of the paper's size, at σ3 = 100 kPa: there the
 /// peak follows the bond rate (480 kPa per unit of BR between 0.65 and 0.8, over four
 /// specimens), where at 300 kPa friction carries it (about 100 kPa per unit: a 9 % specimen

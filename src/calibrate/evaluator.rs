@@ -164,14 +164,7 @@ impl<'a> Evaluator<'a> {
         let points = self.points();
         let budget = self.problem.calibration.budget;
         if let Some((v, m)) = points.iter().min_by(|a, b| a.1.total_cmp(&b.1)) {
-            let at: Vec<String> = self
-                .problem
-                .keys()
-                .iter()
-                .zip(v)
-                .map(|(k, x)| format!("{k} {x:.4}"))
-                .collect();
-            let stage = format!("best misfit {m:.4} at {}", at.join(", "));
+            let stage = format!("best misfit {m:.4} at {}", self.problem.describe(v));
             self.monitor
                 .progress("calibration", &stage, points.len() as f64 / budget as f64);
         }
@@ -361,14 +354,10 @@ impl<'a> Evaluator<'a> {
                 });
             }
         }
-        let at: Vec<String> = report
-            .parameters
-            .iter()
-            .map(|p| format!("{} {:.4}", p.key, p.value))
-            .collect();
+        let estimate: Vec<f64> = report.parameters.iter().map(|p| p.value).collect();
         plot::stress_strain(
             &out.join("fit"),
-            &format!("lab against the fit: {}", at.join(", ")),
+            &format!("lab against the fit: {}", self.problem.describe(&estimate)),
             series,
         )?;
         let points = self.points();

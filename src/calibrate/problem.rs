@@ -232,6 +232,23 @@ impl Problem {
         params.iter().map(|p| p.key.clone()).collect()
     }
 
+    /// `key value` of each parameter, joined by commas, each value to the decimals its grid
+    /// step resolves (0.004 shows three, 4 kPa none): for titles and progress lines.
+    pub fn describe(&self, values: &[f64]) -> String {
+        let c = &self.calibration;
+        let shown: Vec<String> = c
+            .parameters
+            .iter()
+            .zip(values)
+            .map(|(p, v)| {
+                let step = c.resolution * (p.max - p.min);
+                let decimals = (-step.log10()).ceil().clamp(0.0, 6.0) as usize;
+                format!("{} {v:.decimals$}", p.key)
+            })
+            .collect();
+        shown.join(", ")
+    }
+
     /// The point of the unit cube at the parameters' `values`.
     pub fn unit(&self, values: &[f64]) -> Vec<f64> {
         let params = &self.calibration.parameters;
