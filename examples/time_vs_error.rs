@@ -9,19 +9,22 @@
 //! the error is the mean over seeds of the paired relative difference from the reference, with
 //! its standard error. The base scene is a rung of its own; its standard error is the noise
 //! floor. A rung is *shown within 2 %* when its error plus twice its standard error is at most
-//! 2 %. After the ladder, a combined rung takes every setting's cheapest value shown within
-//! 2 %, when two or more settings have one cheaper than the base.
+//! 2 %. A rung's cost is its *work*, the grains × steps of its tests (as a multiple of the
+//! base's): it is what the wall time is proportional to on a quiet machine, without the noise
+//! of a shared one. After the ladder come the `--rung` settings, which change several at once,
+//! and then a combined rung that takes every setting's cheapest value shown within 2 %, when
+//! two or more settings have one cheaper than the base.
 //!
 //! `cargo run --release --example time_vs_error -- [SCENE.ron] [--quick] [--seeds N]
-//! [--set KEY=VALUE]… [--out DIR] [--threads N]` (default scene: `scenes/reference_rho17.ron`;
-//! `--quick`: grains 40/19.1 times larger). Seeds run one after another, rungs one after
-//! another within a seed, each with the whole pool for its pressures, so their wall times
-//! compare. A run whose folder already holds a complete `summary.json` of the same scene is
-//! read, not run again, so the same command resumes an interrupted study. Writes
-//! `time_vs_error.csv` (one row per rung; rewritten after each seed) and
-//! `time_vs_error.{svg,png}` (strength error against the wall time of the tests, with the
-//! Pareto front), and prints the cheapest rung shown within 2 % and its speed-up over the base
-//! and the reference.
+//! [--set KEY=VALUE]… [--rung KEY=VALUE[,KEY=VALUE]…]… [--out DIR] [--threads N]` (default
+//! scene: `scenes/reference_rho17.ron`; `--quick`: grains 40/19.1 times larger). Seeds run
+//! one after another, rungs one after another within a seed, each with the whole pool for its
+//! pressures. A run whose folder already holds a complete `summary.json` of the same scene is
+//! read, not run again, so the same command resumes an interrupted study, or adds rungs to a
+//! finished one. Writes `time_vs_error.csv` (one row per rung; rewritten after each seed) and
+//! `time_vs_error.{svg,png}` (strength error against work, with the Pareto front), and prints
+//! the cheapest rung shown within 2 % and how much cheaper it is than the base and the
+//! reference.
 //!
 //! Every run stops once q is down to 70 % of its peak (`post_peak_stop`), as the paper
 //! scenes do, so the curves are compared over the strain both runs reached.
@@ -72,6 +75,9 @@ struct Args {
     /// Worker threads for the pressures of one run [default: all cores].
     #[arg(long)]
     threads: Option<usize>,
+    /// An extra rung changing several settings at once, after the ladder (repeatable).
+    #[arg(long = "rung", value_name = "KEY=VALUE[,KEY=VALUE]…", value_parser = Setting::parse)]
+    rungs: Vec<Setting>,
 }
 
 /// A setting of the study: the base scene with some `key=value` overrides.
@@ -99,6 +105,30 @@ impl Setting {
         )
     }
 
+    /// A rung of `key=value` changes separated by commas, labelled by its changes' rung
+    /// labels joined by `+`.
+    fn parse(text: &str) -> std::result::Result<Self, String> {
+        let mut changes = Vec::new();
+        for word in text.split(',') {
+            let (key, value) = word
+                .split_once('=')
+                .ok_or_else(|| format!("`{word}`: expected KEY=VALUE"))?;
+            let value: f64 = value
+                .trim()
+                .parse()
+                .map_err(|_| format!("`{word}`: the value must be a number"))?;
+            changes.push((key.trim().to_string(), value));
+        }
+        let labels: Vec<String> = changes
+            .iter()
+            .map(|(k, v)| Setting::rung(k, *v).label)
+            .collect();
+        Ok(Setting {
+            label: labels.join("+"),
+            changes,
+        })
+    }
+
     /// The key a ladder rung changes (`None` for the base, the reference and the combined
     /// rung).
     fn ladder_key(&self) -> Option<&str> {
@@ -124,6 +154,8 @@ struct Run {
     curves: Curves,
     /// Wall time of the tests, the specimen's preparation excluded [s].
     test_wall_s: f64,
+    /// Grains × steps of the tests: their cost, free of the machine's noise.
+    work: f64,
 }
 
 /// A mean over seeds and its standard error (NaN from fewer than two seeds).
@@ -159,6 +191,8 @@ struct Rung {
     setting: Setting,
     seeds: usize,
     wall_s: f64,
+    /// Mean grains × steps of the tests.
+    work: f64,
     /// At the σ3 of the largest mean strength error.
     sigma3_kpa: f64,
     strength: Estimate,
@@ -202,6 +236,7 @@ fn run() -> Result<()> {
     for (key, values) in LADDER {
         settings.extend(values.iter().map(|&v| Setting::rung(key, v)));
     }
+    settings.extend(args.rungs.iter().cloned());
     // One packing cache per seed, kept for the combined rung.
     let seeds: Vec<(Scene, Packings)> = (0..args.seeds.max(1))
         .map(|k| {
@@ -228,8 +263,8 @@ fn run() -> Result<()> {
         rungs = summarise(&settings, &runs);
         write(&rungs, &args.out)?;
     }
-    let ref_walls: Vec<f64> = runs[0].iter().flatten().map(|r| r.test_wall_s).collect();
-    report(&rungs, Estimate::of(&ref_walls).mean);
+    let ref_work: Vec<f64> = runs[0].iter().flatten().map(|r| r.work).collect();
+    report(&rungs, Estimate::of(&ref_work).mean);
     Ok(())
 }
 
@@ -282,11 +317,14 @@ fn one_case(
         values: Vec::new(),
     };
     let test_wall_s = summary.wall_seconds - summary.specimen.seconds;
+    let steps: u64 = summary.tests.iter().map(|t| t.steps).sum();
+    let work = summary.particles as f64 * steps as f64;
     let result = CaseResult::from_run(case, String::new(), Ok(summary), test_wall_s);
     Ok(Run {
         result,
         curves: curves(dir)?,
         test_wall_s,
+        work,
     })
 }
 
@@ -384,6 +422,7 @@ fn rung(setting: &Setting, runs: &[Option<Run>], reference: &[Option<Run>]) -> R
         setting: setting.clone(),
         seeds: pairs.len(),
         wall_s: over(&|a, _| a.test_wall_s).mean,
+        work: over(&|a, _| a.work).mean,
         sigma3_kpa,
         strength,
         modulus: over(&|a, b| rel(a.result.modulus_kpa, b.result.modulus_kpa)),
@@ -396,8 +435,8 @@ fn rung(setting: &Setting, runs: &[Option<Run>], reference: &[Option<Run>]) -> R
     }
 }
 
-/// The combined rung: every ladder setting's cheapest value shown within 2 % that is cheaper
-/// than the base, when two or more settings have one.
+/// The combined rung: every ladder setting's cheapest value (in work) shown within 2 % that is
+/// cheaper than the base, when two or more settings have one.
 fn combine(rungs: &[Rung]) -> Option<Setting> {
     let base = rungs.iter().find(|r| r.setting.label == "base")?;
     let picks: Vec<(String, f64)> = LADDER
@@ -406,8 +445,8 @@ fn combine(rungs: &[Rung]) -> Option<Setting> {
             rungs
                 .iter()
                 .filter(|r| r.setting.ladder_key() == Some(*key))
-                .filter(|r| r.strength.shown_within(TARGET) && r.wall_s < base.wall_s)
-                .min_by(|a, b| a.wall_s.total_cmp(&b.wall_s))
+                .filter(|r| r.strength.shown_within(TARGET) && r.work < base.work)
+                .min_by(|a, b| a.work.total_cmp(&b.work))
                 .map(|r| r.setting.changes[0].clone())
         })
         .collect();
@@ -427,18 +466,26 @@ fn describe(s: &Setting) -> String {
     }
 }
 
+/// The base's mean work, by which every rung's is measured (NaN before the base ran).
+fn base_work(rungs: &[Rung]) -> f64 {
+    let base = rungs.iter().find(|r| r.setting.label == "base");
+    base.map_or(f64::NAN, |b| b.work)
+}
+
 /// The CSV and the figure.
 fn write(rungs: &[Rung], out: &Path) -> Result<()> {
     let mut csv = String::from(
-        "setting,seeds,wall_s,sigma3_kpa,strength_err,strength_se,modulus_err,modulus_se,\
-         cohesion_err,cohesion_se,phi_err_deg,phi_se_deg,rms_q_err\n",
+        "setting,seeds,wall_s,work_per_base,sigma3_kpa,strength_err,strength_se,modulus_err,\
+         modulus_se,cohesion_err,cohesion_se,phi_err_deg,phi_se_deg,rms_q_err\n",
     );
+    let unit = base_work(rungs);
     for r in rungs {
         csv += &format!(
-            "{},{},{:.1},{},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{:.3},{:.3},{:.4}\n",
+            "{},{},{:.1},{:.3},{},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{:.3},{:.3},{:.4}\n",
             describe(&r.setting),
             r.seeds,
             r.wall_s,
+            r.work / unit,
             r.sigma3_kpa,
             r.strength.mean,
             r.strength.se,
@@ -453,7 +500,7 @@ fn write(rungs: &[Rung], out: &Path) -> Result<()> {
     }
     loess_dem::output::write_text(&out.join("time_vs_error.csv"), &csv)?;
     print!("{csv}");
-    let point = |r: &Rung| (r.wall_s, 100.0 * r.strength.mean.abs());
+    let point = |r: &Rung| (r.work / unit, 100.0 * r.strength.mean.abs());
     let mut series: Vec<Series> = LADDER
         .iter()
         .enumerate()
@@ -472,7 +519,7 @@ fn write(rungs: &[Rung], out: &Path) -> Result<()> {
         .filter(|r| r.setting.ladder_key().is_none())
         .collect();
     series.push(Series {
-        name: "base and combined".into(),
+        name: "base, combined and extra rungs".into(),
         points: others.iter().map(|r| point(r)).collect(),
         style: Style::Markers,
         colour: LADDER.len(),
@@ -484,12 +531,15 @@ fn write(rungs: &[Rung], out: &Path) -> Result<()> {
         style: Style::Line,
         colour: LADDER.len() + 1,
     });
-    let wall = rungs.iter().map(|r| r.wall_s).filter(|w| w.is_finite());
+    let work = rungs
+        .iter()
+        .map(|r| r.work / unit)
+        .filter(|w| w.is_finite());
     series.push(Series {
         name: "2 %".into(),
         points: vec![
-            (wall.clone().fold(f64::INFINITY, f64::min), 100.0 * TARGET),
-            (wall.fold(0.0, f64::max), 100.0 * TARGET),
+            (work.clone().fold(f64::INFINITY, f64::min), 100.0 * TARGET),
+            (work.fold(0.0, f64::max), 100.0 * TARGET),
         ],
         style: Style::Line,
         colour: LADDER.len() + 2,
@@ -497,8 +547,8 @@ fn write(rungs: &[Rung], out: &Path) -> Result<()> {
     plot::draw_charts(
         &out.join("time_vs_error"),
         &[Chart {
-            title: "strength error against wall time".into(),
-            x_label: "wall time of the tests of one series [s]".into(),
+            title: "strength error against work".into(),
+            x_label: "grains × steps of the tests of one series, per the base's".into(),
             y_label: "largest mean strength error over σ3 [%]".into(),
             series,
         }],
@@ -506,9 +556,9 @@ fn write(rungs: &[Rung], out: &Path) -> Result<()> {
     Ok(())
 }
 
-/// The noise floor and the cheapest rung shown within 2 %, with its speed-ups over the base
-/// and over the reference, whose tests took `reference_wall_s` on average.
-fn report(rungs: &[Rung], reference_wall_s: f64) {
+/// The noise floor and the cheapest rung (in work) shown within 2 %, with its speed-ups over
+/// the base and over the reference, whose tests took `reference_work` grain-steps on average.
+fn report(rungs: &[Rung], reference_work: f64) {
     let Some(base) = rungs.iter().find(|r| r.setting.label == "base") else {
         return;
     };
@@ -522,30 +572,30 @@ fn report(rungs: &[Rung], reference_wall_s: f64) {
     match rungs
         .iter()
         .filter(|r| r.strength.shown_within(TARGET))
-        .min_by(|a, b| a.wall_s.total_cmp(&b.wall_s))
+        .min_by(|a, b| a.work.total_cmp(&b.work))
     {
         Some(r) => println!(
-            "cheapest shown within 2 %: {} ({:.0} s, {:.2} % ± {:.2} %): {:.1} × the base's speed, \
-             {:.1} × the reference's",
+            "cheapest shown within 2 %: {} ({:.0} s, {:.2} % ± {:.2} %): {:.2} × the base's work, \
+             {:.1} × less than the reference's",
             describe(&r.setting),
             r.wall_s,
             100.0 * r.strength.mean,
             100.0 * r.strength.se,
-            base.wall_s / r.wall_s,
-            reference_wall_s / r.wall_s
+            r.work / base.work,
+            reference_work / r.work
         ),
         None => println!("no rung is shown within 2 % strength error"),
     }
 }
 
-/// The rungs no other rung beats on both wall time and strength error, by wall time.
+/// The rungs no other rung beats on both work and strength error, by work.
 fn pareto<'a>(rungs: &[&'a Rung]) -> Vec<&'a Rung> {
     let mut sorted: Vec<&Rung> = rungs
         .iter()
         .copied()
         .filter(|r| r.strength.mean.is_finite())
         .collect();
-    sorted.sort_by(|a, b| a.wall_s.total_cmp(&b.wall_s));
+    sorted.sort_by(|a, b| a.work.total_cmp(&b.work));
     let mut best = f64::INFINITY;
     sorted
         .into_iter()
