@@ -8,8 +8,8 @@
 //! made (`Packings::share`), so that a rung's error is its test's own, not a new specimen's:
 //! the error is the mean over seeds of the paired relative difference from the reference, with
 //! its standard error. The base scene is a rung of its own; its standard error is the noise
-//! floor. A rung is *shown within 2 %* when its error plus twice its standard error is at most
-//! 2 %. A rung's cost is its *work*, the grains × steps of its tests (as a multiple of the
+//! floor. A rung is *within 2 %* when its mean error is, and *shown within 2 %* when its mean
+//! error plus twice its standard error is at most 2 %. A rung's cost is its *work*, the grains × steps of its tests (as a multiple of the
 //! base's): it is what the wall time is proportional to on a quiet machine, without the noise
 //! of a shared one. After the ladder come the `--rung` settings, which change several at once,
 //! and then a combined rung that takes every setting's cheapest value shown within 2 %, when
@@ -23,8 +23,8 @@
 //! read, not run again, so the same command resumes an interrupted study, or adds rungs to a
 //! finished one. Writes `time_vs_error.csv` (one row per rung; rewritten after each seed) and
 //! `time_vs_error.{svg,png}` (strength error against work, with the Pareto front), and prints
-//! the cheapest rung shown within 2 % and how much cheaper it is than the base and the
-//! reference.
+//! the cheapest rung within 2 % and the cheapest shown within 2 %, and how much cheaper each is
+//! than the base and the reference.
 //!
 //! Every run stops once q is down to 70 % of its peak (`post_peak_stop`), as the paper
 //! scenes do, so the curves are compared over the strain both runs reached.
@@ -178,6 +178,11 @@ impl Estimate {
                 f64::NAN
             },
         }
+    }
+
+    /// Whether the mean is within `bound`.
+    fn within(&self, bound: f64) -> bool {
+        self.mean.abs() <= bound
     }
 
     /// Whether the bound `|mean| + 2 se` is within `bound`.
@@ -556,8 +561,9 @@ fn write(rungs: &[Rung], out: &Path) -> Result<()> {
     Ok(())
 }
 
-/// The noise floor and the cheapest rung (in work) shown within 2 %, with its speed-ups over
-/// the base and over the reference, whose tests took `reference_work` grain-steps on average.
+/// The noise floor and the cheapest rung (in work) within 2 %, by its mean error and by its
+/// bound, with how much cheaper it is than the base and than the reference, whose tests took
+/// `reference_work` grain-steps on average.
 fn report(rungs: &[Rung], reference_work: f64) {
     let Some(base) = rungs.iter().find(|r| r.setting.label == "base") else {
         return;
@@ -569,22 +575,33 @@ fn report(rungs: &[Rung], reference_work: f64) {
         100.0 * base.strength.se,
         base.seeds
     );
-    match rungs
-        .iter()
-        .filter(|r| r.strength.shown_within(TARGET))
-        .min_by(|a, b| a.work.total_cmp(&b.work))
-    {
-        Some(r) => println!(
-            "cheapest shown within 2 %: {} ({:.0} s, {:.2} % ± {:.2} %): {:.2} × the base's work, \
-             {:.1} × less than the reference's",
-            describe(&r.setting),
-            r.wall_s,
-            100.0 * r.strength.mean,
-            100.0 * r.strength.se,
-            r.work / base.work,
-            reference_work / r.work
+    let cheapest = |within: &dyn Fn(&Estimate) -> bool| {
+        (rungs.iter())
+            .filter(|r| within(&r.strength))
+            .min_by(|a, b| a.work.total_cmp(&b.work))
+    };
+    for (name, cheapest) in [
+        (
+            "with a mean error within 2 %",
+            cheapest(&|e| e.within(TARGET)),
         ),
-        None => println!("no rung is shown within 2 % strength error"),
+        (
+            "shown within 2 % (mean + 2 se)",
+            cheapest(&|e| e.shown_within(TARGET)),
+        ),
+    ] {
+        match cheapest {
+            Some(r) => println!(
+                "cheapest {name}: {} ({:.2} % ± {:.2} %): {:.2} × the base's work, {:.1} × less \
+                 than the reference's",
+                describe(&r.setting),
+                100.0 * r.strength.mean,
+                100.0 * r.strength.se,
+                r.work / base.work,
+                reference_work / r.work
+            ),
+            None => println!("no rung {name} in strength"),
+        }
     }
 }
 
