@@ -342,14 +342,19 @@ fn calibration(dir: &Path, base: &Scene, lab: &[LabCurve]) -> Calibration {
     }
 }
 
-#[test]
-fn calibration_files_with_errors_are_refused_with_the_field() {
-    let dir = tempfile::tempdir().unwrap();
-    let lab = vec![LabCurve {
+/// A lab curve of three points at σ3 = 100 kPa, for the checks of a calibration file.
+fn three_point_lab() -> Vec<LabCurve> {
+    vec![LabCurve {
         confining_kpa: 100.0,
         points: vec![(0.0, 0.0), (0.01, 50.0), (0.02, 60.0)],
         volumetric: None,
-    }];
+    }]
+}
+
+#[test]
+fn calibration_files_with_errors_are_refused_with_the_field() {
+    let dir = tempfile::tempdir().unwrap();
+    let lab = three_point_lab();
     let good = calibration(dir.path(), &common::small_scene(), &lab);
     let path = dir.path().join("cal.ron");
     Problem::new(good.clone(), &path).expect("the good one is valid");
@@ -397,11 +402,7 @@ fn calibration_files_with_errors_are_refused_with_the_field() {
 fn parameters_are_described_to_the_decimals_their_grid_resolves() {
     // Grid steps of 0.004 (bond rate over [0.2, 1.0]) and 4 kPa (over [200, 1000] kPa).
     let dir = tempfile::tempdir().unwrap();
-    let lab = vec![LabCurve {
-        confining_kpa: 100.0,
-        points: vec![(0.0, 0.0), (0.01, 50.0), (0.02, 60.0)],
-        volumetric: None,
-    }];
+    let lab = three_point_lab();
     let mut c = calibration(dir.path(), &common::small_scene(), &lab);
     c.parameters.push(Parameter {
         key: "cb_shears_kpa".into(),
