@@ -9,9 +9,9 @@
 //! the error is the mean over seeds of the paired relative difference from the reference, with
 //! its standard error. The base scene is a rung of its own; its standard error is the noise
 //! floor. A rung is *within 2 %* when its mean error is, and *shown within 2 %* when its mean
-//! error plus twice its standard error is at most 2 %. A rung's cost is its *work*, the grains × steps of its tests (as a multiple of the
-//! base's): it is what the wall time is proportional to on a quiet machine, without the noise
-//! of a shared one. After the ladder come the `--rung` settings, which change several at once,
+//! error plus twice its standard error is at most 2 %. A rung's cost is its *work*, the
+//! grains × steps of its tests (as a multiple of the base's): it is what the wall time is
+//! proportional to on a quiet machine, without the noise of a shared one. After the ladder come the `--rung` settings, which change several at once,
 //! and then a combined rung that takes every setting's cheapest value shown within 2 %, when
 //! two or more settings have one cheaper than the base.
 //!
@@ -129,8 +129,8 @@ impl Setting {
         })
     }
 
-    /// The key a ladder rung changes (`None` for the base, the reference and the combined
-    /// rung).
+    /// The key a ladder rung changes (`None` for the base, the reference, the combined rung
+    /// and a `--rung` of several changes).
     fn ladder_key(&self) -> Option<&str> {
         match self.changes.as_slice() {
             [(key, _)] => Some(key),
@@ -443,7 +443,7 @@ fn rung(setting: &Setting, runs: &[Option<Run>], reference: &[Option<Run>]) -> R
 /// The combined rung: every ladder setting's cheapest value (in work) shown within 2 % that is
 /// cheaper than the base, when two or more settings have one.
 fn combine(rungs: &[Rung]) -> Option<Setting> {
-    let base = rungs.iter().find(|r| r.setting.label == "base")?;
+    let base = base(rungs)?;
     let picks: Vec<(String, f64)> = LADDER
         .iter()
         .filter_map(|(key, _)| {
@@ -471,10 +471,9 @@ fn describe(s: &Setting) -> String {
     }
 }
 
-/// The base's mean work, by which every rung's is measured (NaN before the base ran).
-fn base_work(rungs: &[Rung]) -> f64 {
-    let base = rungs.iter().find(|r| r.setting.label == "base");
-    base.map_or(f64::NAN, |b| b.work)
+/// The base's rung, by which every rung's work is measured (`None` before the base ran).
+fn base(rungs: &[Rung]) -> Option<&Rung> {
+    rungs.iter().find(|r| r.setting.label == "base")
 }
 
 /// The CSV and the figure.
@@ -483,7 +482,7 @@ fn write(rungs: &[Rung], out: &Path) -> Result<()> {
         "setting,seeds,wall_s,work_per_base,sigma3_kpa,strength_err,strength_se,modulus_err,\
          modulus_se,cohesion_err,cohesion_se,phi_err_deg,phi_se_deg,rms_q_err\n",
     );
-    let unit = base_work(rungs);
+    let unit = base(rungs).map_or(f64::NAN, |b| b.work);
     for r in rungs {
         csv += &format!(
             "{},{},{:.1},{:.3},{},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{:.3},{:.3},{:.4}\n",
@@ -565,7 +564,7 @@ fn write(rungs: &[Rung], out: &Path) -> Result<()> {
 /// bound, with how much cheaper it is than the base and than the reference, whose tests took
 /// `reference_work` grain-steps on average.
 fn report(rungs: &[Rung], reference_work: f64) {
-    let Some(base) = rungs.iter().find(|r| r.setting.label == "base") else {
+    let Some(base) = base(rungs) else {
         return;
     };
     println!(
