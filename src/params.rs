@@ -153,6 +153,12 @@ pub struct ContactLaw {
     pub viscous_shear: f64,
     /// Mass-proportional normal dashpot γn [1/s] (0 = off).
     pub normal_gamma: f64,
+    /// Grain pairs that come into the neighbour lists get a [`Bond::Ready`]: they are born
+    /// bonded when they touch. Off in `Params::law`; a test's stages turn it on from
+    /// [`BondingParams::new_contacts`], so that genesis never bonds.
+    ///
+    /// [`Bond::Ready`]: crate::world::contacts::Bond::Ready
+    pub bond_new_contacts: bool,
 }
 
 /// Bond installation (SPEC §2, Eq. 6).
@@ -162,6 +168,12 @@ pub struct BondingParams {
     pub rate: f64,
     /// Bonding gap as a fraction of the mean radius.
     pub gap_ratio: f64,
+    /// PFC's absolute mode: a bond's reference is zero overlap, so one across a gap `g`
+    /// starts in tension `kn g` (the default is stress-free, PFC's incremental mode).
+    pub absolute: bool,
+    /// Contacts that form after installation, during consolidation and shearing, are born
+    /// bonded with the same strengths (not counted in the bond rate).
+    pub new_contacts: bool,
 }
 
 /// Lateral boundary during consolidation and shear.
@@ -177,12 +189,31 @@ pub enum LateralParams {
         friction: f64,
         /// Grain–membrane normal dashpot, fraction of critical damping.
         damping: f64,
+        /// The links of a chain that carries axial load, or `None` for prescribed heights.
+        axial: Option<AxialLinks>,
+        /// Bond the grain–membrane contacts when the membrane goes on.
+        bond_grains: bool,
     },
     /// Rigid lateral walls.
     RigidWalls {
         /// Grain–wall friction.
         friction: f64,
     },
+}
+
+/// The bonded links of a membrane chain that carries axial load (SPEC §3, PFC-style).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AxialLinks {
+    /// Normal stiffness `k_l` [N/m].
+    pub kn: f64,
+    /// Shear stiffness [N/m]: `k_l` over the grains' stiffness ratio.
+    pub ks: f64,
+    /// Tensile and shear strength of a link \[N\] (infinite: unbreakable).
+    pub strength: f64,
+    /// The links resist bending: the membrane discs do not turn, so the shear springs hold
+    /// the chain straight, as parallel bonds do; else the discs turn and the links are pin
+    /// joints.
+    pub bending: bool,
 }
 
 /// Boundaries.

@@ -1,6 +1,7 @@
 //! Bond installation (SPEC §2, Eq. 6) and the neighbour lists it relies on, against brute force.
 
 mod common;
+use loess_dem::params::BondingParams;
 use loess_dem::specimen::bonds;
 use loess_dem::world::World;
 use loess_dem::world::contacts::Bond;
@@ -38,7 +39,11 @@ fn installed_bond_rate_is_exact_for_every_target() {
         let rate = 0.2 * k as f64;
         let mut w = world.clone();
         w.contacts.iter_mut().for_each(|(_, c)| c.bond = Bond::None);
-        let counts = bonds::install(&mut w, &params.law, rate, gap);
+        let bonding = BondingParams {
+            rate,
+            ..params.bonding
+        };
+        let counts = bonds::install(&mut w, &params.law, &bonding, gap);
         let n_c = counts.contacts_at_bonding as f64;
         let achieved = counts.installed as f64 / n_c;
         assert!(

@@ -26,6 +26,7 @@ fn law() -> ContactLaw {
         viscous_normal: 0.0,
         viscous_shear: 0.0,
         normal_gamma: 0.0,
+        bond_new_contacts: false,
     }
 }
 

@@ -39,6 +39,7 @@ fn a_pair_bonded_across_a_gap_spinning_rigidly_has_no_shear() {
         viscous_normal: 0.0,
         viscous_shear: 0.0,
         normal_gamma: 0.0,
+        bond_new_contacts: false,
     };
     let (r, gap, omega) = (0.5e-3, 0.1 * 0.5e-3, 100.0);
     let mut a = Disc::new(Vec2::zeros(), r, 2716.0);

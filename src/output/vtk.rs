@@ -172,10 +172,14 @@ fn contacts(world: &World) -> PolyDataPiece {
     let shown: Vec<_> = world
         .contacts
         .iter()
-        .filter(|(_, c)| c.force_n != 0.0 || c.force_s != 0.0 || c.bond != Bond::None)
+        .filter(|(_, c)| {
+            c.force_n != 0.0
+                || c.force_s != 0.0
+                || !matches!(c.bond, Bond::None | Bond::Ready { .. })
+        })
         .collect();
     let state = |b: &Bond| match b {
-        Bond::None => bond_state::NONE,
+        Bond::None | Bond::Ready { .. } => bond_state::NONE,
         Bond::Intact { .. } => bond_state::INTACT,
         Bond::Broken {
             mode: BreakMode::Tension,

@@ -13,14 +13,14 @@ pub mod test;
 
 use crate::error::{Error, Result};
 use crate::math::Vec2;
-use crate::params::{LateralParams, Params, StiffnessModel, THICKNESS};
+use crate::params::{AxialLinks, LateralParams, Params, StiffnessModel, THICKNESS};
 use crate::scene::TestKind;
 use crate::specimen::{self, bonds};
 use crate::step::law::viscous;
 use crate::step::neighbours::{self, PairKinds};
 use crate::step::{StepParams, StepPipeline};
 use crate::units::to_kpa;
-use crate::world::contacts::BondCounts;
+use crate::world::contacts::{Bond, BondCounts, Contact};
 use crate::world::discs::Disc;
 use crate::world::membrane::{Chain, Membrane};
 use crate::world::walls::WallRole;
@@ -102,6 +102,14 @@ pub fn step_params(params: &Params, mean_radius: f64) -> StepParams {
     }
 }
 
+/// The step settings of a test's stages, after bonding: [`step_params`], with the contacts
+/// that form born bonded when the scene asks (`contact.bond.bond_new_contacts`).
+pub fn test_step_params(params: &Params, mean_radius: f64) -> StepParams {
+    let mut sp = step_params(params, mean_radius);
+    sp.law.bond_new_contacts = params.bonding.new_contacts;
+    sp
+}
+
 /// Runs `step` until `stop` answers (checked every [`CHECK_EVERY`] steps) or `max_steps`; an
 /// interrupt request stops it at the next check (genesis is not checkpointed, so a run
 /// stopped here starts again).
@@ -151,7 +159,7 @@ pub fn prepare_shared(
     let mean_radius = world.discs.mean_grain_radius();
     let gap = params.bonding.gap_ratio * mean_radius;
     StepPipeline::new().refresh(&mut world, &step_params(params, mean_radius), gap);
-    let counts = bonds::install(&mut world, &params.law, params.bonding.rate, gap);
+    let counts = bonds::install(&mut world, &params.law, &params.bonding, gap);
     let (r_min, r_max) = world
         .discs
         .grains()
@@ -244,6 +252,7 @@ fn attach_membrane(
     radius: f64,
     link_stiffness: f64,
     damping: f64,
+    axial: Option<AxialLinks>,
 ) {
     let (bottom, top) = (
         world.walls.get(WallRole::Bottom).face(),
@@ -262,22 +271,67 @@ fn attach_membrane(
             let pos = Vec2::new(x, bottom + s * (top - bottom));
             world.discs.discs.push(Disc::new(pos, radius, density));
         }
+        let links = match axial {
+            Some(a) => axial_links(&world.discs.discs[first..], &a, damping),
+            None => Vec::new(),
+        };
         chains.push(Chain {
             side,
             first,
             fractions,
             grain_force: 0.0,
+            links,
         });
     }
     let [left, right]: [Chain; 2] = chains.try_into().expect("two chains were built");
     let mass = world.discs.discs[left.first].mass;
+    let link_stiffness = axial.map_or(link_stiffness, |a| a.kn.max(a.ks));
     world.membrane = Some(Membrane {
         chains: [left, right],
         radius,
         link_stiffness,
         link_damping: viscous::coefficient(damping, 0.5 * mass, link_stiffness),
         pressure: 0.0,
+        links_broken: 0,
+        discs_turn: axial.is_some_and(|a| !a.bending),
     });
+}
+
+/// The links of a carrying chain of `discs` (bottom to top): bonded contacts of `axial`'s
+/// springs, stress-free as laid (their reference is the spacing), with dashpots of the
+/// membrane's damping ratio; frictionless once broken.
+fn axial_links(discs: &[Disc], axial: &AxialLinks, damping: f64) -> Vec<Contact> {
+    discs
+        .windows(2)
+        .map(|pair| {
+            let (a, b) = (&pair[0], &pair[1]);
+            let reduced_mass = a.mass * b.mass / (a.mass + b.mass);
+            Contact {
+                kn: axial.kn,
+                ks: axial.ks,
+                mu: 0.0,
+                cn: viscous::coefficient(damping, reduced_mass, axial.kn),
+                cs: viscous::coefficient(damping, reduced_mass, axial.ks),
+                force_n: 0.0,
+                force_s: 0.0,
+                bond: Bond::Intact {
+                    gap0: (b.pos - a.pos).norm() - a.radius - b.radius,
+                    tension: axial.strength,
+                    shear: axial.strength,
+                },
+            }
+        })
+        .collect()
+}
+
+/// Bonds the grains to the membrane just laid (`bond_grains`): every grain–membrane pair
+/// within the bonding gap, found by a neighbour refresh.
+fn tie_membrane(world: &mut World, params: &Params) {
+    let mean_radius = world.discs.mean_grain_radius();
+    let gap = params.bonding.gap_ratio * mean_radius;
+    let sp = test_step_params(params, mean_radius);
+    StepPipeline::new().refresh(world, &sp, gap);
+    world.bonds.membrane = bonds::tie_membrane(world, &params.law, &params.bonding, gap);
 }
 
 /// Duration of the platens' ramp-up \[s\]: `loading_ramp_transits` elastic wave transits of
@@ -311,9 +365,14 @@ fn set_boundaries(world: &mut World, confining: f64, params: &Params) -> Lateral
                 radius,
                 link_stiffness,
                 damping,
+                axial,
+                bond_grains,
                 ..
             } => {
-                attach_membrane(world, params, radius, link_stiffness, damping);
+                attach_membrane(world, params, radius, link_stiffness, damping, axial);
+                if bond_grains {
+                    tie_membrane(world, params);
+                }
                 LateralDrive::Membrane
             }
             LateralParams::RigidWalls { friction } => {

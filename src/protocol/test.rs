@@ -4,7 +4,7 @@
 use super::consolidate::Consolidation;
 use super::observer::Observer;
 use super::shear::Shearing;
-use super::{CHECK_EVERY, StopReason, set_boundaries, step_params};
+use super::{CHECK_EVERY, StopReason, set_boundaries, test_step_params};
 use crate::error::{Error, Result};
 use crate::params::Params;
 use crate::records::Record;
@@ -123,7 +123,7 @@ impl TestState {
     /// checkpoint and an [`Error::Interrupted`].
     pub fn run(mut self, params: &Params, observer: &dyn Observer) -> Result<TestRun> {
         let task = format!("σ3 = {} kPa", to_kpa(self.confining));
-        let sp = step_params(params, self.world.discs.mean_grain_radius());
+        let sp = test_step_params(params, self.world.discs.mean_grain_radius());
         let mut pipeline = StepPipeline::new();
         loop {
             let (world, confining) = (&mut self.world, self.confining);

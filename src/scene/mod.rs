@@ -346,6 +346,13 @@ pub struct Bond {
     /// Grain pairs closer than this gap at the end of generation count as contacts when bonds
     /// are installed, as a fraction of the mean radius.
     pub bonding_gap_ratio: f64,
+    /// PFC's absolute mode: a bond's reference is zero overlap, so one installed across a gap
+    /// `g` starts in tension `kn g` (default `false`: stress-free, PFC's incremental mode).
+    pub absolute_install: bool,
+    /// Contacts that form after installation (during consolidation and shearing) are born
+    /// bonded with the same strengths, as when PFC's contact model assignment table carries
+    /// the bond method; they are not counted in the bond rate (default `false`).
+    pub bond_new_contacts: bool,
 }
 
 impl Default for Bond {
@@ -355,6 +362,8 @@ impl Default for Bond {
             cb_shears_kpa: 2000.0,
             bond_rate: 1.0,
             bonding_gap_ratio: 0.01,
+            absolute_install: false,
+            bond_new_contacts: false,
         }
     }
 }
@@ -434,6 +443,29 @@ pub struct MembraneSpec {
     /// so that the force they pass on averages to σ3; these internal dashpots stop them
     /// chattering.
     pub damping_ratio: f64,
+    /// PFC's membrane: the chain carries axial load. Neighbours are joined by bonded contacts
+    /// with normal stiffness `k_l` and shear stiffness `k_l / kratio`, the end discs ride on
+    /// the platens, the others move freely (the chain may buckle), and the chain's end forces
+    /// enter the platen reaction: two chains add about `2 k_l d_m ε / W` to σ1 while they
+    /// hold. Default `false`: every disc at its fraction of the height, no axial load.
+    pub carries_axial_load: bool,
+    /// `k_l = Emod · 1 m` of the axial links, the grains' deformability for two equal discs
+    /// \[kPa\]; `None` = the grains' Emod (or their kn, for given stiffnesses).
+    pub axial_link_emod_kpa: Option<f64>,
+    /// `k_l` of the axial links given directly [N/m], instead of `axial_link_emod_kpa`.
+    pub axial_link_n_per_m: Option<f64>,
+    /// Tensile and shear strength of an axial link as a stress over `d_m · 1 m` \[kPa\];
+    /// `None` = unbreakable.
+    pub axial_link_strength_kpa: Option<f64>,
+    /// The axial links resist bending, as parallel bonds do: the membrane discs do not turn,
+    /// so the links' shear springs hold the chain straight against buckling (default `true`).
+    /// `false`: the discs turn and the links are pin joints, as contact bonds alone make
+    /// them; such a chain buckles outward as soon as its axial force beats the pressure.
+    pub axial_links_bend: bool,
+    /// Bond the grain–membrane contacts within the bonding gap when the membrane goes on,
+    /// with the grains' bond strengths, all of them (the bond rate does not reach them), as
+    /// PFC's bond method applied to every contact does. Default `false`.
+    pub bond_grains: bool,
 }
 
 impl Default for MembraneSpec {
@@ -443,6 +475,12 @@ impl Default for MembraneSpec {
             link_stiffness_n_per_m: 1.0e6,
             friction: 0.0,
             damping_ratio: 0.5,
+            carries_axial_load: false,
+            axial_link_emod_kpa: None,
+            axial_link_n_per_m: None,
+            axial_link_strength_kpa: None,
+            axial_links_bend: true,
+            bond_grains: false,
         }
     }
 }

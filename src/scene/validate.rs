@@ -38,7 +38,7 @@ pub fn validate(scene: &Scene, path: &Path) -> Result<Params> {
     let params = Params {
         name: scene.name.clone(),
         seed: scene.seed,
-        boundary: boundary(&check, &scene.boundary, &material)?,
+        boundary: boundary(&check, &scene.boundary, &material, &law)?,
         material,
         specimen,
         generation: generation(&check, &scene.generation)?,
@@ -324,10 +324,13 @@ fn contact(check: &Checker, c: &super::Contact) -> Result<(ContactLaw, BondingPa
         viscous_normal: d.viscous_normal,
         viscous_shear: d.viscous_shear,
         normal_gamma,
+        bond_new_contacts: false,
     };
     let bonding = BondingParams {
         rate: c.bond.bond_rate,
         gap_ratio: c.bond.bonding_gap_ratio,
+        absolute: c.bond.absolute_install,
+        new_contacts: c.bond.bond_new_contacts,
     };
     Ok((law, bonding))
 }
@@ -337,6 +340,7 @@ fn boundary(
     check: &Checker,
     b: &super::Boundary,
     material: &MaterialParams,
+    law: &ContactLaw,
 ) -> Result<BoundaryParams> {
     check.non_negative("boundary.platen_friction", b.platen_friction)?;
     let lateral = match &b.lateral {
@@ -361,6 +365,8 @@ fn boundary(
                 link_stiffness: mem.link_stiffness_n_per_m,
                 friction: mem.friction,
                 damping: mem.damping_ratio,
+                axial: axial_links(check, mem, diameter, law)?,
+                bond_grains: mem.bond_grains,
             }
         }
         Lateral::RigidWalls { friction } => {
@@ -374,6 +380,71 @@ fn boundary(
         lateral,
         platen_friction: b.platen_friction,
     })
+}
+
+/// The links of a membrane that carries axial load (SPEC §3): `k_l` from its own Emod, given
+/// directly, or the grains' deformability for two equal discs (`Emod · t`, or their kn); the
+/// shear spring over the grains' stiffness ratio; the strength over `d_m t`. `None` for a
+/// prescribed membrane, which refuses the links' fields.
+fn axial_links(
+    check: &Checker,
+    mem: &super::MembraneSpec,
+    diameter: f64,
+    law: &ContactLaw,
+) -> Result<Option<AxialLinks>> {
+    let (emod, given, strength) = (
+        mem.axial_link_emod_kpa,
+        mem.axial_link_n_per_m,
+        mem.axial_link_strength_kpa,
+    );
+    if !mem.carries_axial_load {
+        let fields = [
+            ("boundary.lateral.axial_link_emod_kpa", emod),
+            ("boundary.lateral.axial_link_n_per_m", given),
+            ("boundary.lateral.axial_link_strength_kpa", strength),
+        ];
+        return match fields.iter().find(|(_, v)| v.is_some()) {
+            Some((field, _)) => Err(check.invalid(
+                field,
+                "applies only to a membrane that carries axial load: set boundary.lateral.carries_axial_load to true, or remove it".into(),
+            )),
+            None => Ok(None),
+        };
+    }
+    let (grain_kn, shear_ratio) = match law.stiffness {
+        StiffnessModel::Deformability { emod, kratio } => (emod * THICKNESS, 1.0 / kratio),
+        StiffnessModel::Direct { kn, ks } => (kn, ks / kn),
+    };
+    let kn = match (emod, given) {
+        (Some(_), Some(_)) => {
+            return Err(check.invalid(
+                "boundary.lateral.axial_link_n_per_m",
+                "k_l is given twice: keep axial_link_emod_kpa or axial_link_n_per_m".into(),
+            ));
+        }
+        (Some(e), None) => {
+            check.positive_si("boundary.lateral.axial_link_emod_kpa", e, KPA)? * THICKNESS
+        }
+        (None, Some(k)) => {
+            check.positive("boundary.lateral.axial_link_n_per_m", k)?;
+            k
+        }
+        (None, None) => grain_kn,
+    };
+    let strength = match strength {
+        Some(s) => {
+            check.positive_si("boundary.lateral.axial_link_strength_kpa", s, KPA)?
+                * diameter
+                * THICKNESS
+        }
+        None => f64::INFINITY,
+    };
+    Ok(Some(AxialLinks {
+        kn,
+        ks: kn * shear_ratio,
+        strength,
+        bending: mem.axial_links_bend,
+    }))
 }
 
 /// The `protocol` section (SPEC §4).

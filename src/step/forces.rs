@@ -23,6 +23,22 @@ pub struct PairForce {
     torque_b: f64,
 }
 
+impl PairForce {
+    /// Adds what the contact puts on its body A: the opposite force, and A's torque.
+    #[inline(always)]
+    pub fn onto_a(&self, w: &mut Wrench) {
+        w.force -= self.force;
+        w.torque -= self.torque_a;
+    }
+
+    /// Adds what the contact puts on its body B: the force, and B's torque.
+    #[inline(always)]
+    pub fn onto_b(&self, w: &mut Wrench) {
+        w.force += self.force;
+        w.torque -= self.torque_b;
+    }
+}
+
 /// The first overlap beyond the limit, as its pair and `overlap / smaller radius`.
 pub type Violation = Option<(Pair, f64)>;
 
@@ -30,7 +46,7 @@ pub type Violation = Option<(Pair, f64)>;
 #[derive(Debug, Clone, Copy, Default)]
 struct Findings {
     violation: Violation,
-    /// Only the break counts are used.
+    /// Only the break and birth counts are used.
     breaks: BondCounts,
 }
 
@@ -113,7 +129,7 @@ struct Part<'a> {
 
 impl DiscPass {
     /// Disc–disc contacts: geometry, law, and the forces summed onto both discs in table
-    /// order, overwriting `forces`. Bond breaks are counted into `bonds`. The table is cut
+    /// order, overwriting `forces`. Bond breaks and births are counted into `bonds`. The table is cut
     /// into one part per thread of the current rayon pool when that is worth it
     /// (`worth_splitting`), else it is one part. Returns the first overlap beyond
     /// `max_overlap` of the smaller radius, in table order.
@@ -248,14 +264,10 @@ impl Block<'_> {
     unsafe fn add(&mut self, pair: Pair, f: &PairForce, onto_i: bool, onto_j: bool) {
         // SAFETY: the discs asked for lie in the block (this function's contract).
         if onto_j {
-            let w = unsafe { self.own(pair.j.index()) };
-            w.force += f.force;
-            w.torque -= f.torque_b;
+            f.onto_b(unsafe { self.own(pair.j.index()) });
         }
         if onto_i {
-            let w = unsafe { self.own(pair.i.index()) };
-            w.force -= f.force;
-            w.torque -= f.torque_a;
+            f.onto_a(unsafe { self.own(pair.i.index()) });
         }
     }
 
@@ -478,6 +490,9 @@ unsafe fn evaluate(
         if let Some(mode) = f.broke {
             found.breaks.record(mode);
         }
+        if f.formed {
+            found.breaks.formed += 1;
+        }
         emit(pair, pair_force(&g, &f));
     }
     found
@@ -486,7 +501,7 @@ unsafe fn evaluate(
 /// What a contact's forces put on its two bodies, or `None` for a gap or a contact carrying
 /// nothing, which adds nothing.
 #[inline(always)]
-fn pair_force(g: &ContactGeometry, f: &ContactForce) -> Option<PairForce> {
+pub fn pair_force(g: &ContactGeometry, f: &ContactForce) -> Option<PairForce> {
     (f.normal != 0.0 || f.shear != 0.0).then(|| PairForce {
         force: g.normal * f.normal + perp(g.normal) * f.shear,
         torque_a: g.arm_a * f.shear,
@@ -519,8 +534,7 @@ pub fn wall_pass(
         let Some(p) = pair_force(&g, &law::evaluate(c, &g, dt, step)) else {
             continue;
         };
-        forces[j].force += p.force;
-        forces[j].torque -= p.torque_b;
+        p.onto_b(&mut forces[j]);
         wall.force -= p.force;
         wall.stiffness += law::stiffness(c).normal;
         wall.damping += c.cn;

@@ -129,8 +129,10 @@ pub fn walls(walls: &mut WallSet, dt: f64) {
     }
 }
 
-/// Advances the membrane discs: free laterally under their forces, at their fixed height
-/// fraction between the platen faces vertically.
+/// Advances the membrane discs: vertically at their fixed height fraction between the platen
+/// faces where the chain prescribes it (every disc of a prescribed chain, the end discs of a
+/// carrying one), else free; laterally free, but for a carrying chain's end discs, fixed to
+/// their (frictionless, laterally still) platens; turning where the membrane's discs turn.
 pub fn membrane(
     discs: &mut [Disc],
     forces: &[Wrench],
@@ -146,11 +148,24 @@ pub fn membrane(
     let mut max_move2: f64 = 0.0;
     for chain in &membrane.chains {
         for (k, &s) in chain.discs().zip(&chain.fractions) {
-            let d = &mut discs[k];
-            d.vel.x += damped(forces[k].force.x, d.vel.x, alpha) * (dt / d.mass);
-            d.vel.y = v0 + s * (v1 - v0);
+            let (d, w) = (&mut discs[k], &forces[k]);
+            if chain.fixed_to_platen(k) {
+                d.vel.x = 0.0;
+            } else {
+                d.vel.x += damped(w.force.x, d.vel.x, alpha) * (dt / d.mass);
+            }
             d.pos.x += d.vel.x * dt;
-            d.pos.y = y0 + s * (y1 - y0);
+            if chain.prescribed(k) {
+                d.vel.y = v0 + s * (v1 - v0);
+                d.pos.y = y0 + s * (y1 - y0);
+            } else {
+                d.vel.y += damped(w.force.y, d.vel.y, alpha) * (dt / d.mass);
+                d.pos.y += d.vel.y * dt;
+            }
+            if membrane.turns() {
+                d.omega += damped(w.torque, d.omega, alpha) * (dt / d.inertia);
+                d.angle += d.omega * dt;
+            }
             max_move2 = max_move2.max((d.pos - verlet.disc_ref[k]).norm_squared());
         }
     }

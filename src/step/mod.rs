@@ -15,6 +15,7 @@ pub mod servo;
 use crate::error::{Error, Result};
 use crate::params::{ContactLaw, ServoParams};
 use crate::world::contacts::{Contact, Pair, WallId};
+use crate::world::discs::Disc;
 use crate::world::{World, Wrench};
 use neighbours::{BroadPhase, PairKinds};
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -198,7 +199,14 @@ impl StepPipeline {
         );
         watch.lap(|t| &mut t.wall_contacts);
         if let Some(m) = &mut world.membrane {
-            membrane_pressure::apply(&world.discs.discs, m, &mut world.forces);
+            membrane_pressure::apply(
+                &world.discs.discs,
+                m,
+                &mut world.forces,
+                &mut world.walls,
+                dt,
+                step,
+            );
         }
         servo::drive(world, &params.servo, dt);
         watch.lap(|t| &mut t.boundaries);
@@ -261,6 +269,20 @@ impl StepPipeline {
 /// gets one at its next step.
 pub const DT_EVERY: u64 = 100;
 
+/// How much a carrying chain's link dashpots shorten the stable step of its discs, as a
+/// factor on `sqrt(m / Σk)`: the chain's fastest mode, neighbours moving in opposition, has
+/// `ω = 2 sqrt(k_l / m)` and damping ratio `ξ = c_l / sqrt(k_l m)`, and central differences
+/// with a dashpot are stable below `(2 / ω)(sqrt(1 + ξ²) − ξ)`; the undamped bound
+/// `sqrt(m / 2 k_l)` is `√2` below `2 / ω`, which covers `ξ` up to about 0.35. 1 for a
+/// prescribed chain, whose links are soft.
+fn damped_chain_factor(chain: &crate::world::membrane::Chain, disc: &Disc) -> f64 {
+    let Some(link) = chain.links.first() else {
+        return 1.0;
+    };
+    let xi = link.cn / (link.kn * disc.mass).sqrt();
+    (std::f64::consts::SQRT_2 * ((1.0 + xi * xi).sqrt() - xi)).min(1.0)
+}
+
 /// Critical time step (SPEC §5): the smallest `sqrt(m / Σk)` and `sqrt(I / Σ ks R²)` over
 /// discs, with `k` the stiffer direction of each contact's [`law::stiffness`] (shear when
 /// kratio < 1),
@@ -293,10 +315,20 @@ pub fn critical_dt(world: &World, law: &ContactLaw) -> f64 {
         k[j] += s.max();
         k_rot[j] += s.shear * discs[j].radius.powi(2);
     }
+    // A membrane disc has two links; those of a carrying chain also resist its turning.
+    let mut rotating = vec![false; discs.len()];
     if let Some(m) = &world.membrane {
         for chain in &m.chains {
             for i in chain.discs() {
-                k[i] += 2.0 * m.link_stiffness;
+                k[i] += 2.0 * m.link_stiffness / damped_chain_factor(chain, &discs[i]).powi(2);
+            }
+            let links = if m.turns() { &chain.links[..] } else { &[] };
+            for (i, link) in (chain.first..).zip(links) {
+                let shear = law::stiffness(link).shear;
+                k_rot[i] += shear * discs[i].radius.powi(2);
+                k_rot[i + 1] += shear * discs[i + 1].radius.powi(2);
+                rotating[i] = true;
+                rotating[i + 1] = true;
             }
         }
     }
@@ -310,7 +342,7 @@ pub fn critical_dt(world: &World, law: &ContactLaw) -> f64 {
             twin.shear * d.radius * d.radius
         };
         dt = dt.min((d.mass / kt).sqrt());
-        if kr > 0.0 && world.discs.is_grain(i) {
+        if kr > 0.0 && (world.discs.is_grain(i) || rotating[i]) {
             dt = dt.min((d.inertia / kr).sqrt());
         }
     }

@@ -181,6 +181,7 @@ pub fn refresh(
     let membrane_law = ContactLaw {
         viscous_normal: kinds.membrane_damping,
         normal_gamma: 0.0,
+        bond_new_contacts: false,
         ..*law
     };
     for &(a, b) in &bp.pairs {

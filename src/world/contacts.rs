@@ -89,6 +89,14 @@ pub enum BreakMode {
 pub enum Bond {
     /// Never bonded.
     None,
+    /// Not yet touching, and bonded when it first touches (`contact.bond.bond_new_contacts`,
+    /// PFC's bond method in the contact model assignment table): the bond it will get.
+    Ready {
+        /// Tensile strength as a force \[N\].
+        tension: f64,
+        /// Shear strength as a force \[N\].
+        shear: f64,
+    },
     /// An intact contact bond.
     Intact {
         /// Reference gap: the bond is stress-free at this surface gap \[m\] (negative: an
@@ -361,12 +369,19 @@ pub struct BondCounts {
     pub broken_tension: usize,
     /// Bonds broken in shear.
     pub broken_shear: usize,
+    /// Bonds born on contacts that formed after installation (`bond_new_contacts`); not in
+    /// the bond rate.
+    #[serde(default)]
+    pub formed: usize,
+    /// Grain–membrane bonds (`boundary.lateral.bond_grains`); not in the bond rate.
+    #[serde(default)]
+    pub membrane: usize,
 }
 
 impl BondCounts {
-    /// Bonds still intact.
+    /// Bonds still intact: those installed, born and tying the membrane, less the broken.
     pub fn intact(&self) -> usize {
-        self.installed - self.broken_tension - self.broken_shear
+        self.installed + self.formed + self.membrane - self.broken_tension - self.broken_shear
     }
 
     /// Counts one break.
@@ -377,9 +392,11 @@ impl BondCounts {
         }
     }
 
-    /// Adds the breaks counted in `other` (counted apart, e.g. by one chunk of contacts).
+    /// Adds the breaks and births counted in `other` (counted apart, e.g. by one chunk of
+    /// contacts).
     pub fn add_breaks(&mut self, other: &BondCounts) {
         self.broken_tension += other.broken_tension;
         self.broken_shear += other.broken_shear;
+        self.formed += other.formed;
     }
 }

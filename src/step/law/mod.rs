@@ -20,6 +20,8 @@ pub struct ContactForce {
     pub shear: f64,
     /// The bond failure that happened this step, if any.
     pub broke: Option<BreakMode>,
+    /// The contact was born bonded this step ([`Bond::Ready`]).
+    pub formed: bool,
 }
 
 /// A contact's stiffness [N/m] along the normal and the tangent, as the law answers a small
@@ -66,11 +68,29 @@ pub fn elastic_energy(c: &Contact) -> f64 {
 }
 
 /// A fresh disc–disc record: stiffness by [`linear::stiffness`], friction `mu`, dashpots from
-/// the reduced mass; unbonded and without history.
+/// the reduced mass; without history, unbonded, or [`Bond::Ready`] with the law's strengths
+/// when it bonds new contacts.
 pub fn disc_pair(law: &ContactLaw, a: &Disc, b: &Disc, mu: f64) -> Contact {
     let (kn, ks) = linear::stiffness(&law.stiffness, a.radius, Some(b.radius));
     let reduced_mass = a.mass * b.mass / (a.mass + b.mass);
-    record(law, kn, ks, mu, reduced_mass)
+    let mut c = record(law, kn, ks, mu, reduced_mass);
+    if law.bond_new_contacts {
+        c.bond = ready(law, a.radius, b.radius);
+    }
+    c
+}
+
+/// The tensile and shear strengths \[N\] of a bond between radii `ra`, `rb`: the law's
+/// stresses over `A_c` ([`linear::bond_area`]).
+pub fn bond_strengths(law: &ContactLaw, ra: f64, rb: f64) -> (f64, f64) {
+    let area = linear::bond_area(ra, rb);
+    (law.cb_tens * area, law.cb_shears * area)
+}
+
+/// The bond a contact between radii `ra`, `rb` is born with ([`bond_strengths`]).
+pub fn ready(law: &ContactLaw, ra: f64, rb: f64) -> Bond {
+    let (tension, shear) = bond_strengths(law, ra, rb);
+    Bond::Ready { tension, shear }
 }
 
 /// A fresh wall–disc record (`L = R` in the deformability method).
@@ -110,6 +130,21 @@ pub fn release(c: &mut Contact) {
 /// Advances one contact by `dt` and returns the forces on B (SPEC §2).
 #[inline(always)]
 pub fn evaluate(c: &mut Contact, g: &ContactGeometry, dt: f64, step: u64) -> ContactForce {
+    if let Bond::Ready { tension, shear } = c.bond
+        && g.overlap > 0.0
+    {
+        // Born bonded as it touches, from zero overlap: its force goes on from the plain
+        // law's, and from now on it also holds in tension.
+        c.bond = Bond::Intact {
+            gap0: 0.0,
+            tension,
+            shear,
+        };
+        return ContactForce {
+            formed: true,
+            ..evaluate(c, g, dt, step)
+        };
+    }
     let trial_shear = c.force_s - c.ks * g.sliding_speed * dt;
     let Bond::Intact {
         gap0,
@@ -129,6 +164,7 @@ pub fn evaluate(c: &mut Contact, g: &ContactGeometry, dt: f64, step: u64) -> Con
                 normal: force_n + c.cn * g.closing_speed,
                 shear: trial_shear - c.cs * g.sliding_speed,
                 broke: None,
+                formed: false,
             }
         }
         Some(mode) => {
@@ -167,5 +203,6 @@ fn unbonded(c: &mut Contact, g: &ContactGeometry, trial_shear: f64) -> ContactFo
             force_s - c.cs * g.sliding_speed
         },
         broke: None,
+        formed: false,
     }
 }
