@@ -129,3 +129,30 @@ fn scenes_that_would_crash_or_blow_up_are_rejected() {
         assert!(e.contains(&format!("`{field}`")), "{text}: {e}");
     }
 }
+
+#[test]
+fn axial_link_fields_need_a_membrane_that_carries_axial_load() {
+    let e = error_of("Scene(boundary: (lateral: Membrane((axial_link_emod_kpa: Some(1.0e5)))))");
+    assert!(
+        e.contains("boundary.lateral.axial_link_emod_kpa") && e.contains("carries_axial_load"),
+        "{e}"
+    );
+}
+
+#[test]
+fn axial_link_stiffness_given_twice_or_not_positive_is_rejected() {
+    let twice = error_of(
+        "Scene(boundary: (lateral: Membrane((carries_axial_load: true, axial_link_emod_kpa: Some(1.0e5), axial_link_n_per_m: Some(1.0e8)))))",
+    );
+    assert!(
+        twice.contains("boundary.lateral.axial_link_n_per_m") && twice.contains("twice"),
+        "{twice}"
+    );
+    let negative = error_of(
+        "Scene(boundary: (lateral: Membrane((carries_axial_load: true, axial_link_strength_kpa: Some(-5.0)))))",
+    );
+    assert!(
+        negative.contains("boundary.lateral.axial_link_strength_kpa"),
+        "{negative}"
+    );
+}
