@@ -43,7 +43,7 @@ fn run(args: &Args) -> Result<()> {
             cells.join(" ")
         );
     }
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/paper/sec4_wet_dry.ron");
+    let path = args.paper_scene("sec4_wet_dry");
     let mut scene = args.scene(&path)?;
     // One case per cell of Table 10, at the table's (calibrated) bond rate.
     let cells: Vec<(f64, f64, f64)> = laws

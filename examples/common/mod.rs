@@ -47,6 +47,10 @@ pub struct Args {
     /// for the same genesis (`loess-dem sweep --packings`).
     #[arg(long, value_name = "DIR")]
     pub packings: Option<PathBuf>,
+    /// Run the PFC-protocol preset of the study, `scenes/paper_pfc/` (docs/reproduction.md,
+    /// "Where the paper's floors come from"), instead of the physical one of `scenes/paper/`.
+    #[arg(long)]
+    pub pfc: bool,
 }
 
 impl Args {
@@ -68,12 +72,24 @@ impl Args {
         Ok(scene)
     }
 
-    /// The output folder of the study `id`.
+    /// The output folder of the study `id`: `out/paper/<id>`, with `_pfc` for --pfc and
+    /// `_quick` for --quick.
     pub fn out(&self, id: &str) -> PathBuf {
-        let suffix = if self.quick { "_quick" } else { "" };
+        let pfc = if self.pfc { "_pfc" } else { "" };
+        let quick = if self.quick { "_quick" } else { "" };
         self.out
             .clone()
-            .unwrap_or_else(|| Path::new("out/paper").join(format!("{id}{suffix}")))
+            .unwrap_or_else(|| Path::new("out/paper").join(format!("{id}{pfc}{quick}")))
+    }
+
+    /// The scene file of the paper study `id` under the protocol --pfc picks.
+    pub fn paper_scene(&self, id: &str) -> PathBuf {
+        let preset = if self.pfc {
+            figures::Preset::Pfc
+        } else {
+            figures::Preset::Physical
+        };
+        figures::preset_path(id, preset)
     }
 
     /// Runs the sweep of `scene` (read from `path`) into `out`, continues it with --resume,
@@ -117,7 +133,7 @@ pub fn main(id: &str) -> Result<()> {
 /// the stress–strain curves of every case.
 #[allow(dead_code)]
 fn run(study: &'static Study, args: &Args) -> Result<()> {
-    let path = figures::scene_path(study);
+    let path = args.paper_scene(study.id);
     let scene = args.scene(&path)?;
     let out = args.out(study.id);
     let start = std::time::Instant::now();

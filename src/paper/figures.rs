@@ -15,9 +15,28 @@ pub const QUICK: &[&str] = &["size_factor=40"];
 
 /// The scene file of `study` in this source tree.
 pub fn scene_path(study: &Study) -> PathBuf {
+    preset_path(study.id, Preset::Physical)
+}
+
+/// Which protocol a paper scene follows (docs/reproduction.md, "Where the paper's floors
+/// come from").
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Preset {
+    /// `scenes/paper/`: the physical protocol, the default.
+    Physical,
+    /// `scenes/paper_pfc/`: PFC's, with the options that carry the paper's floors.
+    Pfc,
+}
+
+/// The scene file `<id>.ron` of the paper's scenes under `preset`, in this source tree.
+pub fn preset_path(id: &str, preset: Preset) -> PathBuf {
+    let dir = match preset {
+        Preset::Physical => "scenes/paper",
+        Preset::Pfc => "scenes/paper_pfc",
+    };
     Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("scenes/paper")
-        .join(format!("{}.ron", study.id))
+        .join(dir)
+        .join(format!("{id}.ron"))
 }
 
 /// Writes `paper_table.csv`, `paper_figure.{svg,png}`, the per-case figures and, for a study
