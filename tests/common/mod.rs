@@ -70,9 +70,25 @@ pub fn run_study_with(
     overrides: &[&str],
     edit: impl FnOnce(&mut Scene),
 ) -> loess_dem::paper::Comparison {
+    run_preset_with(
+        id,
+        loess_dem::paper::figures::Preset::Physical,
+        overrides,
+        edit,
+    )
+}
+
+/// [`run_study_with`] on the study's scene under `preset` (`scenes/paper/` or
+/// `scenes/paper_pfc/`).
+pub fn run_preset_with(
+    id: &str,
+    preset: loess_dem::paper::figures::Preset,
+    overrides: &[&str],
+    edit: impl FnOnce(&mut Scene),
+) -> loess_dem::paper::Comparison {
     use loess_dem::paper::{self, compare, figures, reference};
     let study = paper::study(id).expect("a study of SPEC §6");
-    let path = figures::scene_path(study);
+    let path = figures::preset_path(study.id, preset);
     let mut scene = Scene::load(&path).expect("paper scenes load");
     for o in overrides {
         loess_dem::scene::overrides::apply(&mut scene, o, &path).expect("valid override");
