@@ -130,21 +130,34 @@ pub fn release(c: &mut Contact) {
 /// Advances one contact by `dt` and returns the forces on B (SPEC §2).
 #[inline(always)]
 pub fn evaluate(c: &mut Contact, g: &ContactGeometry, dt: f64, step: u64) -> ContactForce {
-    if let Bond::Ready { tension, shear } = c.bond
-        && g.overlap > 0.0
-    {
-        // Born bonded as it touches, from zero overlap: its force goes on from the plain
-        // law's, and from now on it also holds in tension.
-        c.bond = Bond::Intact {
-            gap0: 0.0,
-            tension,
-            shear,
-        };
-        return ContactForce {
-            formed: true,
-            ..evaluate(c, g, dt, step)
-        };
+    let formed = born(c, g.overlap);
+    let mut f = springs(c, g, dt, step);
+    f.formed = formed;
+    f
+}
+
+/// Bonds a [`Bond::Ready`] contact that touches at `overlap`: born bonded from zero overlap,
+/// its force goes on from the plain law's, and from now on it also holds in tension. Returns
+/// whether it was born.
+#[inline(always)]
+fn born(c: &mut Contact, overlap: f64) -> bool {
+    let Bond::Ready { tension, shear } = c.bond else {
+        return false;
+    };
+    if overlap <= 0.0 {
+        return false;
     }
+    c.bond = Bond::Intact {
+        gap0: 0.0,
+        tension,
+        shear,
+    };
+    true
+}
+
+/// The contact's springs, bonded or plain, advanced by `dt` (SPEC §2).
+#[inline(always)]
+fn springs(c: &mut Contact, g: &ContactGeometry, dt: f64, step: u64) -> ContactForce {
     let trial_shear = c.force_s - c.ks * g.sliding_speed * dt;
     let Bond::Intact {
         gap0,
