@@ -47,7 +47,7 @@ impl Default for Objective {
 
 /// A simulated quantity `value` at `strain`, linear between records (held at the last one
 /// past the end).
-fn at(records: &[Record], strain: f64, value: impl Fn(&Record) -> f64) -> f64 {
+pub(super) fn at(records: &[Record], strain: f64, value: impl Fn(&Record) -> f64) -> f64 {
     let k = records.partition_point(|r| r.axial_strain < strain);
     match (k.checked_sub(1).map(|j| &records[j]), records.get(k)) {
         (Some(a), Some(b)) => {
