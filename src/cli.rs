@@ -526,6 +526,17 @@ fn print_calibration(r: &loess_dem::calibrate::Report, out: &Path) {
             "{} = {:.4} (in [{}, {}]; each seed's own estimate {:?}, spread {:.4})",
             p.key, p.value, p.bounds[0], p.bounds[1], p.per_seed, p.spread
         );
+        if let Some(q) = &p.posterior {
+            println!(
+                "    posterior mean {:.4}, sd {:.4}, {:.0} % credible interval [{:.4}, {:.4}] ({:.0} % of the bounds)",
+                q.mean,
+                q.sd,
+                100.0 * loess_dem::calibrate::posterior::CREDIBILITY,
+                q.interval[0],
+                q.interval[1],
+                100.0 * q.share_of_bounds
+            );
+        }
     }
     println!(
         "misfit {:.4} (per seed {:?}); {} points, {} simulations ({} failed), stop: {:?}, {:.1} s",
@@ -538,6 +549,26 @@ fn print_calibration(r: &loess_dem::calibrate::Report, out: &Path) {
         .zip(&r.strength_kpa)
     {
         println!("  σ3 = {s3:>6.1} kPa: lab peak {lab:>8.1} kPa, fitted strength {ours:>8.1} kPa");
+    }
+    match &r.uncertainty {
+        Some(u) => {
+            println!(
+                "noise: replicate specimens score {:.4} ± {:.4} against each other ({} draws of seeds {:?}); {} points refined the posterior",
+                u.noise.mean, u.noise.sd, u.noise.draws, u.noise.replicates, u.refinement_points
+            );
+            if r.parameters.len() > 1 {
+                println!("posterior correlation {:.2?}", u.correlation);
+            }
+            for w in &u.warnings {
+                println!("warning: {w}");
+            }
+            for a in &u.advice {
+                println!("  would separate them: {a}");
+            }
+        }
+        None => println!(
+            "no posterior: the start only was asked for, or too few replicate specimens ran to measure the noise"
+        ),
     }
     println!("outputs in {}", out.display());
 }

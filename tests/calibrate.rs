@@ -6,9 +6,13 @@ mod common;
 
 use loess_dem::analysis::degradation;
 use loess_dem::calibrate::evaluations::{Evaluation, Log, key};
+use loess_dem::calibrate::gaussian_process::GaussianProcess;
 use loess_dem::calibrate::lab::{self, LabCurve};
+use loess_dem::calibrate::noise::Noise;
+use loess_dem::calibrate::posterior::{self, Grid};
 use loess_dem::calibrate::wet_dry::WetDry;
 use loess_dem::calibrate::{self, Calibration, Parameter, Problem, search, surrogate};
+use loess_dem::records::Record;
 use loess_dem::scene::{Lateral, MembraneSpec, Scene};
 use std::path::Path;
 
@@ -74,6 +78,7 @@ fn the_misfit_is_zero_on_the_lab_curve_and_the_relative_rms_off_it() {
     use loess_dem::records::Record;
     let lab = LabCurve {
         confining_kpa: 100.0,
+        specimen: String::new(),
         points: vec![(0.0, 0.0), (0.01, 100.0), (0.02, 200.0)],
         volumetric: None,
     };
@@ -103,6 +108,7 @@ fn the_volumetric_term_is_the_relative_rms_of_the_volumetric_curve() {
     // Contraction, then dilation: εv = 0, 0.002, −0.004.
     let lab = LabCurve {
         confining_kpa: 100.0,
+        specimen: String::new(),
         points: vec![(0.0, 0.0), (0.01, 100.0), (0.02, 200.0)],
         volumetric: Some(vec![0.0, 0.002, -0.004]),
     };
@@ -252,8 +258,13 @@ fn nelder_mead_stops_at_the_budget_even_inside_its_first_simplex() {
     // which `argmin` evaluates without handing an error back.
     for budget in 1..=5 {
         let bowl = Bowl::default();
-        let stop = search::run(&bowl_settings(budget), &bowl).unwrap();
+        let (stop, visited) = search::run(&bowl_settings(budget), &bowl).unwrap();
         assert_eq!(stop, search::Stop::Budget, "budget {budget}");
+        assert_eq!(
+            visited.len(),
+            bowl.distinct(),
+            "every distinct point is listed once"
+        );
         assert!(
             bowl.distinct() <= budget,
             "budget {budget}: {} points",
@@ -265,7 +276,7 @@ fn nelder_mead_stops_at_the_budget_even_inside_its_first_simplex() {
 #[test]
 fn nelder_mead_finds_the_vertex_of_a_bowl() {
     let bowl = Bowl::default();
-    let stop = search::run(&bowl_settings(200), &bowl).unwrap();
+    let (stop, _) = search::run(&bowl_settings(200), &bowl).unwrap();
     assert_eq!(stop, search::Stop::Converged);
     let points = bowl.0.borrow();
     let best = points
@@ -346,6 +357,7 @@ fn calibration(dir: &Path, base: &Scene, lab: &[LabCurve]) -> Calibration {
 fn three_point_lab() -> Vec<LabCurve> {
     vec![LabCurve {
         confining_kpa: 100.0,
+        specimen: String::new(),
         points: vec![(0.0, 0.0), (0.01, 50.0), (0.02, 60.0)],
         volumetric: None,
     }]
@@ -439,11 +451,12 @@ fn reduced_scene() -> Scene {
 
 /// Lab curves made by our model on `scene` (its seed and bond rate).
 fn synthetic_lab(scene: &Scene) -> Vec<LabCurve> {
-    let sim = loess_dem::job::simulate(scene, Path::new("<test>"), &(), Some(common::packings()))
-        .unwrap();
-    (sim.curves.iter().zip(&scene.protocol.confining_kpa))
-        .map(|(records, &s3)| LabCurve::simulated(s3, records))
-        .collect()
+    lab::synthetic(
+        scene,
+        Path::new("<test>"),
+        Some(common::packings().as_ref()),
+    )
+    .unwrap()
 }
 
 #[test]
@@ -457,6 +470,7 @@ fn a_bond_rate_is_recovered_from_synthetic_lab_curves_of_another_specimen() {
     let dir = tempfile::tempdir().unwrap();
     let mut c = calibration(dir.path(), &reduced_scene(), &lab);
     c.seeds = vec![1, 2];
+    c.stand_in_seeds = vec![3, 4];
     c.budget = 12;
     c.resolution = 0.01;
     let problem = Problem::new(c, &dir.path().join("cal.ron")).unwrap();
@@ -478,6 +492,27 @@ fn a_bond_rate_is_recovered_from_synthetic_lab_curves_of_another_specimen() {
     // two of those, 0.14. The issue's ± 0.05 takes about four times the discs, or the mean of
     // several lab specimens (docs/reproduction.md §4).
     assert!((br - 0.65).abs() <= 0.14, "recovered {br}: {report:?}");
+    // The posterior's interval holds the truth, and is no wider than the specimens' scatter
+    // allows: ± 0.14 of a 0.8 range is 35 % of the bounds; half the range at most, or the
+    // bond rate would be flagged as not identified at one pressure where the issue expects
+    // it to be (docs/calibration.md, *Uncertainty*).
+    let posterior = report.parameters[0]
+        .posterior
+        .as_ref()
+        .expect("a posterior");
+    let [lo, hi] = posterior.interval;
+    assert!(
+        lo <= 0.65 && 0.65 <= hi,
+        "90 % interval [{lo}, {hi}] misses 0.65"
+    );
+    assert!(posterior.share_of_bounds < posterior::WIDE, "{posterior:?}");
+    let uncertainty = report.uncertainty.as_ref().unwrap();
+    assert_eq!(uncertainty.noise.replicates, vec![1, 2, 3, 4]);
+    assert!(
+        uncertainty.warnings.is_empty(),
+        "{:?}",
+        uncertainty.warnings
+    );
     assert!(
         report.evaluations <= 13,
         "budget 12 and the estimate itself"
@@ -489,6 +524,7 @@ fn a_bond_rate_is_recovered_from_synthetic_lab_curves_of_another_specimen() {
         "fit.svg",
         "misfit.png",
         "best_curves_seed1.csv",
+        "posterior.svg",
     ] {
         assert!(options.out.join(name).exists(), "{name}");
     }
@@ -527,6 +563,7 @@ fn a_start_run_as_a_sweep_is_read_back_as_the_cache_and_a_moved_calibration_cont
     // A made-up lab curve: the check is the bookkeeping, not the fit.
     let lab = vec![LabCurve {
         confining_kpa: 100.0,
+        specimen: String::new(),
         points: vec![(0.0, 0.0), (0.004, 150.0), (0.008, 200.0)],
         volumetric: None,
     }];
@@ -660,4 +697,206 @@ fn predict_sets_the_states_density_bond_rate_and_porosity() {
         .unwrap();
     assert_eq!(listed.interpolated_porosity, None);
     assert_eq!(listed.scene.material.porosity_2d, Porosity2d::Table1);
+}
+
+/// A noise model of mean `mean` and standard deviation `sd`, for posteriors built by hand.
+fn noise(mean: f64, sd: f64) -> Noise {
+    Noise {
+        mean,
+        sd,
+        replicates: vec![1, 2, 3],
+        draws: 3,
+        lab_scatter_ratio: None,
+    }
+}
+
+#[test]
+fn the_surrogate_interpolates_a_smooth_misfit_and_is_unsure_only_away_from_its_points() {
+    // m(u) = 0.1 + (u − 0.4)², sampled at 9 even points: ln m is smooth, so kriging between
+    // the points is within 2 % of the truth, and its spread is least at the points.
+    let m = |u: f64| 0.1 + (u - 0.4).powi(2);
+    let points: Vec<(Vec<f64>, f64)> = (0..9)
+        .map(|k| k as f64 / 8.0)
+        .map(|u| (vec![u], m(u)))
+        .collect();
+    let gp = GaussianProcess::fit(&points).unwrap();
+    for u in [0.07, 0.33, 0.55, 0.81] {
+        let (mean, _) = gp.predict(&[u]);
+        assert!(
+            (mean - m(u)).abs() < 0.02 * m(u),
+            "at {u}: {mean} against {}",
+            m(u)
+        );
+    }
+    let (_, at_point) = gp.predict(&[0.5]);
+    let (_, between) = gp.predict(&[0.5625]);
+    assert!(between > at_point, "{between} ≤ {at_point}");
+    assert!(
+        GaussianProcess::fit(&points[..2]).is_none(),
+        "two points fit nothing"
+    );
+}
+
+#[test]
+fn the_posterior_of_a_known_misfit_matches_its_likelihood_integrated_directly() {
+    // m(u) = 0.1 + 0.4 (u − 0.5)², noise 0.1 ± 0.02 over a bond rate in [0.2, 1]: the
+    // likelihood exp(−½ (0.4 (u − 0.5)² / 0.02)²) is symmetric about 0.5 with 5 % tails at
+    // |u − 0.5| = t, t solved here by direct quadrature; the grid's interval must match it
+    // to the surrogate's error (1 % of the range).
+    let m = |u: f64| 0.1 + 0.4 * (u - 0.5).powi(2);
+    let points: Vec<(Vec<f64>, f64)> = (0..17)
+        .map(|k| k as f64 / 16.0)
+        .map(|u| (vec![u], m(u)))
+        .collect();
+    let gp = GaussianProcess::fit(&points).unwrap();
+    let n = noise(0.1, 0.02);
+    let grid = Grid::new(&gp, &n, 1);
+    let summary = grid.summary(&[[0.2, 1.0]], &n);
+    let like = |u: f64| (-0.5 * ((m(u) - 0.1) / 0.02).powi(2)).exp();
+    let steps = 100_000;
+    let h = 1.0 / steps as f64;
+    let total: f64 = (0..steps).map(|k| like((k as f64 + 0.5) * h) * h).sum();
+    let mut below = 0.0;
+    let mut lo = 0.0;
+    for k in 0..steps {
+        below += like((k as f64 + 0.5) * h) * h;
+        if below >= 0.05 * total {
+            lo = k as f64 * h;
+            break;
+        }
+    }
+    let (lo, hi) = (0.2 + 0.8 * lo, 0.2 + 0.8 * (1.0 - lo));
+    let got = summary.marginals[0].interval;
+    assert!(
+        (got[0] - lo).abs() < 0.008 && (got[1] - hi).abs() < 0.008,
+        "{got:?} against [{lo}, {hi}]"
+    );
+    assert!(
+        (summary.marginals[0].mean - 0.6).abs() < 0.005,
+        "{summary:?}"
+    );
+}
+
+#[test]
+fn a_ridge_of_the_misfit_is_flagged_with_its_correlation_and_what_would_separate_it() {
+    // m = 0.1 + (u₁ + u₂ − 1)² + 0.01 (u₁ − u₂)²: any u₁ + u₂ = 1 fits about as well.
+    let m = |u: &[f64]| 0.1 + (u[0] + u[1] - 1.0).powi(2) + 0.01 * (u[0] - u[1]).powi(2);
+    let mut points = Vec::new();
+    for i in 0..7 {
+        for j in 0..7 {
+            let u = vec![i as f64 / 6.0, j as f64 / 6.0];
+            let v = m(&u);
+            points.push((u, v));
+        }
+    }
+    let gp = GaussianProcess::fit(&points).unwrap();
+    let n = noise(0.1, 0.01);
+    let grid = Grid::new(&gp, &n, 2);
+    let summary = grid.summary(&[[0.2, 1.0], [200.0, 1000.0]], &n);
+    assert!(summary.correlation[0][1] < -0.9, "{summary:?}");
+    let keys = ["bond_rate".to_string(), "cb_shears_kpa".to_string()];
+    let evidence = posterior::Evidence {
+        pressures: 1,
+        modulus: false,
+        lab_volumetric: false,
+        volumetric: false,
+    };
+    let found = posterior::identifiability(&keys, &summary, &n, evidence);
+    let text = found.warnings.join("\n");
+    assert!(
+        text.contains("ridge") && text.contains("cb_shears_kpa is not identified"),
+        "{text}"
+    );
+    let advice = found.advice.join("\n");
+    assert!(
+        advice.contains("pressures") && advice.contains("modulus_weight"),
+        "{advice}"
+    );
+    // The 90 % region's contour closes around the ridge: its points lie near u₁ + u₂ = 1.
+    let segments = posterior::contour(&grid.weights, grid.per_axis, grid.level(0.9));
+    assert!(!segments.is_empty());
+    for (x, y) in segments.iter().flatten() {
+        assert!((x + y - 1.0).abs() < 0.25, "({x}, {y}) far from the ridge");
+    }
+}
+
+#[test]
+fn the_noise_is_the_misfit_replicates_score_against_each_other() {
+    // Replicates whose curves are q = (1 + δ) f(ε): against replicate j as the lab, replicate
+    // i scores |δᵢ − δⱼ| rms(f) / ((1 + δⱼ) max f) on the curve term, so the draws' mean is
+    // known exactly: each lab (every replicate, and the lab itself, δ = 0, scored by the
+    // stand-ins only) weighs the same.
+    let dir = tempfile::tempdir().unwrap();
+    let strains: Vec<f64> = (0..=20).map(|k| 0.001 * k as f64).collect();
+    let f = |e: f64| 300.0 * (1.0 - (-e / 0.004).exp());
+    let curve = |scale: f64| -> Vec<Record> {
+        strains
+            .iter()
+            .map(|&e| Record::point(100.0, e, scale * f(e)))
+            .collect()
+    };
+    let lab = vec![LabCurve {
+        confining_kpa: 100.0,
+        specimen: String::new(),
+        points: strains.iter().map(|&e| (e, f(e))).collect(),
+        volumetric: None,
+    }];
+    let c = calibration(dir.path(), &common::small_scene(), &lab);
+    let problem = Problem::new(c, &dir.path().join("cal.ron")).unwrap();
+    let deltas = [0.0, 0.1, -0.05, 0.2];
+    let replicates: Vec<(u64, Vec<Vec<Record>>)> = (deltas.iter().enumerate())
+        .map(|(k, d)| (k as u64 + 1, vec![curve(1.0 + d)]))
+        .collect();
+    // One fit seed: each draw is one replicate against one other.
+    let measured = Noise::measure(&problem, &replicates, 1).unwrap();
+    let rms_f = (strains.iter().map(|&e| f(e).powi(2)).sum::<f64>() / strains.len() as f64).sqrt();
+    let peak_f = f(0.02);
+    let score = |di: f64, dj: f64| (di - dj).abs() * rms_f / ((1.0 + dj) * peak_f);
+    let mut labs = Vec::new();
+    for (j, &dj) in deltas.iter().enumerate() {
+        let others = deltas.iter().enumerate().filter(|&(i, _)| i != j);
+        labs.push(others.map(|(_, &di)| score(di, dj)).sum::<f64>() / 3.0);
+    }
+    labs.push(deltas[1..].iter().map(|&di| score(di, 0.0)).sum::<f64>() / 3.0);
+    let mean = labs.iter().sum::<f64>() / labs.len() as f64;
+    assert_eq!(measured.draws, 15);
+    assert!(
+        (measured.mean - mean).abs() < 1e-9 * mean,
+        "{measured:?} against {mean}"
+    );
+    assert!(measured.sd > 0.0);
+    // Too few replicates to stand in for the lab beside the model set.
+    assert!(Noise::measure(&problem, &replicates[..2], 2).is_none());
+}
+
+#[test]
+fn lab_specimens_of_one_pressure_are_replicates_fitted_together() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = "confining_kpa,axial_strain,deviatoric_kpa,specimen\n100,0,0,a\n100,0.01,50,a\n100,0.02,60,a\n100,0,0,b\n100,0.01,70,b\n100,0.02,80,b\n";
+    let curves = lab::read(&write(dir.path(), "lab.csv", text)).unwrap();
+    assert_eq!(curves.len(), 2);
+    assert_eq!(
+        (curves[0].specimen.as_str(), curves[1].specimen.as_str()),
+        ("a", "b")
+    );
+    assert_eq!(lab::pressures(&curves), (vec![100.0], vec![0, 0]));
+    // Written back, read again: the same curves.
+    let again = lab::read(&write(dir.path(), "again.csv", &lab::to_csv(&curves))).unwrap();
+    assert_eq!(again, curves);
+    // One simulated test serves both specimens; its misfit is their mean.
+    let c = calibration(dir.path(), &common::small_scene(), &curves);
+    let problem = Problem::new(c, &dir.path().join("cal.ron")).unwrap();
+    assert_eq!(problem.confining_kpa(), vec![100.0]);
+    let sim = vec![curves[0].records()];
+    let window = problem.scene.protocol.modulus_window;
+    let objective = problem.calibration.objective;
+    let expected = 0.5 * objective.misfit(&curves[1], &sim[0], window);
+    assert!((problem.misfit(&sim) - expected).abs() < 1e-12);
+    // Two specimens need two stand-ins.
+    let mut c = calibration(dir.path(), &common::small_scene(), &curves);
+    c.stand_in_seeds = vec![9];
+    let e = Problem::new(c, &dir.path().join("cal.ron"))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("stand_in_seeds"), "{e}");
 }

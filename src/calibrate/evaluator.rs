@@ -2,8 +2,10 @@
 //! cached; the estimate and the figures from the log.
 
 use super::evaluations::{self, Evaluation, Log};
-use super::lab::LabCurve;
-use super::search::{self, Settings, Stop};
+use super::gaussian_process::GaussianProcess;
+use super::noise::Noise;
+use super::posterior::{self, Grid, Posterior};
+use super::search::{self, Method, Settings, Stop};
 use super::{Estimate, Fitted, Problem, Report, misfit, surrogate};
 use crate::error::{Error, Result};
 use crate::job::{self, Simulation};
@@ -15,6 +17,22 @@ use std::collections::HashMap;
 use std::path::Path;
 use std::sync::{Arc, Mutex};
 use std::time::Instant;
+
+/// The posterior's refinement ends when a round moves no interval bound by more than this
+/// share of its range.
+const SETTLED: f64 = 0.02;
+
+/// What the search found.
+pub(super) struct Search {
+    /// How the estimate was taken.
+    pub estimate: Estimate,
+    /// The estimate (unit cube).
+    pub at: Vec<f64>,
+    /// The evaluated point of least misfit (unit cube).
+    pub best: Vec<f64>,
+    /// Why the search ended.
+    pub stop: Stop,
+}
 
 /// The search's objective: points simulated at every seed, from the log when it has them.
 pub(super) struct Evaluator<'a> {
@@ -85,7 +103,10 @@ impl<'a> Evaluator<'a> {
                 kept.insert(e.key(), curves);
                 e
             }
-            Err(e) => Evaluation::failed(values, seed, problem.lab.len(), secs, e.to_string()),
+            Err(e) => {
+                let pressures = problem.confining_kpa().len();
+                Evaluation::failed(values, seed, pressures, secs, e.to_string())
+            }
         };
         self.log.push(evaluation)
     }
@@ -193,7 +214,7 @@ impl<'a> Evaluator<'a> {
             let secs = case.wall_seconds;
             let evaluation = match &case.error {
                 Some(error) => {
-                    let pressures = self.problem.lab.len();
+                    let pressures = self.problem.confining_kpa().len();
                     Evaluation::failed(values, seed, pressures, secs, error.clone())
                 }
                 None => {
@@ -207,41 +228,173 @@ impl<'a> Evaluator<'a> {
         Ok(())
     }
 
-    /// The report of the search. The estimate is the vertex of the quadratic response surface
+    /// The search's estimate, in the unit cube: the vertex of the quadratic response surface
     /// through the better half of the points ([`surrogate`]), simulated at every seed like
     /// any point (it is the one whose curves are drawn), or the best point where no convex
-    /// surface fits; each seed's own estimate gives the spread.
-    pub(super) fn report(&self, settings: &Settings, stop: Stop, start: Instant) -> Result<Report> {
-        let problem = self.problem;
-        let seeds = &problem.calibration.seeds;
-        let unit = |points: Vec<(Vec<f64>, f64)>| -> Vec<(Vec<f64>, f64)> {
-            // Snapped, so that an evaluated point maps back to its own bits.
-            let snap = |v: &[f64]| settings.snap(&problem.unit(v));
-            points.into_iter().map(|(v, m)| (snap(&v), m)).collect()
-        };
-        let lowest = |points: &[(Vec<f64>, f64)]| {
-            points
-                .iter()
-                .min_by(|a, b| a.1.total_cmp(&b.1))
-                .map(|p| p.0.clone())
-        };
-        let points = unit(self.points());
+    /// surface fits; and the best point.
+    pub(super) fn estimate(&self, settings: &Settings) -> Result<(Estimate, Vec<f64>, Vec<f64>)> {
+        let points = self.unit_points(settings, self.points());
         let best =
             lowest(&points).ok_or_else(|| Error::Calibration("no point was evaluated".into()))?;
         let (estimate, at) = match surrogate::vertex(&points) {
             Some(u) => (Estimate::Surrogate, settings.snap(&u)),
             None => (Estimate::BestPoint, best.clone()),
         };
-        let misfit = search::Objective::misfits(self, std::slice::from_ref(&at))?[0];
+        search::Objective::misfits(self, std::slice::from_ref(&at))?;
+        Ok((estimate, at, best))
+    }
+
+    /// `points` (values, misfit) in the unit cube, snapped, so that an evaluated point maps
+    /// back to its own bits.
+    fn unit_points(
+        &self,
+        settings: &Settings,
+        points: Vec<(Vec<f64>, f64)>,
+    ) -> Vec<(Vec<f64>, f64)> {
+        let snap = |v: &[f64]| settings.snap(&self.problem.unit(v));
+        points.into_iter().map(|(v, m)| (snap(&v), m)).collect()
+    }
+
+    /// The curves of the estimate `at` (unit cube) at the fit's seeds and the stand-ins',
+    /// each from this invocation, from `out/replicates/`, or simulated (and logged); a
+    /// stand-in that fails is left out.
+    fn replicates(&self, at: &[f64], out: &Path) -> Result<Vec<(u64, Vec<Vec<Record>>)>> {
+        let problem = self.problem;
+        let values = problem.values(at);
+        let c = &problem.calibration;
+        let seeds: Vec<u64> = c.seeds.iter().chain(&c.stand_in_seeds).copied().collect();
+        let dir = out.join("replicates");
+        std::fs::create_dir_all(&dir).map_err(|e| Error::io(&dir, e))?;
+        let name: Vec<String> = values
+            .iter()
+            .map(|v| format!("{:016x}", v.to_bits()))
+            .collect();
+        let found = |seed: u64| -> Result<Option<Vec<Vec<Record>>>> {
+            let file = dir.join(format!("{}_seed{seed}.csv", name.join("_")));
+            if file.exists() {
+                return plot::read_tests(&file).map(Some);
+            }
+            let key = evaluations::key(&values, seed);
+            if self.log.get(&key).is_none() {
+                self.evaluate(&values, seed)?;
+            }
+            let failed = self.log.get(&key).is_some_and(|e| e.error.is_some());
+            if failed {
+                return Ok(None);
+            }
+            let curves = self.curves_at(&values, seed)?;
+            let mut writer = CurveWriter::create(&file)?;
+            for r in curves.iter().flatten() {
+                writer.write(r)?;
+            }
+            Ok(Some(curves))
+        };
+        let curves: Vec<Option<Vec<Vec<Record>>>> =
+            seeds.par_iter().map(|&s| found(s)).collect::<Result<_>>()?;
+        Ok(seeds
+            .into_iter()
+            .zip(curves)
+            .filter_map(|(s, c)| Some((s, c?)))
+            .collect())
+    }
+
+    /// The posterior of the parameters: the noise measured at the estimate `at` (unit cube),
+    /// then the points of the budget the search left (`visited` its points), placed where
+    /// they narrow it most, until its intervals settle; `None` for the start only (it
+    /// simulates nothing beyond it) or when too few replicates ran.
+    pub(super) fn posterior(
+        &self,
+        settings: &Settings,
+        visited: Vec<Vec<f64>>,
+        at: &[f64],
+        out: &Path,
+    ) -> Result<Option<Posterior>> {
+        let problem = self.problem;
+        let c = &problem.calibration;
+        if settings.method == Method::StartOnly {
+            return Ok(None);
+        }
+        let replicates = self.replicates(at, out)?;
+        let Some(noise) = Noise::measure(problem, &replicates, c.seeds.len()) else {
+            return Ok(None);
+        };
+        let left = c.budget.saturating_sub(visited.len());
+        let mut known = visited;
+        if !known.iter().any(|u| u.as_slice() == at) {
+            known.push(at.to_vec());
+        }
+        let bounds: Vec<[f64; 2]> = c.parameters.iter().map(|p| [p.min, p.max]).collect();
+        let (mut added, mut last): (usize, Option<Vec<[f64; 2]>>) = (0, None);
+        loop {
+            let points: Vec<(Vec<f64>, f64)> = (known.iter())
+                .map(|u| (u.clone(), self.mean_misfit(&problem.values(u))))
+                .collect();
+            let Some(gp) = GaussianProcess::fit(&points) else {
+                return Ok(None);
+            };
+            let grid = Grid::new(&gp, &noise, settings.dims);
+            let summary = grid.summary(&bounds, &noise);
+            let intervals: Vec<[f64; 2]> = (summary.marginals.iter().zip(&bounds))
+                .map(|(m, b)| m.interval.map(|x| (x - b[0]) / (b[1] - b[0])))
+                .collect();
+            let settled = last.as_ref().is_some_and(|l| {
+                (l.iter().flatten().zip(intervals.iter().flatten()))
+                    .all(|(a, b)| (a - b).abs() < SETTLED)
+            });
+            let room = left.saturating_sub(added).min(settings.dims + 1);
+            let next = if settled || room == 0 {
+                Vec::new()
+            } else {
+                grid.next_points(&gp, &known, room, |u| settings.snap(u))
+            };
+            if next.is_empty() {
+                let identifiability = posterior::identifiability(
+                    &problem.keys(),
+                    &summary,
+                    &noise,
+                    problem.evidence(),
+                );
+                let stand_in_misfits = (c.stand_in_seeds.iter())
+                    .map(|&s| self.misfit_at(&problem.values(at), s))
+                    .collect();
+                return Ok(Some(Posterior {
+                    summary,
+                    identifiability,
+                    noise,
+                    stand_in_misfits,
+                    refinement_points: added,
+                    surrogate: gp,
+                    grid,
+                    points,
+                }));
+            }
+            search::Objective::misfits(self, &next)?;
+            added += next.len();
+            known.extend(next);
+            last = Some(intervals);
+        }
+    }
+
+    /// The report of the search: the estimate `at` and the best point `best` (unit cube)
+    /// taken `estimate`'s way, each seed's own estimate for the spread, and the posterior.
+    pub(super) fn report(
+        &self,
+        settings: &Settings,
+        search: Search,
+        posterior: Option<&Posterior>,
+        start: Instant,
+    ) -> Result<Report> {
+        let problem = self.problem;
+        let seeds = &problem.calibration.seeds;
         let per_seed: Vec<Vec<f64>> = seeds
             .iter()
             .map(|&s| {
-                let mine = unit(self.points_at(s));
+                let mine = self.unit_points(settings, self.points_at(s));
                 let u = surrogate::vertex(&mine).or_else(|| lowest(&mine));
                 problem.values(&u.expect("every seed has the points"))
             })
             .collect();
-        let (value, best) = (problem.values(&at), problem.values(&best));
+        let (value, best) = (problem.values(&search.at), problem.values(&search.best));
         let parameters = problem
             .calibration
             .parameters
@@ -256,6 +409,7 @@ impl<'a> Evaluator<'a> {
                     bounds: [p.min, p.max],
                     spread: standard_deviation(&values),
                     per_seed: values,
+                    posterior: posterior.map(|q| q.summary.marginals[k].clone()),
                 }
             })
             .collect();
@@ -265,7 +419,7 @@ impl<'a> Evaluator<'a> {
                 .get(&evaluations::key(&value, s))
                 .expect("just evaluated")
         };
-        let strength_kpa = (0..problem.lab.len())
+        let strength_kpa = (0..problem.confining_kpa().len())
             .map(|j| {
                 let s: Vec<f64> = seeds
                     .iter()
@@ -274,27 +428,39 @@ impl<'a> Evaluator<'a> {
                 s.iter().sum::<f64>() / s.len().max(1) as f64
             })
             .collect();
+        let misfit_per_seed: Vec<f64> = seeds.iter().map(|&s| of(s).misfit).collect();
+        let (pressures, pressure_of) = (problem.confining_kpa(), problem.pressure_of());
+        let lab_peak_kpa = (0..pressures.len())
+            .map(|p| {
+                let peaks: Vec<f64> = (problem.lab.iter().zip(pressure_of))
+                    .filter(|(_, q)| **q == p)
+                    .map(|(l, _)| l.peak_kpa())
+                    .collect();
+                peaks.iter().sum::<f64>() / peaks.len() as f64
+            })
+            .collect();
         Ok(Report {
             parameters,
-            estimate,
-            misfit,
-            misfit_per_seed: seeds.iter().map(|&s| of(s).misfit).collect(),
+            estimate: search.estimate,
+            misfit: misfit_per_seed.iter().sum::<f64>() / seeds.len() as f64,
+            misfit_per_seed,
             seeds: seeds.clone(),
-            confining_kpa: problem.confining_kpa(),
-            lab_peak_kpa: problem.lab.iter().map(LabCurve::peak_kpa).collect(),
+            confining_kpa: pressures,
+            lab_peak_kpa,
             strength_kpa,
+            uncertainty: posterior.map(Posterior::uncertainty),
             evaluations: self.points().len(),
             simulations: rows.len(),
             failed: rows.iter().filter(|e| e.error.is_some()).count(),
             method: settings.method,
-            stop,
+            stop: search.stop,
             wall_seconds: start.elapsed().as_secs_f64(),
         })
     }
 
-    /// The best point's curves at `seed`: kept from this invocation, or simulated again (a
+    /// The curves of `values` at `seed`: kept from this invocation, or simulated again (a
     /// point read from the log of an earlier one).
-    fn best_curves(&self, best: &[f64], seed: u64) -> Result<Vec<Vec<Record>>> {
+    fn curves_at(&self, best: &[f64], seed: u64) -> Result<Vec<Vec<Record>>> {
         let key = evaluations::key(best, seed);
         if let Some(c) = self
             .curves
@@ -328,7 +494,7 @@ impl<'a> Evaluator<'a> {
             let curves = if written && file.exists() {
                 plot::read_tests(&file)?
             } else {
-                let curves = self.best_curves(&best, seed)?;
+                let curves = self.curves_at(&best, seed)?;
                 let mut writer = CurveWriter::create(&file)?;
                 for r in curves.iter().flatten() {
                     writer.write(r)?;
@@ -396,6 +562,14 @@ impl<'a> Evaluator<'a> {
         plot::draw_charts(&out.join("misfit"), &[chart])?;
         Ok(())
     }
+}
+
+/// The point of least misfit.
+fn lowest(points: &[(Vec<f64>, f64)]) -> Option<Vec<f64>> {
+    points
+        .iter()
+        .min_by(|a, b| a.1.total_cmp(&b.1))
+        .map(|p| p.0.clone())
 }
 
 /// The sample standard deviation (0 for fewer than two values).

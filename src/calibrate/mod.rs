@@ -4,13 +4,17 @@
 //! memory ([`crate::job::simulate`]) and logged ([`evaluations`]) as soon as it finishes.
 
 pub mod evaluations;
+pub mod gaussian_process;
 pub mod lab;
 pub mod misfit;
+pub mod noise;
+pub mod posterior;
 pub mod search;
 pub mod surrogate;
 pub mod wet_dry;
 
 mod evaluator;
+mod figures;
 mod problem;
 
 pub use problem::{Calibration, MAX_BUDGET, Parameter, Problem};
@@ -53,9 +57,13 @@ pub struct Fitted {
     pub bounds: [f64; 2],
     /// Each seed's own estimate, from its misfits alone.
     pub per_seed: Vec<f64>,
-    /// Standard deviation of `per_seed` (0 for one seed): the value's uncertainty from the
-    /// specimen's randomness.
+    /// Standard deviation of `per_seed` (0 for one seed): how far the seeds' specimens
+    /// disagree, a part of the uncertainty only.
     pub spread: f64,
+    /// The posterior: mean, standard deviation and credible interval (docs/calibration.md,
+    /// *Uncertainty*); `None` for the start only, or when too few replicate specimens ran to
+    /// measure the noise.
+    pub posterior: Option<posterior::Marginal>,
 }
 
 /// How the estimate was taken.
@@ -87,6 +95,8 @@ pub struct Report {
     pub lab_peak_kpa: Vec<f64>,
     /// The best point's strength at each, mean over the seeds \[kPa\].
     pub strength_kpa: Vec<f64>,
+    /// The posterior's correlations, noise, warnings and advice.
+    pub uncertainty: Option<posterior::Uncertainty>,
     /// Distinct points evaluated at every seed.
     pub evaluations: usize,
     /// Simulations (points × seeds), failed ones included.
@@ -117,8 +127,16 @@ pub fn run(problem: &Problem, options: &Options, monitor: &dyn Monitor) -> Resul
         evaluator.import(dir)?;
     }
     let settings = problem.settings();
-    let stop = search::run(&settings, &evaluator)?;
-    let report = evaluator.report(&settings, stop, start)?;
+    let (stop, visited) = search::run(&settings, &evaluator)?;
+    let (estimate, at, best) = evaluator.estimate(&settings)?;
+    let posterior = evaluator.posterior(&settings, visited, &at, &options.out)?;
+    let found = evaluator::Search {
+        estimate,
+        at,
+        best,
+        stop,
+    };
+    let report = evaluator.report(&settings, found, posterior.as_ref(), start)?;
     // An earlier invocation that reached the same estimate wrote its curves already.
     let earlier = std::fs::read_to_string(options.out.join("calibration.json"))
         .ok()
@@ -126,6 +144,9 @@ pub fn run(problem: &Problem, options: &Options, monitor: &dyn Monitor) -> Resul
         .filter(|r| estimate_of(r) == estimate_of(&report));
     output::write_json(&options.out.join("calibration.json"), &report)?;
     evaluator.draw(&report, &options.out, earlier.is_some())?;
+    if let Some(p) = &posterior {
+        figures::posterior(problem, &report, p, &options.out.join("posterior"))?;
+    }
     Ok(report)
 }
 

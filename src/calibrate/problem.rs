@@ -3,6 +3,7 @@
 
 use super::lab::{self, LabCurve};
 use super::misfit::{self, Objective};
+use super::posterior::Evidence;
 use super::search::{Method, Settings};
 use crate::error::{Error, Result};
 use crate::records::Record;
@@ -23,7 +24,8 @@ pub struct Calibration {
     pub scene: PathBuf,
     /// `key=value` overrides of the base scene, before the fitted parameters (as `--set`).
     pub set: Vec<String>,
-    /// The lab curves (CSV: `confining_kpa,axial_strain,deviatoric_kpa[,volumetric_strain]`).
+    /// The lab curves (CSV: `confining_kpa,axial_strain,deviatoric_kpa[,volumetric_strain]
+    /// [,specimen]`).
     pub lab: PathBuf,
     /// The parameters to fit, each a scene key with its bounds.
     pub parameters: Vec<Parameter>,
@@ -33,6 +35,13 @@ pub struct Calibration {
     pub method: Method,
     /// Seeds of the replicate specimens each point is simulated on.
     pub seeds: Vec<u64>,
+    /// Seeds of the specimens simulated at the search's estimate to stand in for the lab:
+    /// with `seeds` they measure the misfit's scatter between specimens, the likelihood's
+    /// noise (at least as many as the lab has specimens at one pressure).
+    pub stand_in_seeds: Vec<u64>,
+    /// Points of the budget kept for the posterior, placed where they narrow it most
+    /// [default: 4 per parameter]; the posterior also takes what the search leaves.
+    pub posterior_points: Option<usize>,
     /// Latin-hypercube start points [default: 5 for one parameter, 4 per parameter above].
     pub start_points: Option<usize>,
     /// Most distinct points simulated (each at every seed), the start included.
@@ -55,6 +64,8 @@ impl Default for Calibration {
             objective: Objective::default(),
             method: Method::Auto,
             seeds: vec![1],
+            stand_in_seeds: vec![1001, 1002, 1003],
+            posterior_points: None,
             start_points: None,
             budget: 30,
             resolution: 1e-3,
@@ -88,8 +99,10 @@ pub struct Problem {
     pub scene: Scene,
     /// The base scene's file.
     pub scene_path: PathBuf,
-    /// The lab curves, by increasing σ3.
+    /// The lab curves, by increasing σ3, then specimen.
     pub lab: Vec<LabCurve>,
+    /// The index in [`Problem::confining_kpa`] of each lab curve's pressure.
+    pressure_of: Vec<usize>,
 }
 
 impl Problem {
@@ -155,12 +168,34 @@ impl Problem {
         if seeds.len() != c.seeds.len() || seeds.is_empty() {
             return Err(invalid("seeds", "at least one, each once".into()));
         }
+        let (pressures, pressure_of) = lab::pressures(&lab);
+        let specimens = (0..pressures.len())
+            .map(|p| pressure_of.iter().filter(|&&q| q == p).count())
+            .max()
+            .unwrap_or(1);
+        let mut stand_ins = c.stand_in_seeds.clone();
+        stand_ins.sort_unstable();
+        stand_ins.dedup();
+        if stand_ins.len() != c.stand_in_seeds.len()
+            || stand_ins.len() < specimens
+            || stand_ins.iter().any(|s| seeds.contains(s))
+        {
+            let reason = format!(
+                "at least {specimens} (the lab's most specimens at one pressure), each once and none of `seeds`, got {:?}",
+                c.stand_in_seeds
+            );
+            return Err(invalid("stand_in_seeds", reason));
+        }
         if !(1..=MAX_BUDGET).contains(&c.budget) {
             let reason = format!("must lie in [1, {MAX_BUDGET}], got {}", c.budget);
             return Err(invalid("budget", reason));
         }
         if c.start_points == Some(0) {
             return Err(invalid("start_points", "at least 1".into()));
+        }
+        if c.posterior_points.is_some_and(|n| n >= c.budget) {
+            let reason = format!("must be below the budget ({})", c.budget);
+            return Err(invalid("posterior_points", reason));
         }
         if !(c.resolution > 0.0 && c.resolution <= 0.1) {
             let reason = format!("must lie in (0, 0.1], got {}", c.resolution);
@@ -181,7 +216,7 @@ impl Problem {
             let reason = format!("Brent fits one parameter; {} are named", c.parameters.len());
             return Err(invalid("method", reason));
         }
-        scene.protocol.confining_kpa = lab.iter().map(|l| l.confining_kpa).collect();
+        scene.protocol.confining_kpa = pressures;
         scene.protocol.final_strain = lab.iter().map(LabCurve::final_strain).fold(0.0, f64::max);
         scene.protocol.post_peak_stop = None;
         scene.sweep = None;
@@ -216,6 +251,7 @@ impl Problem {
             scene,
             scene_path,
             lab,
+            pressure_of,
         };
         // Every bound must give a valid scene, so that no point of the search is refused.
         let d = problem.calibration.parameters.len();
@@ -279,7 +315,7 @@ impl Problem {
         Ok(s)
     }
 
-    /// The search's settings.
+    /// The search's settings; its budget leaves the posterior's points.
     pub fn settings(&self) -> Settings {
         let c = &self.calibration;
         let dims = c.parameters.len();
@@ -288,7 +324,7 @@ impl Problem {
             start_points: c
                 .start_points
                 .unwrap_or(if dims == 1 { 5 } else { 4 * dims }),
-            budget: c.budget,
+            budget: c.budget - self.posterior_points(),
             resolution: c.resolution,
             tolerance: c.tolerance,
             seed: c.start_seed,
@@ -296,22 +332,52 @@ impl Problem {
         }
     }
 
-    /// The pressures of the lab curves \[kPa\].
-    pub fn confining_kpa(&self) -> Vec<f64> {
-        self.lab.iter().map(|l| l.confining_kpa).collect()
+    /// Points of the budget kept for the posterior (at most a third of the budget).
+    pub fn posterior_points(&self) -> usize {
+        let c = &self.calibration;
+        (c.posterior_points).unwrap_or((4 * c.parameters.len()).min(c.budget / 3))
     }
 
-    /// The misfit of a simulation: the mean over the lab's pressures.
+    /// The distinct pressures of the lab curves, increasing \[kPa\]: the simulated tests.
+    pub fn confining_kpa(&self) -> Vec<f64> {
+        self.scene.protocol.confining_kpa.clone()
+    }
+
+    /// The misfit of a simulation (one test per pressure) against the lab.
     pub fn misfit(&self, curves: &[Vec<Record>]) -> f64 {
+        self.misfit_against(&self.lab, curves)
+    }
+
+    /// The misfit of a simulation against `lab`, curves laid out as the lab's (a stand-in
+    /// for it): each pressure's mean over its specimens, then the mean over the pressures.
+    pub fn misfit_against(&self, lab: &[LabCurve], curves: &[Vec<Record>]) -> f64 {
         let window = self.scene.protocol.modulus_window;
         let objective = &self.calibration.objective;
-        let sum: f64 = self
-            .lab
-            .iter()
-            .zip(curves)
-            .map(|(lab, records)| objective.misfit(lab, records, window))
-            .sum();
-        sum / self.lab.len() as f64
+        let pressures = self.confining_kpa().len();
+        let mut sum = vec![0.0; pressures];
+        let mut count = vec![0usize; pressures];
+        for (curve, &p) in lab.iter().zip(&self.pressure_of) {
+            sum[p] += objective.misfit(curve, &curves[p], window);
+            count[p] += 1;
+        }
+        let means = sum.iter().zip(&count).map(|(s, &n)| s / n.max(1) as f64);
+        means.sum::<f64>() / pressures as f64
+    }
+
+    /// The index in [`Problem::confining_kpa`] of each lab curve's pressure.
+    pub fn pressure_of(&self) -> &[usize] {
+        &self.pressure_of
+    }
+
+    /// What the lab and the objective hold that can tell parameters apart.
+    pub fn evidence(&self) -> Evidence {
+        let objective = &self.calibration.objective;
+        Evidence {
+            pressures: self.confining_kpa().len(),
+            modulus: objective.modulus_weight > 0.0,
+            lab_volumetric: self.lab.iter().all(|l| l.volumetric.is_some()),
+            volumetric: objective.volumetric_weight > 0.0,
+        }
     }
 
     /// The sweep scene of the start (every start point at every seed), for a cluster: run it

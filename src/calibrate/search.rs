@@ -116,12 +116,27 @@ fn bits(u: &[f64]) -> Vec<u64> {
 #[error("evaluation budget spent")]
 struct BudgetSpent;
 
+/// The distinct points the search asked for, in order.
+#[derive(Default)]
+struct Visited {
+    keys: HashSet<Vec<u64>>,
+    points: Vec<Vec<f64>>,
+}
+
+impl Visited {
+    fn add(&mut self, u: &[f64]) {
+        if self.keys.insert(bits(u)) {
+            self.points.push(u.to_vec());
+        }
+    }
+}
+
 /// An `argmin` cost function over the objective, counting distinct points against the
 /// budget.
 struct Cost<'a> {
     objective: &'a dyn Objective,
     settings: &'a Settings,
-    seen: &'a RefCell<HashSet<Vec<u64>>>,
+    seen: &'a RefCell<Visited>,
 }
 
 impl Cost<'_> {
@@ -139,12 +154,12 @@ impl Cost<'_> {
         let points: Vec<Vec<f64>> = points.iter().map(|u| self.settings.snap(u)).collect();
         let mut seen = self.seen.borrow_mut();
         let new: HashSet<Vec<u64>> = (points.iter().map(|u| bits(u)))
-            .filter(|k| !seen.contains(k))
+            .filter(|k| !seen.keys.contains(k))
             .collect();
-        if seen.len() + new.len() > self.settings.budget {
+        if seen.points.len() + new.len() > self.settings.budget {
             return Ok(None);
         }
-        seen.extend(new);
+        points.iter().for_each(|u| seen.add(u));
         drop(seen);
         self.objective.misfits(&points).map(Some)
     }
@@ -170,11 +185,26 @@ impl CostFunction for Line<'_> {
 }
 
 /// Runs the search: the start side by side, then the method; every point goes through
-/// `objective` (which caches and logs). Returns why it stopped.
-pub fn run(settings: &Settings, objective: &dyn Objective) -> Result<Stop> {
+/// `objective` (which caches and logs). Returns why it stopped, and the distinct points it
+/// asked for, in order (the same on a run continued from the cache).
+pub fn run(settings: &Settings, objective: &dyn Objective) -> Result<(Stop, Vec<Vec<f64>>)> {
     let mut start = settings.start();
     start.truncate(settings.budget);
     let misfits = objective.misfits(&start)?;
+    let seen = RefCell::new(Visited::default());
+    start.iter().for_each(|u| seen.borrow_mut().add(u));
+    let stop = refine(settings, objective, &start, &misfits, &seen)?;
+    Ok((stop, seen.into_inner().points))
+}
+
+/// The method's refinement of the start (`misfits` at the points `start`).
+fn refine(
+    settings: &Settings,
+    objective: &dyn Objective,
+    start: &[Vec<f64>],
+    misfits: &[f64],
+    seen: &RefCell<Visited>,
+) -> Result<Stop> {
     let method = match (settings.method, settings.dims) {
         (Method::Auto, 1) => Method::Brent,
         (Method::Auto, _) => Method::NelderMead,
@@ -183,11 +213,10 @@ pub fn run(settings: &Settings, objective: &dyn Objective) -> Result<Stop> {
     if method == Method::StartOnly {
         return Ok(Stop::StartOnly);
     }
-    let seen = RefCell::new(start.iter().map(|u| bits(u)).collect());
     let cost = Cost {
         objective,
         settings,
-        seen: &seen,
+        seen,
     };
     let best = (0..start.len())
         .min_by(|&a, &b| misfits[a].total_cmp(&misfits[b]))

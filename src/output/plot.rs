@@ -158,6 +158,8 @@ pub enum Style {
     Points,
     /// A line with a marker at each point.
     LineMarkers,
+    /// Separate segments, between points 0 and 1, 2 and 3, ... (a contour).
+    Segments,
 }
 
 /// A named set of points.
@@ -337,20 +339,28 @@ fn lines<DB: DrawingBackend>(
             Style::LineMarkers => {
                 plot.draw_series(LineSeries::new(points, color.stroke_width(2)).point_size(4))
             }
+            Style::Segments => plot.draw_series(
+                (s.points.chunks_exact(2)).map(|c| PathElement::new(c, color.stroke_width(2))),
+            ),
         };
         let style = s.style;
-        drawn.map_err(e)?.label(s.name.as_str()).legend(
-            move |(x, y)| -> DynElement<'static, DB, (i32, i32)> {
+        let drawn = drawn.map_err(e)?;
+        // A series without a name continues the one before it in the legend.
+        if s.name.is_empty() {
+            continue;
+        }
+        drawn
+            .label(s.name.as_str())
+            .legend(move |(x, y)| -> DynElement<'static, DB, (i32, i32)> {
                 let stroke = color.stroke_width(2);
                 match style {
                     Style::Markers => Cross::new((x + 10, y), 5, stroke).into_dyn(),
                     Style::Points => Circle::new((x + 10, y), 4, stroke).into_dyn(),
-                    Style::Line | Style::LineMarkers => {
+                    Style::Line | Style::LineMarkers | Style::Segments => {
                         PathElement::new([(x, y), (x + 20, y)], stroke).into_dyn()
                     }
                 }
-            },
-        );
+            });
     }
     plot.configure_series_labels()
         .background_style(WHITE.mix(0.8))
