@@ -9,7 +9,7 @@
 //! `cargo run --release --example sec4_calibrate [-- --quick] [-- --one | --two]`
 
 use clap::Parser;
-use loess_dem::calibrate::lab::{self, LabCurve};
+use loess_dem::calibrate::lab;
 use loess_dem::calibrate::misfit::Objective;
 use loess_dem::calibrate::{self, Calibration, Parameter, Problem};
 use loess_dem::error::Result;
@@ -152,6 +152,19 @@ fn run(args: &Args) -> Result<()> {
                     p.per_seed,
                     p.spread
                 );
+                if let Some(q) = &p.posterior {
+                    let [lo, hi] = q.interval;
+                    let holds = if (lo..=hi).contains(&truth) { "holds" } else { "misses" };
+                    println!(
+                        "  {:<14} posterior mean {:.4}, 90 % interval [{lo:.4}, {hi:.4}] ({:.0} % of the bounds): {holds} the truth",
+                        "",
+                        q.mean,
+                        100.0 * q.share_of_bounds
+                    );
+                }
+            }
+            for w in report.uncertainty.iter().flat_map(|u| &u.warnings) {
+                println!("  warning: {w}");
             }
             println!("  calibration file: {} (loess-dem calibrate runs it again)", file.display());
         }
@@ -170,15 +183,11 @@ fn write_lab(base_path: &Path, set: &[String], lab_path: &Path) -> Result<()> {
     overrides::set_number(&mut truth, "bond_rate", BOND_RATE, base_path)?;
     overrides::set_number(&mut truth, "cb_shears_kpa", SHEAR_STRENGTH_KPA, base_path)?;
     let t0 = std::time::Instant::now();
-    let sim = loess_dem::job::simulate(&truth, base_path, &(), None)?;
-    let curves: Vec<LabCurve> = (sim.curves.iter().zip(&truth.protocol.confining_kpa))
-        .map(|(records, &s3)| LabCurve::simulated(s3, records))
-        .collect();
+    let curves = lab::synthetic(&truth, base_path, None)?;
     write_text(lab_path, &lab::to_csv(&curves))?;
     println!(
-        "synthetic lab curves {}: BR {BOND_RATE}, cb_shears {SHEAR_STRENGTH_KPA} kPa, seed {LAB_SEED}, {} discs, {:.0} s",
+        "synthetic lab curves {}: BR {BOND_RATE}, cb_shears {SHEAR_STRENGTH_KPA} kPa, seed {LAB_SEED}, {:.0} s",
         lab_path.display(),
-        sim.summary.particles,
         t0.elapsed().as_secs_f64()
     );
     Ok(())
