@@ -98,6 +98,19 @@ struct Row {
     truth: Vec<f64>,
     lab_seed: u64,
     report: calibrate::Report,
+    /// Wall time of every invocation that worked on it \[s\].
+    wall_seconds: f64,
+}
+
+/// Adds this invocation's `seconds` to the target's tally in `dir` and returns the total.
+fn tally(dir: &Path, seconds: f64) -> Result<f64> {
+    let file = dir.join("wall_seconds.txt");
+    let before: f64 = std::fs::read_to_string(&file)
+        .ok()
+        .and_then(|t| t.trim().parse().ok())
+        .unwrap_or(0.0);
+    write_text(&file, &format!("{}\n", before + seconds))?;
+    Ok(before + seconds)
 }
 
 fn main() -> Result<()> {
@@ -135,11 +148,14 @@ fn main() -> Result<()> {
             };
             let dir = out.join(&name);
             std::fs::create_dir_all(&dir).map_err(|e| Error::io(&dir, e))?;
+            let t0 = std::time::Instant::now();
             let report = calibrate_target(&args, &base, &set, &truth, seed, &dir, &packings)?;
+            let wall_seconds = tally(&dir, t0.elapsed().as_secs_f64())?;
             rows.push(Row {
                 truth,
                 lab_seed: seed,
                 report,
+                wall_seconds,
             });
             print_table(&rows, size);
         }
@@ -213,7 +229,7 @@ fn covered(row: &Row, k: usize) -> Option<(bool, f64)> {
 fn print_table(rows: &[Row], size: f64) {
     println!("\nsize factor {size}: {} targets", rows.len());
     println!(
-        "| target | lab seed | truth BR, cb_shears | estimate | BR 90 % interval | cb_shears 90 % interval | in? | widths (share of bounds) | corr | warnings | points | simulations | wall [min] |"
+        "| target | lab seed | truth BR, cb_shears | estimate | BR 90 % interval | cb_shears 90 % interval | in? | widths (share of bounds) | corr | warnings | points | simulations | wall [min], all runs |"
     );
     println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|");
     let mut hits = [0usize; 3];
@@ -247,7 +263,7 @@ fn print_table(rows: &[Row], size: f64) {
             uncertainty.map_or(0, |u| u.warnings.len()),
             r.evaluations,
             r.simulations,
-            r.wall_seconds / 60.0
+            row.wall_seconds / 60.0
         );
     }
     let n = rows.len();
@@ -303,7 +319,7 @@ fn csv(rows: &[Row]) -> String {
             r.uncertainty.as_ref().map_or(0, |u| u.warnings.len()),
             r.evaluations,
             r.simulations,
-            r.wall_seconds
+            row.wall_seconds
         );
     }
     text

@@ -395,6 +395,12 @@ fn calibration_files_with_errors_are_refused_with_the_field() {
     c.budget = 0;
     bad.push((c, "budget"));
     let mut c = good.clone();
+    c.stand_in_seeds = vec![1, 1001];
+    bad.push((c, "none of `seeds`"));
+    let mut c = good.clone();
+    c.posterior_points = Some(30);
+    bad.push((c, "posterior_points"));
+    let mut c = good.clone();
     c.lab = "missing.csv".into();
     bad.push((c, "missing.csv"));
     let mut c = good.clone();
@@ -482,8 +488,12 @@ fn a_bond_rate_is_recovered_from_synthetic_lab_curves_of_another_specimen() {
     let report = calibrate::run(&problem, &options, &()).unwrap();
     let br = report.parameters[0].value;
     eprintln!(
-        "recovered bond rate {br:.4} (best point {:.4}, seeds {:?}) in {} points",
-        report.parameters[0].best_evaluated, report.parameters[0].per_seed, report.evaluations
+        "recovered bond rate {br:.4} (best point {:.4}, seeds {:?}) in {} points; posterior {:?}; {:?}",
+        report.parameters[0].best_evaluated,
+        report.parameters[0].per_seed,
+        report.evaluations,
+        report.parameters[0].posterior,
+        report.uncertainty
     );
     // What one specimen's randomness allows at 1,550 discs: at BR 0.65 and σ3 = 100 kPa the
     // peaks of seeds 1, 2, 3 and 7 are 271, 304, 279 and 332 kPa (standard deviation 27 kPa,

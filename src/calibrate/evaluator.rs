@@ -32,6 +32,8 @@ pub(super) struct Search {
     pub best: Vec<f64>,
     /// Why the search ended.
     pub stop: Stop,
+    /// The points it asked for (unit cube), in order.
+    pub visited: Vec<Vec<f64>>,
 }
 
 /// The search's objective: points simulated at every seed, from the log when it has them.
@@ -171,13 +173,16 @@ impl<'a> Evaluator<'a> {
         self.complete().into_iter().map(with_misfit).collect()
     }
 
-    /// Every point evaluated at every seed, with its misfit at `seed`, in the log's order.
-    fn points_at(&self, seed: u64) -> Vec<(Vec<f64>, f64)> {
-        let with_misfit = |v: Vec<f64>| {
-            let m = self.misfit_at(&v, seed);
-            (v, m)
+    /// The points `units` (unit cube, evaluated at every seed) with their misfit: the mean
+    /// over the seeds, or at `seed` alone.
+    fn scored_units(&self, units: &[Vec<f64>], seed: Option<u64>) -> Vec<(Vec<f64>, f64)> {
+        let misfit = |v: &[f64]| match seed {
+            Some(s) => self.misfit_at(v, s),
+            None => self.mean_misfit(v),
         };
-        self.complete().into_iter().map(with_misfit).collect()
+        (units.iter())
+            .map(|u| (u.clone(), misfit(&self.problem.values(u))))
+            .collect()
     }
 
     /// Reports the best misfit so far to the monitor.
@@ -228,12 +233,14 @@ impl<'a> Evaluator<'a> {
         Ok(())
     }
 
-    /// The search's estimate, in the unit cube: the vertex of the quadratic response surface
-    /// through the better half of the points ([`surrogate`]), simulated at every seed like
-    /// any point (it is the one whose curves are drawn), or the best point where no convex
-    /// surface fits; and the best point.
-    pub(super) fn estimate(&self, settings: &Settings) -> Result<(Estimate, Vec<f64>, Vec<f64>)> {
-        let points = self.unit_points(settings, self.points());
+    /// The search's estimate, in the unit cube, from the points it `visited` (so that a run
+    /// continued from the log finds it again): the vertex of the quadratic response surface
+    /// through the better half of them ([`surrogate`]), simulated at every seed like any point
+    /// (it is the one whose curves are drawn), or the best point where no convex surface
+    /// fits; and the best point.
+    pub(super) fn estimate(&self, visited: &[Vec<f64>]) -> Result<(Estimate, Vec<f64>, Vec<f64>)> {
+        let settings = self.problem.settings();
+        let points = self.scored_units(visited, None);
         let best =
             lowest(&points).ok_or_else(|| Error::Calibration("no point was evaluated".into()))?;
         let (estimate, at) = match surrogate::vertex(&points) {
@@ -242,17 +249,6 @@ impl<'a> Evaluator<'a> {
         };
         search::Objective::misfits(self, std::slice::from_ref(&at))?;
         Ok((estimate, at, best))
-    }
-
-    /// `points` (values, misfit) in the unit cube, snapped, so that an evaluated point maps
-    /// back to its own bits.
-    fn unit_points(
-        &self,
-        settings: &Settings,
-        points: Vec<(Vec<f64>, f64)>,
-    ) -> Vec<(Vec<f64>, f64)> {
-        let snap = |v: &[f64]| settings.snap(&self.problem.unit(v));
-        points.into_iter().map(|(v, m)| (snap(&v), m)).collect()
     }
 
     /// The curves of the estimate `at` (unit cube) at the fit's seeds and the stand-ins',
@@ -305,7 +301,7 @@ impl<'a> Evaluator<'a> {
     pub(super) fn posterior(
         &self,
         settings: &Settings,
-        visited: Vec<Vec<f64>>,
+        visited: &[Vec<f64>],
         at: &[f64],
         out: &Path,
     ) -> Result<Option<Posterior>> {
@@ -319,16 +315,14 @@ impl<'a> Evaluator<'a> {
             return Ok(None);
         };
         let left = c.budget.saturating_sub(visited.len());
-        let mut known = visited;
+        let mut known = visited.to_vec();
         if !known.iter().any(|u| u.as_slice() == at) {
             known.push(at.to_vec());
         }
         let bounds: Vec<[f64; 2]> = c.parameters.iter().map(|p| [p.min, p.max]).collect();
         let (mut added, mut last): (usize, Option<Vec<[f64; 2]>>) = (0, None);
         loop {
-            let points: Vec<(Vec<f64>, f64)> = (known.iter())
-                .map(|u| (u.clone(), self.mean_misfit(&problem.values(u))))
-                .collect();
+            let points = self.scored_units(&known, None);
             let Some(gp) = GaussianProcess::fit(&points) else {
                 return Ok(None);
             };
@@ -389,7 +383,7 @@ impl<'a> Evaluator<'a> {
         let per_seed: Vec<Vec<f64>> = seeds
             .iter()
             .map(|&s| {
-                let mine = self.unit_points(settings, self.points_at(s));
+                let mine = self.scored_units(&search.visited, Some(s));
                 let u = surrogate::vertex(&mine).or_else(|| lowest(&mine));
                 problem.values(&u.expect("every seed has the points"))
             })

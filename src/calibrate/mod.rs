@@ -128,13 +128,14 @@ pub fn run(problem: &Problem, options: &Options, monitor: &dyn Monitor) -> Resul
     }
     let settings = problem.settings();
     let (stop, visited) = search::run(&settings, &evaluator)?;
-    let (estimate, at, best) = evaluator.estimate(&settings)?;
-    let posterior = evaluator.posterior(&settings, visited, &at, &options.out)?;
+    let (estimate, at, best) = evaluator.estimate(&visited)?;
+    let posterior = evaluator.posterior(&settings, &visited, &at, &options.out)?;
     let found = evaluator::Search {
         estimate,
         at,
         best,
         stop,
+        visited,
     };
     let report = evaluator.report(&settings, found, posterior.as_ref(), start)?;
     // An earlier invocation that reached the same estimate wrote its curves already.

@@ -142,7 +142,10 @@ impl Grid {
         let least = predicted.iter().map(|p| p.0).fold(f64::INFINITY, f64::min);
         let reference = noise.mean.max(least);
         let log_l: Vec<f64> = (predicted.iter())
-            .map(|&(m, v)| -0.5 * (m - reference).max(0.0).powi(2) / (noise.sd.powi(2) + v))
+            .map(|&(m, v)| {
+                let variance = (noise.sd.powi(2) + v).max(f64::MIN_POSITIVE);
+                -0.5 * (m - reference).max(0.0).powi(2) / variance
+            })
             .collect();
         let top = log_l.iter().copied().fold(f64::NEG_INFINITY, f64::max);
         let mut weights: Vec<f64> = log_l.iter().map(|l| (l - top).exp()).collect();
