@@ -910,3 +910,24 @@ fn lab_specimens_of_one_pressure_are_replicates_fitted_together() {
         .to_string();
     assert!(e.contains("stand_in_seeds"), "{e}");
 }
+
+#[test]
+fn every_calibration_field_is_documented() {
+    let text = ron::ser::to_string_pretty(&Calibration::default(), Default::default()).unwrap();
+    let docs =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/calibration.md"))
+            .unwrap();
+    let fields: Vec<&str> = text
+        .lines()
+        .filter_map(|l| l.strip_prefix("    "))
+        .filter(|l| l.starts_with(|c: char| c.is_ascii_lowercase()))
+        .filter_map(|l| l.split(':').next())
+        .collect();
+    assert!(fields.len() >= 14, "{fields:?}");
+    for f in fields {
+        assert!(
+            docs.contains(&format!("| `{f}` |")),
+            "docs/calibration.md lacks `{f}`"
+        );
+    }
+}
