@@ -1,7 +1,7 @@
 //! `posterior.svg`/`.png`: the posterior drawn. For one parameter, its density beside the
 //! misfit's surrogate through the evaluated points; for two, the regions of 50 % and 90 %
-//! posterior probability over the evaluated points, with the credible intervals' box; for
-//! more, each parameter's marginal density.
+//! posterior probability and a contour of the misfit surface over the evaluated points,
+//! with the credible intervals' box; for more, each parameter's marginal density.
 
 use super::posterior::{self, CREDIBILITY, Posterior};
 use super::{Problem, Report};
@@ -163,6 +163,21 @@ fn regions(problem: &Problem, report: &Report, posterior: &Posterior) -> Chart {
             colour,
         });
     }
+    // The misfit surface's contour two noise deviations above the reference (negated, so
+    // that the region inside it, of lower misfit, is the one closed along the bounds).
+    let level = posterior.summary.reference_misfit + 2.0 * posterior.noise.sd;
+    let negated: Vec<f64> = grid.misfit.iter().map(|m| -m).collect();
+    let segments = posterior::contour(&negated, grid.per_axis, -level);
+    series.push(Series {
+        name: format!("misfit {level:.3} (reference + 2 sd)"),
+        points: segments
+            .iter()
+            .flatten()
+            .map(|&(x, y)| xy(&[x, y]))
+            .collect(),
+        style: Style::Segments,
+        colour: 5,
+    });
     let m = &posterior.summary.marginals;
     let ([x0, x1], [y0, y1]) = (m[0].interval, m[1].interval);
     series.push(Series {
