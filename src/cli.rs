@@ -567,7 +567,7 @@ fn print_calibration(r: &loess_dem::calibrate::Report, out: &Path) {
             }
         }
         None => println!(
-            "no posterior: the start only was asked for, or too few replicate specimens ran to measure the noise"
+            "no posterior: the start only was asked for, or the estimate failed on one of the seeds, or too few stand-ins ran to measure the noise"
         ),
     }
     println!("outputs in {}", out.display());

@@ -311,6 +311,11 @@ impl<'a> Evaluator<'a> {
             return Ok(None);
         }
         let replicates = self.replicates(at, out)?;
+        // The noise needs the fit's own seeds at the estimate, first.
+        let fitted = replicates.iter().take(c.seeds.len()).map(|r| r.0);
+        if !fitted.eq(c.seeds.iter().copied()) {
+            return Ok(None);
+        }
         let Some(noise) = Noise::measure(problem, &replicates, c.seeds.len()) else {
             return Ok(None);
         };
