@@ -159,6 +159,44 @@ pub struct ContactLaw {
     ///
     /// [`Bond::Ready`]: crate::world::contacts::Bond::Ready
     pub bond_new_contacts: bool,
+    /// Rolling resistance between grains, or `None` for free rolling.
+    pub rolling: Option<Rolling>,
+    /// The bonds' shear strength grows with compression by this `tan φ_b` (0: constant).
+    pub bond_friction: f64,
+    /// How each bond's strengths scatter about `cb_tens`, `cb_shears`.
+    pub scatter: StrengthScatter,
+}
+
+/// Rolling resistance (PFC's `rrlinear`, SPEC §2): a moment spring `k_r = kr_ratio · ks R̄²`
+/// limited by `μ_r R̄ F_n`, with `R̄ = R_A R_B / (R_A + R_B)`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Rolling {
+    /// Rolling friction coefficient μ_r.
+    pub mu_r: f64,
+    /// Rolling stiffness over `ks R̄²`.
+    pub kr_ratio: f64,
+}
+
+/// The scatter of bond strengths: each bond's drawn from a seeded distribution whose mean is
+/// the scene's strength (SPEC §2).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum StrengthScatter {
+    /// Every bond has the scene's strengths.
+    None,
+    /// Normal with this coefficient of variation, redrawn below zero.
+    Normal {
+        /// Coefficient of variation.
+        cv: f64,
+        /// Seed of the draws.
+        seed: u64,
+    },
+    /// Weibull with this modulus.
+    Weibull {
+        /// Weibull modulus m (shape).
+        modulus: f64,
+        /// Seed of the draws.
+        seed: u64,
+    },
 }
 
 /// Bond installation (SPEC §2, Eq. 6).

@@ -20,11 +20,6 @@ fn pair(i: u32, j: u32) -> Pair {
 /// A record carrying shear history `force_s`, bonded or not.
 fn record(force_s: f64, bonded: bool) -> Contact {
     Contact {
-        kn: 1e6,
-        ks: 5e5,
-        mu: 0.5,
-        cn: 0.0,
-        cs: 0.0,
         force_n: 1.0,
         force_s,
         bond: match bonded {
@@ -32,9 +27,11 @@ fn record(force_s: f64, bonded: bool) -> Contact {
                 gap0: 0.0,
                 tension: 1.0,
                 shear: 1.0,
+                friction: 0.0,
             },
             false => Bond::None,
         },
+        ..Contact::new(1e6, 5e5, 0.5, 0.0, 0.0)
     }
 }
 
@@ -114,6 +111,7 @@ fn a_step_refuses_a_table_that_names_a_missing_disc() {
         gap0: 1.0e-6,
         tension: 1e12,
         shear: 1e12,
+        friction: 0.0,
     };
     pipeline.step(&mut world, &sp).unwrap();
     // A bond outlives the refresh that no longer finds its pair, here because disc 1 is gone.

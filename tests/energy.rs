@@ -58,6 +58,7 @@ fn lattice(local_damping: f64) -> (World, StepPipeline, loess_dem::step::StepPar
             gap0: 0.0,
             tension: 1e12 * area,
             shear: 1e12 * area,
+            friction: 0.0,
         };
     }
     (world, pipeline, sp)

@@ -1,8 +1,10 @@
 //! One contact driven through prescribed displacements (YADE's LawTester style), against the
 //! closed forms of SPEC §2.
 
+mod common;
+
 use loess_dem::math::Vec2;
-use loess_dem::params::{ContactLaw, StiffnessModel};
+use loess_dem::params::{ContactLaw, StiffnessModel, StrengthScatter};
 use loess_dem::step::geometry;
 use loess_dem::step::law::{self, linear};
 use loess_dem::world::contacts::{Bond, BreakMode, Contact};
@@ -27,6 +29,9 @@ fn law() -> ContactLaw {
         viscous_shear: 0.0,
         normal_gamma: 0.0,
         bond_new_contacts: false,
+        rolling: None,
+        bond_friction: 0.0,
+        scatter: StrengthScatter::None,
     }
 }
 
@@ -48,6 +53,7 @@ fn bonded(c: &mut Contact) {
         gap0: 0.0,
         tension: law().cb_tens * area,
         shear: law().cb_shears * area,
+        friction: 0.0,
     };
 }
 
@@ -55,7 +61,7 @@ fn bonded(c: &mut Contact) {
 fn normal_force_is_kn_times_overlap() {
     for overlap in [1e-7, 1e-6, 5e-6] {
         let (a, b) = pair(-overlap);
-        let mut c = law::disc_pair(&law(), &a, &b, 0.5);
+        let mut c = common::grain_contact(&law(), &a, &b);
         assert!((c.kn - kn_expected()).abs() < 1e-9 * kn_expected());
         assert!((c.ks - kn_expected() / KRATIO).abs() < 1e-9 * kn_expected());
         let f = law::evaluate(&mut c, &geometry::disc_disc(&a, &b), DT, 0);
@@ -72,7 +78,7 @@ fn normal_force_is_kn_times_overlap() {
 #[test]
 fn unbonded_pair_carries_no_tension() {
     let (a, b) = pair(1e-7);
-    let mut c = law::disc_pair(&law(), &a, &b, 0.5);
+    let mut c = common::grain_contact(&law(), &a, &b);
     let f = law::evaluate(&mut c, &geometry::disc_disc(&a, &b), DT, 0);
     assert_eq!((f.normal, f.shear), (0.0, 0.0));
 }
@@ -81,7 +87,7 @@ fn unbonded_pair_carries_no_tension() {
 /// the force after the break.
 fn pull_apart(step: f64) -> (f64, law::ContactForce, BreakMode) {
     let (a, mut b) = pair(0.0);
-    let mut c = law::disc_pair(&law(), &a, &b, 0.5);
+    let mut c = common::grain_contact(&law(), &a, &b);
     bonded(&mut c);
     let mut max_tension: f64 = 0.0;
     for _ in 0..100_000 {
@@ -119,7 +125,7 @@ fn bonded_pair_breaks_in_shear_at_cb_shears_times_area_then_obeys_coulomb() {
     let strength = law().cb_shears * area;
     let overlap = 1e-6;
     let (mut a, b) = pair(-overlap);
-    let mut c = law::disc_pair(&law(), &a, &b, 0.5);
+    let mut c = common::grain_contact(&law(), &a, &b);
     bonded(&mut c);
     // Slide A along −y, i.e. B along +t relative to A, 0.1 % of the strength per step.
     a.vel = Vec2::new(0.0, -1e-3 * strength / (c.ks * DT));
@@ -153,7 +159,7 @@ fn bonded_pair_breaks_in_shear_at_cb_shears_times_area_then_obeys_coulomb() {
 fn unbonded_pair_slides_at_fric_times_normal_force() {
     let overlap = 2e-6;
     let (mut a, b) = pair(-overlap);
-    let mut c = law::disc_pair(&law(), &a, &b, 0.5);
+    let mut c = common::grain_contact(&law(), &a, &b);
     // 20,000 steps of ks·v·dt slide 2 mm·s⁻¹·2 ms: far past the slip limit.
     a.vel = Vec2::new(0.0, 1e-2);
     let mut last = law::ContactForce::default();
@@ -174,12 +180,13 @@ fn unbonded_pair_slides_at_fric_times_normal_force() {
 fn bond_across_a_gap_is_stress_free_at_that_gap() {
     let gap = 3e-6;
     let (a, mut b) = pair(gap);
-    let mut c = law::disc_pair(&law(), &a, &b, 0.5);
+    let mut c = common::grain_contact(&law(), &a, &b);
     let area = linear::bond_area(RA, RB);
     c.bond = Bond::Intact {
         gap0: gap,
         tension: 1e9 * area,
         shear: 1e9 * area,
+        friction: 0.0,
     };
     let f = law::evaluate(&mut c, &geometry::disc_disc(&a, &b), DT, 0);
     assert!(f.normal.abs() < 1e-6 * kn_expected() * gap);
@@ -193,7 +200,7 @@ fn direct_stiffnesses_are_used_as_given() {
     let mut l = law();
     l.stiffness = StiffnessModel::Direct { kn: 1e8, ks: 2.5e7 };
     let (a, b) = pair(-1e-6);
-    let c = law::disc_pair(&l, &a, &b, 0.5);
+    let c = common::grain_contact(&l, &a, &b);
     assert_eq!((c.kn, c.ks), (1e8, 2.5e7));
     let mut c = c;
     let f = law::evaluate(&mut c, &geometry::disc_disc(&a, &b), DT, 0);

@@ -3,7 +3,7 @@
 
 mod common;
 use loess_dem::math::Vec2;
-use loess_dem::params::{ContactLaw, StiffnessModel};
+use loess_dem::params::{ContactLaw, StiffnessModel, StrengthScatter};
 use loess_dem::step::{geometry, law, neighbours};
 use loess_dem::world::contacts::Bond;
 use loess_dem::world::discs::Disc;
@@ -40,6 +40,9 @@ fn a_pair_bonded_across_a_gap_spinning_rigidly_has_no_shear() {
         viscous_shear: 0.0,
         normal_gamma: 0.0,
         bond_new_contacts: false,
+        rolling: None,
+        bond_friction: 0.0,
+        scatter: StrengthScatter::None,
     };
     let (r, gap, omega) = (0.5e-3, 0.1 * 0.5e-3, 100.0);
     let mut a = Disc::new(Vec2::zeros(), r, 2716.0);
@@ -51,11 +54,12 @@ fn a_pair_bonded_across_a_gap_spinning_rigidly_has_no_shear() {
         d.vel = Vec2::new(-omega * x.y, omega * x.x);
         d.omega = omega;
     }
-    let mut c = law::disc_pair(&law, &a, &b, 0.5);
+    let mut c = common::grain_contact(&law, &a, &b);
     c.bond = Bond::Intact {
         gap0: gap,
         tension: 1e9,
         shear: 1e9,
+        friction: 0.0,
     };
     let g = geometry::disc_disc(&a, &b);
     assert!(

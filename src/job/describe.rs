@@ -37,10 +37,7 @@ pub fn describe(p: &Params) -> Result<String> {
             "est.: the smallest disc with 4 neighbours",
         ),
     };
-    let dt = p
-        .numerics
-        .fixed_dt
-        .unwrap_or(p.numerics.dt_safety * dt_crit);
+    let dt = crate::step::time_step(p.numerics.fixed_dt, p.numerics.dt_safety, || dt_crit);
     let source = if p.specimen.particles.is_some() {
         "from file"
     } else {

@@ -11,11 +11,10 @@ use super::{CHECK_EVERY, Monitor, StopReason, run_stage};
 use crate::error::{Error, Result};
 use crate::params::{ContactLaw, GenerationParams, Params, THICKNESS};
 use crate::specimen::GROWTH_START;
+use crate::step::law::{self, pairing, pairing::PairKinds};
 use crate::step::{StepParams, StepPipeline};
-use crate::step::{law, neighbours};
 use crate::units::to_kpa;
 use crate::world::World;
-use crate::world::contacts::{Contact, DiscId};
 use crate::world::discs::Disc;
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
@@ -155,9 +154,9 @@ impl RadiusServo {
     /// the multiplier (nor the masses, until genesis ends), so the records are then the same
     /// bits whatever the skin. A new record is not yet touching (the skin lets a pair in
     /// before it touches), so remaking it a step after its refresh changes no force.
-    fn restamp(&mut self, world: &mut World, law: &ContactLaw) {
+    fn restamp(&mut self, world: &mut World, law: &ContactLaw, kinds: &PairKinds) {
         if self.stamped != Some(world.verlet.refreshes) {
-            rebuild_contacts(world, law, &self.shape);
+            pairing::rebuild(world, law, kinds, &self.shape);
             self.stamped = Some(world.verlet.refreshes);
         }
     }
@@ -346,7 +345,7 @@ pub fn generate(
                 seconds: start.elapsed().as_secs_f64(),
                 stop,
             };
-            settle_properties(world, params);
+            settle_properties(world, params, &packer.sp.kinds);
             packer.sp.rotation = true;
             return Ok(report);
         }
@@ -471,7 +470,7 @@ impl Packer<'_> {
     /// Sets the grain friction of every existing contact and of the pairs still to come.
     fn set_friction(&mut self, world: &mut World, mu: f64) {
         self.sp.kinds.grain_friction = mu;
-        neighbours::set_friction(world, &self.sp.kinds);
+        pairing::set_friction(world, &self.sp.kinds);
     }
 
     /// The state to go back to if the next step overshoots.
@@ -501,6 +500,7 @@ impl Packer<'_> {
         let max = params.protocol.max_stage_steps;
         let task = format!("specimen (μ_g = {mu:.3})");
         let servo = std::cell::RefCell::new(&mut self.servo);
+        let kinds = self.sp.kinds;
         let (stop, steps) = run_stage(
             &mut self.pipeline,
             world,
@@ -512,7 +512,7 @@ impl Packer<'_> {
                     servo.borrow_mut().update(world);
                 }
                 let mut servo = servo.borrow_mut();
-                servo.restamp(world, &params.law);
+                servo.restamp(world, &params.law, &kinds);
                 servo.step(world);
                 Ok(())
             },
@@ -552,7 +552,15 @@ impl Packer<'_> {
             let before = self.save(world);
             // Half the room: the servo compacts the packing again after the growth.
             let budget = 0.5 * (world.porosity() - low) * world.enclosed_area();
-            if grow_floaters(world, &mut self.servo, &params.law, self.sp.skin, budget) == 0 {
+            if grow_floaters(
+                world,
+                &mut self.servo,
+                &params.law,
+                &self.sp.kinds,
+                self.sp.skin,
+                budget,
+            ) == 0
+            {
                 break;
             }
             let (stage, s) = self.equilibrate(world, mu)?;
@@ -575,6 +583,7 @@ fn grow_floaters(
     world: &mut World,
     servo: &mut RadiusServo,
     law: &ContactLaw,
+    kinds: &PairKinds,
     skin: f64,
     budget: f64,
 ) -> usize {
@@ -613,13 +622,13 @@ fn grow_floaters(
         grown += 1;
     }
     servo.apply(world);
-    rebuild_contacts(world, law, &servo.shape);
+    pairing::rebuild(world, law, kinds, &servo.shape);
     grown
 }
 
 /// Gives every grain the mass of its final radius and rebuilds the contact records' properties
 /// from the radii reached.
-fn settle_properties(world: &mut World, params: &Params) {
+fn settle_properties(world: &mut World, params: &Params, kinds: &PairKinds) {
     let density = params.material.grain_density * params.numerics.density_scaling;
     let grains = world.discs.grains;
     for d in &mut world.discs.discs[..grains] {
@@ -631,32 +640,6 @@ fn settle_properties(world: &mut World, params: &Params) {
         };
     }
     let radii: Vec<f64> = world.discs.discs.iter().map(|d| d.radius).collect();
-    rebuild_contacts(world, &params.law, &radii);
+    pairing::rebuild(world, &params.law, kinds, &radii);
     world.clock.dt = 0.0; // masses changed: the next step sets a new time step
-}
-
-/// Rebuilds every contact record's properties from `radii` (one per disc) and the discs'
-/// masses, keeping the history: when a record is made depends on the skin, so records made
-/// before and after a change of the radii must be made alike.
-fn rebuild_contacts(world: &mut World, law: &ContactLaw, radii: &[f64]) {
-    let discs = &world.discs.discs;
-    let sized = |k: DiscId| Disc {
-        radius: radii[k.index()],
-        ..discs[k.index()]
-    };
-    let keep_history = |c: &mut Contact, fresh: Contact| {
-        *c = Contact {
-            force_n: c.force_n,
-            force_s: c.force_s,
-            bond: c.bond,
-            ..fresh
-        }
-    };
-    for (p, c) in world.contacts.iter_mut() {
-        let (a, b) = (sized(p.i), sized(p.j));
-        keep_history(c, law::disc_pair(law, &a, &b, c.mu));
-    }
-    for (p, c) in world.wall_contacts.iter_mut() {
-        keep_history(c, law::wall_pair(law, &sized(p.j), c.mu));
-    }
 }

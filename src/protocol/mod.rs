@@ -13,11 +13,11 @@ pub mod test;
 
 use crate::error::{Error, Result};
 use crate::math::Vec2;
-use crate::params::{AxialLinks, LateralParams, Params, StiffnessModel, THICKNESS};
+use crate::params::{AxialLinks, LateralParams, Params, THICKNESS};
 use crate::scene::TestKind;
 use crate::specimen::{self, bonds};
-use crate::step::law::viscous;
-use crate::step::neighbours::{self, PairKinds};
+use crate::step::law::pairing::{self, PairKinds};
+use crate::step::law::{self, viscous};
 use crate::step::{StepParams, StepPipeline};
 use crate::units::to_kpa;
 use crate::world::contacts::{Bond, BondCounts, Contact};
@@ -224,7 +224,7 @@ fn settle_imported(
     monitor: &dyn Monitor,
 ) -> Result<(StopReason, u64)> {
     sp.kinds.grain_friction = params.specimen.relax_friction;
-    neighbours::set_friction(world, &sp.kinds);
+    pairing::set_friction(world, &sp.kinds);
     let floor = REFERENCE_STRESS * 2.0 * world.discs.mean_grain_radius() * THICKNESS;
     let (tol, max) = (
         params.generation.equilibrium_ratio,
@@ -306,19 +306,21 @@ fn axial_links(discs: &[Disc], axial: &AxialLinks, damping: f64) -> Vec<Contact>
         .map(|pair| {
             let (a, b) = (&pair[0], &pair[1]);
             let reduced_mass = a.mass * b.mass / (a.mass + b.mass);
+            let dashpot = |k: f64| viscous::coefficient(damping, reduced_mass, k);
             Contact {
-                kn: axial.kn,
-                ks: axial.ks,
-                mu: 0.0,
-                cn: viscous::coefficient(damping, reduced_mass, axial.kn),
-                cs: viscous::coefficient(damping, reduced_mass, axial.ks),
-                force_n: 0.0,
-                force_s: 0.0,
                 bond: Bond::Intact {
                     gap0: (b.pos - a.pos).norm() - a.radius - b.radius,
                     tension: axial.strength,
                     shear: axial.strength,
+                    friction: 0.0,
                 },
+                ..Contact::new(
+                    axial.kn,
+                    axial.ks,
+                    0.0,
+                    dashpot(axial.kn),
+                    dashpot(axial.ks),
+                )
             }
         })
         .collect()
@@ -338,10 +340,7 @@ fn tie_membrane(world: &mut World, params: &Params) {
 /// the specimen height, at the bar speed `sqrt(E / ρ)` with `E` the contact modulus (Emod,
 /// or kn / t for given stiffnesses) and `ρ` the bulk density of the grains.
 pub fn ramp_time(params: &Params, world: &World) -> f64 {
-    let modulus = match params.law.stiffness {
-        StiffnessModel::Deformability { emod, .. } => emod,
-        StiffnessModel::Direct { kn, .. } => kn / THICKNESS,
-    };
+    let modulus = law::bar_modulus(&params.law);
     let density = world.discs.grain_area() / world.enclosed_area()
         * params.material.grain_density
         * params.numerics.density_scaling;
@@ -393,7 +392,7 @@ fn set_boundaries(world: &mut World, confining: f64, params: &Params) -> Lateral
         m.pressure = confining;
     }
     // The test's friction replaces the generation's on the existing records too.
-    neighbours::set_friction(world, &pair_kinds(params));
+    pairing::set_friction(world, &pair_kinds(params));
     // New bodies: the next step rebuilds the neighbour lists and sets a new time step.
     world.verlet.disc_ref.clear();
     world.clock.dt = 0.0;

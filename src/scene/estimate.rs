@@ -3,7 +3,7 @@
 //! prints it.
 
 use crate::params::{LateralParams, Params, THICKNESS};
-use crate::step::law;
+use crate::step::{self, law};
 
 /// Core time of one disc for one step [s], measured on the reference biaxial test (6,811
 /// discs, bonded, membrane; docs/performance.md): the scale of the time estimate.
@@ -25,8 +25,9 @@ pub struct Estimate {
     pub membrane_discs: f64,
     /// Smallest radius of the grains \[m\].
     pub min_radius: f64,
-    /// Critical time step: the smallest grain with four neighbours of its size, or a
-    /// membrane disc with its two links and two grains \[s\].
+    /// Critical time step: the smallest grain with four neighbours of its size, in
+    /// translation and in rotation, or a membrane disc with its two links and two grains
+    /// \[s\].
     pub dt_crit: f64,
     /// The time step: `dt_s`, or `dt_safety × dt_crit` \[s\].
     pub dt: f64,
@@ -57,7 +58,11 @@ impl Estimate {
         let density = m.grain_density * p.numerics.density_scaling;
         let mass = |r: f64| density * std::f64::consts::PI * r * r * THICKNESS;
         let smallest = law::pair_stiffness(&p.law, min_radius, Some(min_radius));
-        let mut dt_crit = (mass(min_radius) / (4.0 * smallest.max())).sqrt();
+        // Translation, and rotation (I = m r² / 2) against shear springs and rolling.
+        let turning = smallest.shear * min_radius * min_radius + smallest.rolling;
+        let mut dt_crit = (mass(min_radius) / (4.0 * smallest.max()))
+            .sqrt()
+            .min((0.5 * mass(min_radius) * min_radius * min_radius / (4.0 * turning)).sqrt());
         let membrane_discs = match p.boundary.lateral {
             LateralParams::Membrane {
                 radius,
@@ -71,10 +76,7 @@ impl Estimate {
             }
             LateralParams::RigidWalls { .. } => 0.0,
         };
-        let dt = p
-            .numerics
-            .fixed_dt
-            .unwrap_or(p.numerics.dt_safety * dt_crit);
+        let dt = step::time_step(p.numerics.fixed_dt, p.numerics.dt_safety, || dt_crit);
         // Each moving platen covers its share of the height change.
         let travel = match p.protocol.top_only {
             false => 0.5 * p.protocol.final_strain * h,

@@ -293,10 +293,71 @@ pub struct Contact {
     pub stiffness: Stiffness,
     /// Coulomb friction coefficient between grains once unbonded.
     pub fric: f64,
+    /// Rolling resistance between grains (default `None`: discs roll freely).
+    pub rolling: Rolling,
     /// Contact bonds and the bond rate.
     pub bond: Bond,
     /// Damping.
     pub damping: Damping,
+}
+
+/// Rolling resistance between grains: the moment slot of the contact law.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum Rolling {
+    /// Discs roll freely: no moment at a contact (the paper's model).
+    #[default]
+    None,
+    /// PFC's `rrlinear`: a moment spring `k_r = kr_ratio · ks R̄²` on the relative
+    /// rotation, capped at `μ_r R̄ F_n`, with `R̄ = R_A R_B / (R_A + R_B)`.
+    Linear {
+        /// Rolling friction coefficient μ_r, ≥ 0.
+        mu_r: f64,
+        /// Rolling stiffness over `ks R̄²`, > 0 (default 1, PFC's).
+        #[serde(default = "one")]
+        kr_ratio: f64,
+    },
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+/// How a bond's shear strength depends on the normal force: the bond-strength slot.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum ShearStrength {
+    /// `F_s,max = cb_shears A_c` whatever the normal force (the paper's contact bond).
+    #[default]
+    Constant,
+    /// Mohr–Coulomb, `F_s,max = cb_shears A_c + tan(φ_b) F_n` (PFC's parallel-bond
+    /// `pb_coh` and `pb_fa`): stronger in compression, weaker in tension.
+    MohrCoulomb {
+        /// Bond friction angle φ_b [°], in [0, 90).
+        phi_b_deg: f64,
+    },
+}
+
+/// The scatter of bond strengths about `cb_tens` and `cb_shears`, drawn per bond from the
+/// scene's seed.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum StrengthScatter {
+    /// Every bond has the scene's strengths.
+    #[default]
+    None,
+    /// Normal factors of mean 1 and coefficient of variation `cv`, in [0, 0.5] (redrawn
+    /// below zero).
+    Normal {
+        /// Coefficient of variation.
+        cv: f64,
+    },
+    /// Weibull factors of mean 1 and modulus (shape) `m`, in [1, 100]: cv 0.36 at m 3,
+    /// 0.12 at m 10.
+    Weibull {
+        /// Weibull modulus.
+        m: f64,
+    },
 }
 
 impl Default for Contact {
@@ -307,6 +368,7 @@ impl Default for Contact {
                 kratio: 3.0,
             },
             fric: 0.6,
+            rolling: Rolling::None,
             bond: Bond::default(),
             damping: Damping::default(),
         }
@@ -353,6 +415,10 @@ pub struct Bond {
     /// bonded with the same strengths, as when PFC's contact model assignment table carries
     /// the bond method; they are not counted in the bond rate (default `false`).
     pub bond_new_contacts: bool,
+    /// How the shear strength depends on the normal force (default `Constant`).
+    pub shear_strength: ShearStrength,
+    /// How each bond's strengths scatter about the means (default `None`).
+    pub strength_scatter: StrengthScatter,
 }
 
 impl Default for Bond {
@@ -364,6 +430,8 @@ impl Default for Bond {
             bonding_gap_ratio: 0.01,
             absolute_install: false,
             bond_new_contacts: false,
+            shear_strength: ShearStrength::Constant,
+            strength_scatter: StrengthScatter::None,
         }
     }
 }

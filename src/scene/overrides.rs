@@ -21,14 +21,13 @@ pub fn apply(scene: &mut Scene, assignment: &str, path: &Path) -> Result<()> {
         .split_once('=')
         .ok_or_else(|| invalid(assignment, "an override is written key=value".into()))?;
     let (key, text) = (key.trim(), text.trim());
-    let value = parse_value(text).map_err(|reason| invalid(key, reason))?;
     let mut tree = tree_of(scene, path)?;
     let full = resolve(&tree, key).map_err(|reason| invalid(key, reason))?;
     let slot = full
         .iter()
         .try_fold(&mut tree, |node, part| node.get_mut(part.as_str()))
         .expect("resolve returned an existing path");
-    *slot = value;
+    *slot = parse_value(text, slot).map_err(|reason| invalid(key, reason))?;
     *scene = serde_path_to_error::deserialize(tree).map_err(|e| {
         invalid(
             key,
@@ -61,9 +60,33 @@ pub fn resolve_key(scene: &Scene, key: &str, path: &Path) -> Result<String> {
         })
 }
 
-/// An override's value: RON, where every number is finite and every word a known one (RON
-/// reads a bare word as `()`, and JSON turns that, NaN and infinity all into null).
-fn parse_value(text: &str) -> std::result::Result<Value, String> {
+/// An override's value for the slot now holding `current`: RON, where every number is
+/// finite and every word a known one (RON reads a bare word as `()`, and JSON turns that, NaN
+/// and infinity all into null). An enum's variant is written as in a scene file, `Constant`,
+/// `MohrCoulomb(phi_b_deg: 20.0)` or `Membrane((...))`, and goes into the tree as serde
+/// writes one there; `None` is an option's, unless the slot holds a unit variant.
+fn parse_value(text: &str, current: &Value) -> std::result::Result<Value, String> {
+    if let Some(word) = identifier(text)
+        && !matches!(word, "true" | "false")
+        && (word != "None" || holds_variant(current))
+    {
+        return Ok(Value::String(word.into()));
+    }
+    if let Some((name, inner)) = variant(text) {
+        // A struct variant's fields are a struct's; a newtype variant holds one value, `()`
+        // a struct of defaults.
+        let inner_slot = current.get(name).unwrap_or(&Value::Null);
+        let value = match inner {
+            "()" => serde_json::json!({}),
+            _ if starts_with_field(inner) => parse_value(&format!("({inner})"), inner_slot)?,
+            _ => parse_value(inner, inner_slot)?,
+        };
+        return Ok(if name == "Some" {
+            value
+        } else {
+            serde_json::json!({ name: value })
+        });
+    }
     let value: Value = ron::from_str(text)
         .map_err(|e| format!("value `{text}` is not a RON number, string, boolean or list: {e}"))?;
     fn has_null(v: &Value) -> bool {
@@ -80,6 +103,55 @@ fn parse_value(text: &str) -> std::result::Result<Value, String> {
         ));
     }
     Ok(value)
+}
+
+/// Whether a slot holds an enum's variant as serde writes one: a unit variant's name, or a
+/// one-key map under a capitalised name (an option's struct has lower-case field names).
+fn holds_variant(v: &Value) -> bool {
+    match v {
+        Value::String(_) => true,
+        Value::Object(map) => {
+            map.len() == 1
+                && map
+                    .keys()
+                    .all(|k| k.starts_with(|c: char| c.is_uppercase()))
+        }
+        _ => false,
+    }
+}
+
+/// The word `text` is, if it is one identifier (a unit variant, `None`, a boolean).
+fn identifier(text: &str) -> Option<&str> {
+    let mut chars = text.chars();
+    let first = chars.next()?;
+    (first.is_ascii_alphabetic() && chars.all(|c| c.is_ascii_alphanumeric() || c == '_'))
+        .then_some(text)
+}
+
+/// Whether `text` opens with a field name and a colon, as a struct's fields do.
+fn starts_with_field(text: &str) -> bool {
+    text.split_once(':')
+        .is_some_and(|(name, _)| identifier(name.trim()).is_some())
+}
+
+/// `Name(inner)` as its name and what its outer parentheses hold, when `text` is one.
+fn variant(text: &str) -> Option<(&str, &str)> {
+    let open = text.find('(')?;
+    let name = identifier(text[..open].trim())?;
+    let inner = text[open..].strip_prefix('(')?.strip_suffix(')')?;
+    // The parentheses must be one group: `A(x) + B(y)` is not a variant.
+    let mut depth = 0i32;
+    for c in inner.chars() {
+        depth += match c {
+            '(' | '[' => 1,
+            ')' | ']' => -1,
+            _ => 0,
+        };
+        if depth < 0 {
+            return None;
+        }
+    }
+    (depth == 0).then_some((name, inner.trim()))
 }
 
 /// The scene as a JSON tree. A NaN or infinity in the file becomes null there and could not be
@@ -166,6 +238,46 @@ mod tests {
         assert_eq!(s.protocol.confining_kpa, vec![50.0, 150.0]);
         set(&mut s, "seed=7").unwrap();
         assert_eq!(s.seed, 7);
+    }
+
+    #[test]
+    fn enum_variants_as_in_a_scene_file() {
+        use crate::scene::{Lateral, Rolling, ShearStrength, StrengthScatter};
+        let mut s = Scene::default();
+        set(&mut s, "rolling=Linear(mu_r: 0.2)").unwrap();
+        assert_eq!(
+            s.contact.rolling,
+            Rolling::Linear {
+                mu_r: 0.2,
+                kr_ratio: 1.0
+            }
+        );
+        set(&mut s, "mu_r=0.05").unwrap();
+        assert!(matches!(s.contact.rolling, Rolling::Linear { mu_r, .. } if mu_r == 0.05));
+        set(&mut s, "rolling=None").unwrap();
+        assert_eq!(s.contact.rolling, Rolling::None);
+        set(&mut s, "shear_strength=MohrCoulomb(phi_b_deg: 20)").unwrap();
+        assert_eq!(
+            s.contact.bond.shear_strength,
+            ShearStrength::MohrCoulomb { phi_b_deg: 20.0 }
+        );
+        set(&mut s, "strength_scatter=Weibull(m: 4)").unwrap();
+        assert_eq!(
+            s.contact.bond.strength_scatter,
+            StrengthScatter::Weibull { m: 4.0 }
+        );
+        set(&mut s, "lateral=RigidWalls(friction: 0.1)").unwrap();
+        assert_eq!(s.boundary.lateral, Lateral::RigidWalls { friction: 0.1 });
+        set(&mut s, "lateral=Membrane((friction: 0.2))").unwrap();
+        assert!(matches!(s.boundary.lateral, Lateral::Membrane(ref m) if m.friction == 0.2));
+        set(&mut s, "post_peak_stop=Some(0.7)").unwrap();
+        assert_eq!(s.protocol.post_peak_stop, Some(0.7));
+        set(&mut s, "post_peak_stop=None").unwrap();
+        assert_eq!(s.protocol.post_peak_stop, None);
+        let e = set(&mut s, "rolling=Linear(mu: 0.2)")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("rolling") && e.contains("mu"), "{e}");
     }
 
     #[test]

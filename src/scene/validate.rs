@@ -33,7 +33,7 @@ pub fn validate(scene: &Scene, path: &Path) -> Result<Params> {
     name(&check, &scene.name)?;
     limits(&check, &scene.limits)?;
     let material = material(&check, &scene.material)?;
-    let (law, bonding) = contact(&check, &scene.contact)?;
+    let (law, bonding) = contact(&check, &scene.contact, scene.seed)?;
     let specimen = specimen(&check, &scene.specimen, &material, &scene.limits, law.fric)?;
     let params = Params {
         name: scene.name.clone(),
@@ -271,8 +271,9 @@ fn generation(check: &Checker, g: &super::Generation) -> Result<GenerationParams
     })
 }
 
-/// The `contact` section (SPEC §2): the law and the bond installation.
-fn contact(check: &Checker, c: &super::Contact) -> Result<(ContactLaw, BondingParams)> {
+/// The `contact` section (SPEC §2): the law and the bond installation; the bonds' strength
+/// scatter is drawn from `seed`.
+fn contact(check: &Checker, c: &super::Contact, seed: u64) -> Result<(ContactLaw, BondingParams)> {
     let stiffness = match c.stiffness {
         Stiffness::Deformability { emod_kpa, kratio } => {
             check.positive("contact.stiffness.kratio", kratio)?;
@@ -317,6 +318,9 @@ fn contact(check: &Checker, c: &super::Contact) -> Result<(ContactLaw, BondingPa
         1.0,
     )?;
     let law = ContactLaw {
+        rolling: rolling(check, &c.rolling, &stiffness)?,
+        bond_friction: bond_friction(check, &c.bond.shear_strength)?,
+        scatter: scatter(check, &c.bond.strength_scatter, seed)?,
         stiffness,
         fric: c.fric,
         cb_tens,
@@ -333,6 +337,59 @@ fn contact(check: &Checker, c: &super::Contact) -> Result<(ContactLaw, BondingPa
         new_contacts: c.bond.bond_new_contacts,
     };
     Ok((law, bonding))
+}
+
+/// The rolling slot, `contact.rolling`: the moment spring needs a shear spring to scale.
+fn rolling(
+    check: &Checker,
+    r: &super::Rolling,
+    stiffness: &StiffnessModel,
+) -> Result<Option<Rolling>> {
+    let super::Rolling::Linear { mu_r, kr_ratio } = *r else {
+        return Ok(None);
+    };
+    check.non_negative("contact.rolling.Linear.mu_r", mu_r)?;
+    check.positive("contact.rolling.Linear.kr_ratio", kr_ratio)?;
+    if let StiffnessModel::Direct { ks, .. } = *stiffness
+        && ks == 0.0
+    {
+        return Err(check.invalid(
+            "contact.rolling",
+            "rolling resistance scales the shear stiffness (k_r = kr_ratio · ks R̄²), and \
+             contact.stiffness.ks_n_per_m is 0: give a shear stiffness or set rolling: None"
+                .into(),
+        ));
+    }
+    Ok(Some(Rolling { mu_r, kr_ratio }))
+}
+
+/// The bond-strength slot, `contact.bond.shear_strength`, as `tan φ_b`.
+fn bond_friction(check: &Checker, s: &super::ShearStrength) -> Result<f64> {
+    match *s {
+        super::ShearStrength::Constant => Ok(0.0),
+        super::ShearStrength::MohrCoulomb { phi_b_deg } => {
+            let field = "contact.bond.shear_strength.MohrCoulomb.phi_b_deg";
+            check.range_half_open(field, phi_b_deg, 0.0, 90.0)?;
+            Ok(phi_b_deg.to_radians().tan())
+        }
+    }
+}
+
+/// The scatter slot, `contact.bond.strength_scatter`, drawn from the scene's `seed`. A normal
+/// cv above 0.5 would redraw more than 2 % of the draws below zero and move the mean; a
+/// Weibull modulus below 1 has a cv above 1.
+fn scatter(check: &Checker, s: &super::StrengthScatter, seed: u64) -> Result<StrengthScatter> {
+    match *s {
+        super::StrengthScatter::None => Ok(StrengthScatter::None),
+        super::StrengthScatter::Normal { cv } => {
+            check.range_closed("contact.bond.strength_scatter.Normal.cv", cv, 0.0, 0.5)?;
+            Ok(StrengthScatter::Normal { cv, seed })
+        }
+        super::StrengthScatter::Weibull { m } => {
+            check.range_closed("contact.bond.strength_scatter.Weibull.m", m, 1.0, 100.0)?;
+            Ok(StrengthScatter::Weibull { modulus: m, seed })
+        }
+    }
 }
 
 /// The `boundary` section (SPEC §3).

@@ -2,9 +2,9 @@
 //! then delete at random down to `round(BR · N_c)`.
 
 use crate::params::{BondingParams, ContactLaw};
-use crate::step::law;
+use crate::step::law::contact_bond::strengths;
 use crate::world::World;
-use crate::world::contacts::{Bond, BondCounts, Contact};
+use crate::world::contacts::{BondCounts, Contact, Pair};
 use rand::seq::SliceRandom;
 
 /// Bonds `round(rate · N_c)` of the grain–grain pairs whose surface gap is below `gap` \[m\]
@@ -45,7 +45,7 @@ pub fn install(
     };
     for &(k, g) in &candidates[..target] {
         let (ra, rb) = radii(k);
-        bond(&mut contacts[k], law, bonding, ra, rb, g);
+        bond(&mut contacts[k], law, bonding, pairs[k], ra, rb, g);
         counts.installed += 1;
         if g > 0.0 {
             counts.spanning_gap += 1;
@@ -54,7 +54,7 @@ pub fn install(
     if bonding.new_contacts {
         for &(k, _) in &beyond {
             let (ra, rb) = radii(k);
-            contacts[k].bond = law::ready(law, ra, rb);
+            contacts[k].bond = strengths(law, pairs[k], ra, rb).ready();
         }
     }
     world.bonds = counts;
@@ -82,23 +82,28 @@ pub fn tie_membrane(
         if discs.is_grain(p.j.index()) || !discs.is_grain(p.i.index()) || g >= gap {
             continue;
         }
-        bond(c, law, bonding, a.radius, b.radius, g);
+        bond(c, law, bonding, *p, a.radius, b.radius, g);
         tied += 1;
     }
     tied
 }
 
-/// Bonds contact `c` between radii `ra`, `rb` at surface gap `g` \[m\]. Stress-free at
-/// installation: its reference is the pair's gap (or overlap, g < 0) now, and its forces
-/// start from zero (SPEC §2). In the absolute mode the reference is zero overlap, and the next
-/// step gives it the force `kn · overlap`: a tension `kn g` across a gap.
-fn bond(c: &mut Contact, law: &ContactLaw, bonding: &BondingParams, ra: f64, rb: f64, g: f64) {
-    let (tension, shear) = law::bond_strengths(law, ra, rb);
-    c.bond = Bond::Intact {
-        gap0: if bonding.absolute { 0.0 } else { g },
-        tension,
-        shear,
-    };
+/// Bonds contact `c` of `pair` between radii `ra`, `rb` at surface gap `g` \[m\], with its
+/// drawn [`strengths`]. Stress-free at installation: its reference is the pair's gap (or
+/// overlap, g < 0) now, and its forces start from zero (SPEC §2). In the absolute mode the
+/// reference is zero overlap, and the next step gives it the force `kn · overlap`: a tension
+/// `kn g` across a gap.
+fn bond(
+    c: &mut Contact,
+    law: &ContactLaw,
+    bonding: &BondingParams,
+    pair: Pair,
+    ra: f64,
+    rb: f64,
+    g: f64,
+) {
+    let gap0 = if bonding.absolute { 0.0 } else { g };
+    c.bond = strengths(law, pair, ra, rb).intact(gap0);
     c.force_n = 0.0;
     c.force_s = 0.0;
 }

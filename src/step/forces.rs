@@ -499,13 +499,13 @@ unsafe fn evaluate(
 }
 
 /// What a contact's forces put on its two bodies, or `None` for a gap or a contact carrying
-/// nothing, which adds nothing.
+/// nothing, which adds nothing. The rolling moment turns B by `M_r` and A by `−M_r`.
 #[inline(always)]
 pub fn pair_force(g: &ContactGeometry, f: &ContactForce) -> Option<PairForce> {
     (f.normal != 0.0 || f.shear != 0.0).then(|| PairForce {
         force: g.normal * f.normal + perp(g.normal) * f.shear,
-        torque_a: g.arm_a * f.shear,
-        torque_b: g.arm_b * f.shear,
+        torque_a: g.arm_a * f.shear + f.moment,
+        torque_b: g.arm_b * f.shear - f.moment,
     })
 }
 

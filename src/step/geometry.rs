@@ -21,6 +21,8 @@ pub struct ContactGeometry {
     pub arm_a: f64,
     /// Lever arm of the contact point from B's centre \[m\].
     pub arm_b: f64,
+    /// Relative spin `ω_B − ω_A` [rad/s] (a wall does not turn).
+    pub spin: f64,
 }
 
 /// How far apart two discs' centres are: the first part of their geometry, enough to tell a
@@ -66,6 +68,7 @@ impl Separation {
             sliding_speed: rel.dot(&t),
             arm_a,
             arm_b,
+            spin: b.omega - a.omega,
         }
     }
 }
@@ -91,6 +94,7 @@ pub fn wall_disc(wall: &Wall, disc: &Disc) -> Option<ContactGeometry> {
         sliding_speed: rel.dot(&t),
         arm_a: 0.0,
         arm_b: arm,
+        spin: disc.omega,
     })
 }
 

@@ -17,7 +17,8 @@ use crate::params::{ContactLaw, ServoParams};
 use crate::world::contacts::{Contact, Pair, WallId};
 use crate::world::discs::Disc;
 use crate::world::{World, Wrench};
-use neighbours::{BroadPhase, PairKinds};
+use law::pairing::PairKinds;
+use neighbours::BroadPhase;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// Contacts or discs per parallel task: a few microseconds of work, well above rayon's cost
@@ -172,9 +173,9 @@ impl StepPipeline {
         }
         world.check_tables().map_err(Error::State)?;
         if world.clock.dt == 0.0 || world.clock.step.is_multiple_of(DT_EVERY) {
-            world.clock.dt = params
-                .fixed_dt
-                .unwrap_or_else(|| params.dt_safety * critical_dt(world, &params.law));
+            world.clock.dt = time_step(params.fixed_dt, params.dt_safety, || {
+                critical_dt(world, &params.law)
+            });
         }
         watch.lap(|t| &mut t.neighbours);
         let (dt, step) = (world.clock.dt, world.clock.step);
@@ -264,6 +265,11 @@ impl StepPipeline {
     }
 }
 
+/// The time step \[s\]: `fixed`, or `safety` times the critical one (computed only then).
+pub fn time_step(fixed: Option<f64>, safety: f64, critical: impl FnOnce() -> f64) -> f64 {
+    fixed.unwrap_or_else(|| safety * critical())
+}
+
 /// Steps between two settings of the time step from the current contacts, counted on the
 /// world's clock (so a fresh pipeline continues a world exactly); a world whose `dt` is 0
 /// gets one at its next step.
@@ -283,9 +289,9 @@ fn damped_chain_factor(chain: &crate::world::membrane::Chain, disc: &Disc) -> f6
     (std::f64::consts::SQRT_2 * ((1.0 + xi * xi).sqrt() - xi)).min(1.0)
 }
 
-/// Critical time step (SPEC §5): the smallest `sqrt(m / Σk)` and `sqrt(I / Σ ks R²)` over
-/// discs, with `k` the stiffer direction of each contact's [`law::stiffness`] (shear when
-/// kratio < 1),
+/// Critical time step (SPEC §5): the smallest `sqrt(m / Σk)` and `sqrt(I / Σ (ks R² + k_r))`
+/// over discs, with `k` the stiffer direction of each contact's [`law::stiffness`] (shear
+/// when kratio < 1) and `k_r` its rolling stiffness,
 /// summing over the disc's current contacts (overlapping or bonded), as PFC does, so that
 /// the step does not depend on the Verlet skin; the safety factor covers the contacts that
 /// form before the next setting. A disc with no contact counts one contact with its twin.
@@ -303,8 +309,8 @@ pub fn critical_dt(world: &World, law: &ContactLaw) -> f64 {
         let s = law::stiffness(c);
         k[i] += s.max();
         k[j] += s.max();
-        k_rot[i] += s.shear * discs[i].radius.powi(2);
-        k_rot[j] += s.shear * discs[j].radius.powi(2);
+        k_rot[i] += s.shear * discs[i].radius.powi(2) + s.rolling;
+        k_rot[j] += s.shear * discs[j].radius.powi(2) + s.rolling;
     }
     let walls = &world.walls.walls;
     let on_wall = |(p, _): &(Pair<WallId>, &Contact)| {
@@ -339,7 +345,7 @@ pub fn critical_dt(world: &World, law: &ContactLaw) -> f64 {
         let kr = if k_rot[i] > 0.0 {
             k_rot[i]
         } else {
-            twin.shear * d.radius * d.radius
+            twin.shear * d.radius * d.radius + twin.rolling
         };
         dt = dt.min((d.mass / kt).sqrt());
         if kr > 0.0 && (world.discs.is_grain(i) || rotating[i]) {

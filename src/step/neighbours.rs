@@ -9,10 +9,10 @@
 
 use crate::math::to_glam;
 use crate::params::ContactLaw;
-use crate::step::{geometry, law};
+use crate::step::geometry;
+use crate::step::law::pairing::{self, Bodies, PairKinds};
 use crate::world::World;
 use crate::world::contacts::{DiscId, Pair, WallId};
-use crate::world::discs::DiscSet;
 use rapier2d_f64::dynamics::{IntegrationParameters, RigidBodySet};
 use rapier2d_f64::geometry::{
     ActiveCollisionTypes, BroadPhaseBvh, BroadPhasePairEvent, ColliderBuilder, ColliderHandle,
@@ -127,43 +127,6 @@ fn key(a: ColliderHandle, b: ColliderHandle) -> (u32, u32) {
     (a.min(b), a.max(b))
 }
 
-/// Contact properties that depend on the pair's kind.
-#[derive(Debug, Clone, Copy)]
-pub struct PairKinds {
-    /// Grain–grain friction.
-    pub grain_friction: f64,
-    /// Grain–membrane friction.
-    pub membrane_friction: f64,
-    /// Grain–membrane normal dashpot, fraction of critical damping.
-    pub membrane_damping: f64,
-}
-
-impl PairKinds {
-    /// The friction between discs `a` and `b`: grain–grain, or grain–membrane.
-    #[inline]
-    fn disc_friction(&self, discs: &DiscSet, a: usize, b: usize) -> f64 {
-        if discs.is_grain(a) && discs.is_grain(b) {
-            self.grain_friction
-        } else {
-            self.membrane_friction
-        }
-    }
-}
-
-/// Sets every contact record's friction from its pair's kind, as a refresh sets a new
-/// record's: grain–grain and grain–membrane from `kinds`, wall–grain from the wall. For a
-/// change of `kinds` or of the walls' friction between stages.
-pub fn set_friction(world: &mut World, kinds: &PairKinds) {
-    let discs = &world.discs;
-    for (p, c) in world.contacts.iter_mut() {
-        c.mu = kinds.disc_friction(discs, p.i.index(), p.j.index());
-    }
-    let walls = &world.walls.walls;
-    for (p, c) in world.wall_contacts.iter_mut() {
-        c.mu = walls[p.i.index()].friction;
-    }
-}
-
 /// Refreshes the Verlet lists of `world`: every pair closer than `range` \[m\] plus every pair
 /// with an intact bond, history carried over; then resets the skin reference.
 pub fn refresh(
@@ -177,32 +140,19 @@ pub fn refresh(
     let discs = &world.discs;
     let mut disc_pairs = Vec::with_capacity(world.contacts.len() + 16);
     let mut wall_pairs = Vec::with_capacity(world.wall_contacts.len() + 16);
-    // Grain–membrane contacts carry the membrane's normal dashpot.
-    let membrane_law = ContactLaw {
-        viscous_normal: kinds.membrane_damping,
-        normal_gamma: 0.0,
-        bond_new_contacts: false,
-        ..*law
-    };
     for &(a, b) in &bp.pairs {
         let (a, b) = (a as usize, b as usize);
         if b < bp.discs {
-            if !discs.is_grain(a) && !discs.is_grain(b) {
-                continue; // membrane discs only meet through their links
-            }
             let (da, db) = (&discs.discs[a], &discs.discs[b]);
+            let pair = Pair {
+                i: DiscId::of(a),
+                j: DiscId::of(b),
+            };
+            let Some(bodies) = Bodies::discs(discs, pair, da, db) else {
+                continue;
+            };
             if (db.pos - da.pos).norm() - da.radius - db.radius < range {
-                let pair_law = if discs.is_grain(a) && discs.is_grain(b) {
-                    law
-                } else {
-                    &membrane_law
-                };
-                let mu = kinds.disc_friction(discs, a, b);
-                let pair = Pair {
-                    i: DiscId::of(a),
-                    j: DiscId::of(b),
-                };
-                disc_pairs.push((pair, law::disc_pair(pair_law, da, db, mu)));
+                disc_pairs.push((pair, pairing::contact(law, &kinds, bodies)));
             }
         } else if a < bp.discs {
             let wall = &world.walls.walls[b - bp.discs];
@@ -213,7 +163,8 @@ pub fn refresh(
                     i: WallId::of(b - bp.discs),
                     j: DiscId::of(a),
                 };
-                wall_pairs.push((pair, law::wall_pair(law, disc, wall.friction)));
+                let bodies = Bodies::WallGrain(wall, disc);
+                wall_pairs.push((pair, pairing::contact(law, &kinds, bodies)));
             }
         }
     }

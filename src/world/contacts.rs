@@ -96,6 +96,9 @@ pub enum Bond {
         tension: f64,
         /// Shear strength as a force \[N\].
         shear: f64,
+        /// Growth of the shear strength with compression, `tan φ_b`.
+        #[serde(default)]
+        friction: f64,
     },
     /// An intact contact bond.
     Intact {
@@ -104,8 +107,12 @@ pub enum Bond {
         gap0: f64,
         /// Tensile strength as a force `cb_tens A_c` \[N\].
         tension: f64,
-        /// Shear strength as a force `cb_shears A_c` \[N\].
+        /// Shear strength as a force `cb_shears A_c` \[N\], at no normal force.
         shear: f64,
+        /// Growth of the shear strength with compression, `tan φ_b`: the bond fails in shear
+        /// at `shear + friction · F_n`.
+        #[serde(default)]
+        friction: f64,
     },
     /// A bond that broke, with how and at which step.
     Broken {
@@ -135,9 +142,36 @@ pub struct Contact {
     pub force_s: f64,
     /// Bond state.
     pub bond: Bond,
+    /// Rolling stiffness `k_r` [N m/rad] (0: free rolling).
+    #[serde(default)]
+    pub kr: f64,
+    /// Rolling limit per unit normal force, `μ_r R̄` \[m\].
+    #[serde(default)]
+    pub roll_arm: f64,
+    /// Rolling moment on B \[N m\] (its opposite on A), the incremental history.
+    #[serde(default)]
+    pub moment: f64,
 }
 
 impl Contact {
+    /// A record of these springs, friction and dashpots, without history, unbonded and
+    /// rolling freely.
+    pub fn new(kn: f64, ks: f64, mu: f64, cn: f64, cs: f64) -> Self {
+        Contact {
+            kn,
+            ks,
+            mu,
+            cn,
+            cs,
+            force_n: 0.0,
+            force_s: 0.0,
+            bond: Bond::None,
+            kr: 0.0,
+            roll_arm: 0.0,
+            moment: 0.0,
+        }
+    }
+
     /// Whether this contact carries an intact bond.
     #[inline]
     pub fn is_bonded(&self) -> bool {

@@ -139,3 +139,24 @@ pub fn packings() -> &'static Arc<Packings> {
     });
     &PACKINGS
 }
+
+/// A fresh grain–grain record for discs `a` (disc 0) and `b` (disc 1) under `law`, with the
+/// law's grain friction: what a neighbour refresh would make.
+pub fn grain_contact(
+    law: &loess_dem::params::ContactLaw,
+    a: &loess_dem::world::discs::Disc,
+    b: &loess_dem::world::discs::Disc,
+) -> loess_dem::world::contacts::Contact {
+    use loess_dem::step::law::pairing::{self, Bodies, PairKinds};
+    use loess_dem::world::contacts::{DiscId, Pair};
+    let kinds = PairKinds {
+        grain_friction: law.fric,
+        membrane_friction: 0.0,
+        membrane_damping: 0.0,
+    };
+    let pair = Pair {
+        i: DiscId(0),
+        j: DiscId(1),
+    };
+    pairing::contact(law, &kinds, Bodies::Grains(pair, a, b))
+}

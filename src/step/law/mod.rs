@@ -4,12 +4,14 @@
 pub mod contact_bond;
 pub mod coulomb;
 pub mod linear;
+pub mod pairing;
+pub mod rolling;
+pub mod strength_scatter;
 pub mod viscous;
 
-use crate::params::ContactLaw;
+use crate::params::{ContactLaw, StiffnessModel, THICKNESS};
 use crate::step::geometry::ContactGeometry;
 use crate::world::contacts::{Bond, BreakMode, Contact};
-use crate::world::discs::Disc;
 
 /// Forces on body B along the normal (positive pushes B away from A) and the tangent \[N\].
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -18,22 +20,26 @@ pub struct ContactForce {
     pub normal: f64,
     /// Shear force along `perp(n)`, dashpot included \[N\].
     pub shear: f64,
+    /// Rolling moment on B \[N m\] (its opposite on A).
+    pub moment: f64,
     /// The bond failure that happened this step, if any.
     pub broke: Option<BreakMode>,
     /// The contact was born bonded this step ([`Bond::Ready`]).
     pub formed: bool,
 }
 
-/// A contact's stiffness [N/m] along the normal and the tangent, as the law answers a small
-/// change of overlap and of sliding: what the critical time step, the wall servos and
-/// genesis's radius servo see of a contact (SPEC §5). The one place that knows the springs
-/// are linear.
+/// A contact's stiffness along the normal and the tangent [N/m] and in rolling [N m/rad], as
+/// the law answers a small change of overlap, of sliding and of relative rotation: what the
+/// critical time step, the wall servos and genesis's radius servo see of a contact (SPEC §5).
+/// With [`bar_modulus`], the one place that knows the springs are linear.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Stiffness {
     /// Normal tangent stiffness [N/m].
     pub normal: f64,
     /// Shear tangent stiffness [N/m].
     pub shear: f64,
+    /// Rolling stiffness [N m/rad] (0: free rolling).
+    pub rolling: f64,
 }
 
 impl Stiffness {
@@ -50,66 +56,40 @@ pub fn stiffness(c: &Contact) -> Stiffness {
     Stiffness {
         normal: c.kn,
         shear: c.ks,
+        rolling: c.kr,
     }
 }
 
-/// The tangent stiffness a fresh contact between radii `ra` and `rb` would have (`None`: a
-/// wall), for estimates before any contact exists.
+/// The tangent stiffness a fresh grain contact between radii `ra` and `rb` would have
+/// (`None`: a wall, which rolls freely), for estimates before any contact exists.
 pub fn pair_stiffness(law: &ContactLaw, ra: f64, rb: Option<f64>) -> Stiffness {
     let (normal, shear) = linear::stiffness(&law.stiffness, ra, rb);
-    Stiffness { normal, shear }
+    let rolling = match (law.rolling, rb) {
+        (Some(r), Some(rb)) => rolling::stiffness(&r, shear, ra, rb),
+        _ => 0.0,
+    };
+    Stiffness {
+        normal,
+        shear,
+        rolling,
+    }
 }
 
-/// Elastic energy stored in contact `c` \[J\] at its last forces: `F_n² / 2kn + F_s² / 2ks`
-/// (bonds included; a spring of zero stiffness stores none).
+/// The modulus of a bar of the law's springs \[Pa\], for the speed of its elastic waves:
+/// Emod, or `kn / t` for given stiffnesses.
+pub fn bar_modulus(law: &ContactLaw) -> f64 {
+    match law.stiffness {
+        StiffnessModel::Deformability { emod, .. } => emod,
+        StiffnessModel::Direct { kn, .. } => kn / THICKNESS,
+    }
+}
+
+/// Elastic energy stored in contact `c` \[J\] at its last forces:
+/// `F_n² / 2kn + F_s² / 2ks + M_r² / 2k_r` (bonds included; a spring of zero stiffness
+/// stores none).
 pub fn elastic_energy(c: &Contact) -> f64 {
     let spring = |f: f64, k: f64| if k > 0.0 { f * f / (2.0 * k) } else { 0.0 };
-    spring(c.force_n, c.kn) + spring(c.force_s, c.ks)
-}
-
-/// A fresh disc–disc record: stiffness by [`linear::stiffness`], friction `mu`, dashpots from
-/// the reduced mass; without history, unbonded, or [`Bond::Ready`] with the law's strengths
-/// when it bonds new contacts.
-pub fn disc_pair(law: &ContactLaw, a: &Disc, b: &Disc, mu: f64) -> Contact {
-    let (kn, ks) = linear::stiffness(&law.stiffness, a.radius, Some(b.radius));
-    let reduced_mass = a.mass * b.mass / (a.mass + b.mass);
-    let mut c = record(law, kn, ks, mu, reduced_mass);
-    if law.bond_new_contacts {
-        c.bond = ready(law, a.radius, b.radius);
-    }
-    c
-}
-
-/// The tensile and shear strengths \[N\] of a bond between radii `ra`, `rb`: the law's
-/// stresses over `A_c` ([`linear::bond_area`]).
-pub fn bond_strengths(law: &ContactLaw, ra: f64, rb: f64) -> (f64, f64) {
-    let area = linear::bond_area(ra, rb);
-    (law.cb_tens * area, law.cb_shears * area)
-}
-
-/// The bond a contact between radii `ra`, `rb` is born with ([`bond_strengths`]).
-pub fn ready(law: &ContactLaw, ra: f64, rb: f64) -> Bond {
-    let (tension, shear) = bond_strengths(law, ra, rb);
-    Bond::Ready { tension, shear }
-}
-
-/// A fresh wall–disc record (`L = R` in the deformability method).
-pub fn wall_pair(law: &ContactLaw, disc: &Disc, mu: f64) -> Contact {
-    let (kn, ks) = linear::stiffness(&law.stiffness, disc.radius, None);
-    record(law, kn, ks, mu, disc.mass)
-}
-
-fn record(law: &ContactLaw, kn: f64, ks: f64, mu: f64, mass: f64) -> Contact {
-    Contact {
-        kn,
-        ks,
-        mu,
-        cn: viscous::coefficient(law.viscous_normal, mass, kn) + mass * law.normal_gamma,
-        cs: viscous::coefficient(law.viscous_shear, mass, ks),
-        force_n: 0.0,
-        force_s: 0.0,
-        bond: Bond::None,
-    }
+    spring(c.force_n, c.kn) + spring(c.force_s, c.ks) + spring(c.moment, c.kr)
 }
 
 /// Whether contact `c` can carry a force at `overlap`: bonded, or touching (or a state
@@ -125,6 +105,7 @@ pub fn carries_force(c: &Contact, overlap: f64) -> bool {
 pub fn release(c: &mut Contact) {
     c.force_n = 0.0;
     c.force_s = 0.0;
+    c.moment = 0.0;
 }
 
 /// Advances one contact by `dt` and returns the forces on B (SPEC §2).
@@ -133,6 +114,9 @@ pub fn evaluate(c: &mut Contact, g: &ContactGeometry, dt: f64, step: u64) -> Con
     let formed = born(c, g.overlap);
     let mut f = springs(c, g, dt, step);
     f.formed = formed;
+    if c.kr != 0.0 {
+        f.moment = rolling::moment(c, g.spin, dt);
+    }
     f
 }
 
@@ -141,7 +125,12 @@ pub fn evaluate(c: &mut Contact, g: &ContactGeometry, dt: f64, step: u64) -> Con
 /// whether it was born.
 #[inline(always)]
 fn born(c: &mut Contact, overlap: f64) -> bool {
-    let Bond::Ready { tension, shear } = c.bond else {
+    let Bond::Ready {
+        tension,
+        shear,
+        friction,
+    } = c.bond
+    else {
         return false;
     };
     if overlap <= 0.0 {
@@ -151,6 +140,7 @@ fn born(c: &mut Contact, overlap: f64) -> bool {
         gap0: 0.0,
         tension,
         shear,
+        friction,
     };
     true
 }
@@ -163,12 +153,14 @@ fn springs(c: &mut Contact, g: &ContactGeometry, dt: f64, step: u64) -> ContactF
         gap0,
         tension,
         shear,
+        friction,
     } = c.bond
     else {
         return unbonded(c, g, trial_shear);
     };
     // A bond installed across a gap g0 is stress-free at that gap.
     let force_n = c.kn * (g.overlap + gap0);
+    let shear = contact_bond::shear_limit(shear, friction, force_n);
     match contact_bond::failure(force_n, trial_shear, tension, shear) {
         None => {
             c.force_n = force_n;
@@ -176,8 +168,7 @@ fn springs(c: &mut Contact, g: &ContactGeometry, dt: f64, step: u64) -> ContactF
             ContactForce {
                 normal: force_n + c.cn * g.closing_speed,
                 shear: trial_shear - c.cs * g.sliding_speed,
-                broke: None,
-                formed: false,
+                ..ContactForce::default()
             }
         }
         Some(mode) => {
@@ -215,7 +206,6 @@ fn unbonded(c: &mut Contact, g: &ContactGeometry, trial_shear: f64) -> ContactFo
         } else {
             force_s - c.cs * g.sliding_speed
         },
-        broke: None,
-        formed: false,
+        ..ContactForce::default()
     }
 }

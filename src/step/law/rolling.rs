@@ -1,0 +1,34 @@
+//! Rolling resistance between grains (PFC's `rrlinear`, SPEC §2): a moment spring on the
+//! relative rotation, capped like Coulomb friction.
+
+use super::coulomb;
+use crate::params::Rolling;
+use crate::world::contacts::Contact;
+
+/// The effective radius `R̄ = R_A R_B / (R_A + R_B)` \[m\].
+#[inline]
+pub fn effective_radius(ra: f64, rb: f64) -> f64 {
+    ra * rb / (ra + rb)
+}
+
+/// Rolling stiffness `k_r = kr_ratio · ks R̄²` [N m/rad] of a contact of shear stiffness `ks`.
+#[inline]
+pub fn stiffness(r: &Rolling, ks: f64, ra: f64, rb: f64) -> f64 {
+    r.kr_ratio * ks * effective_radius(ra, rb).powi(2)
+}
+
+/// Rolling limit per unit normal force, `μ_r R̄` \[m\].
+#[inline]
+pub fn arm(r: &Rolling, ra: f64, rb: f64) -> f64 {
+    r.mu_r * effective_radius(ra, rb)
+}
+
+/// Advances contact `c`'s rolling moment on B by the relative rotation `spin · dt`
+/// (`spin = ω_B − ω_A`): `M_r ← M_r − k_r Δθ`, capped at `μ_r R̄ F_n` with the contact's
+/// elastic normal force (none in tension or across a gap). Returns the moment on B.
+#[inline(always)]
+pub fn moment(c: &mut Contact, spin: f64, dt: f64) -> f64 {
+    let trial = c.moment - c.kr * spin * dt;
+    c.moment = coulomb::slip(trial, c.force_n, c.roll_arm);
+    c.moment
+}
