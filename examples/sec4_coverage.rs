@@ -5,7 +5,8 @@
 //! checked against the truth. Prints the table (coverage, widths, evaluations and wall time
 //! per target) and writes `coverage.csv`; every target's calibration folder continues when
 //! the example runs again.
-//! `cargo run --release --example sec4_coverage [-- --quick] [-- --targets 10] [-- --truth 0.75,700]`
+//! `cargo run --release --example sec4_coverage [-- --quick] [-- --targets 10] [-- --from 4]
+//! [-- --truth 0.75,700]`
 
 use clap::Parser;
 use loess_dem::calibrate::misfit::Objective;
@@ -29,6 +30,9 @@ struct Args {
     /// Random targets.
     #[arg(long, default_value_t = 10)]
     targets: usize,
+    /// Start at this target (the draw is the same): to share the targets between runs.
+    #[arg(long, default_value_t = 0)]
+    from: usize,
     /// Seed of the targets' draw.
     #[arg(long, default_value_t = 1)]
     draw_seed: u64,
@@ -141,7 +145,7 @@ fn main() -> Result<()> {
     let pool = loess_dem::job::thread_pool(args.threads, &base)?;
     let mut rows = Vec::new();
     pool.install(|| -> Result<()> {
-        for (k, (truth, seed)) in targets(&args).into_iter().enumerate() {
+        for (k, (truth, seed)) in targets(&args).into_iter().enumerate().skip(args.from) {
             let name = match &args.truth {
                 Some(_) => format!("truth_{}_{}", truth[0], truth[1]),
                 None => format!("target_{k:02}"),

@@ -116,6 +116,30 @@ fn scenes_that_would_crash_or_blow_up_are_rejected() {
         ),
         ("Scene(numerics: (dt_safety: 1.3))", "numerics.dt_safety"),
         (
+            "Scene(contact: (rolling: Linear(mu_r: -0.1)))",
+            "contact.rolling.Linear.mu_r",
+        ),
+        (
+            "Scene(contact: (rolling: Linear(mu_r: 0.1, kr_ratio: 0.0)))",
+            "contact.rolling.Linear.kr_ratio",
+        ),
+        (
+            "Scene(contact: (stiffness: Direct(kn_n_per_m: 1e6, ks_n_per_m: 0.0), rolling: Linear(mu_r: 0.1)))",
+            "contact.rolling",
+        ),
+        (
+            "Scene(contact: (bond: (shear_strength: MohrCoulomb(phi_b_deg: 90.0))))",
+            "contact.bond.shear_strength.MohrCoulomb.phi_b_deg",
+        ),
+        (
+            "Scene(contact: (bond: (strength_scatter: Normal(cv: 0.6))))",
+            "contact.bond.strength_scatter.Normal.cv",
+        ),
+        (
+            "Scene(contact: (bond: (strength_scatter: Weibull(m: 0.5))))",
+            "contact.bond.strength_scatter.Weibull.m",
+        ),
+        (
             "Scene(contact: (damping: (viscous_normal: 3.0)))",
             "contact.damping.viscous_normal",
         ),

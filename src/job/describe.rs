@@ -94,6 +94,7 @@ pub fn describe(p: &Params) -> Result<String> {
             ),
         );
     }
+    line("contact sub-models", sub_models(&p.law));
     line("density scaling", format!("{}", p.numerics.density_scaling));
     line(
         "confining pressures",
@@ -121,4 +122,32 @@ pub fn describe(p: &Params) -> Result<String> {
         ),
     );
     Ok(s)
+}
+
+/// The contact law's sub-models that differ from the paper's, in one line.
+fn sub_models(law: &crate::params::ContactLaw) -> String {
+    use crate::params::StrengthScatter;
+    let mut on = Vec::new();
+    if let Some(r) = law.rolling {
+        on.push(format!(
+            "rolling μ_r {} (k_r = {} ks R̄²)",
+            r.mu_r, r.kr_ratio
+        ));
+    }
+    if law.bond_friction != 0.0 {
+        let phi = law.bond_friction.atan().to_degrees();
+        on.push(format!("Mohr–Coulomb bonds φ_b {phi:.1}°"));
+    }
+    match law.scatter {
+        StrengthScatter::None => {}
+        StrengthScatter::Normal { cv, .. } => on.push(format!("bond strengths normal, cv {cv}")),
+        StrengthScatter::Weibull { modulus, .. } => {
+            on.push(format!("bond strengths Weibull, m {modulus}"))
+        }
+    }
+    if on.is_empty() {
+        "none (the paper's law)".into()
+    } else {
+        on.join("; ")
+    }
 }

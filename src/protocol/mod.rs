@@ -193,6 +193,9 @@ fn pack(params: &Params, monitor: &dyn Monitor) -> Result<Packing> {
     } = specimen::build(params)?;
     let mean_radius = target_radii.iter().sum::<f64>() / target_radii.len() as f64;
     let mut sp = step_params(params, mean_radius);
+    // Genesis packs with the plain law: rolling resistance is the test's, as its friction
+    // is, so that the cases of a sub-model study shear one packing.
+    sp.law.rolling = None;
     if params.specimen.particles.is_none() {
         let report = genesis::generate(&mut world, target_radii, &mut sp, params, monitor)?;
         Ok(Packing {
@@ -391,8 +394,10 @@ fn set_boundaries(world: &mut World, confining: f64, params: &Params) -> Lateral
     if let Some(m) = &mut world.membrane {
         m.pressure = confining;
     }
-    // The test's friction replaces the generation's on the existing records too.
-    pairing::set_friction(world, &pair_kinds(params));
+    // The test's law replaces the generation's on the existing records too: its friction,
+    // and the rolling resistance genesis packs without.
+    let radii: Vec<f64> = world.discs.discs.iter().map(|d| d.radius).collect();
+    pairing::rebuild(world, &params.law, &pair_kinds(params), &radii);
     // New bodies: the next step rebuilds the neighbour lists and sets a new time step.
     world.verlet.disc_ref.clear();
     world.clock.dt = 0.0;
