@@ -13,6 +13,7 @@
 use clap::Parser;
 use loess_dem::protocol::{self, step_params};
 use loess_dem::scene::{Scene, overrides, validate};
+use loess_dem::step::law::pairing;
 use loess_dem::step::{StageTimes, StepParams, StepPipeline};
 use loess_dem::world::PlatenDrive;
 use loess_dem::world::World;
@@ -45,6 +46,10 @@ struct Args {
     /// Scene overrides, as for `loess-dem run`.
     #[arg(long = "set", value_name = "KEY=VALUE")]
     sets: Vec<String>,
+    /// Keep the generated packings in this folder and take them from there later
+    /// (`loess-dem run --packings`): a second run skips genesis, for instruction counts.
+    #[arg(long, value_name = "DIR")]
+    packings: Option<PathBuf>,
 }
 
 fn run() -> loess_dem::Result<()> {
@@ -55,7 +60,9 @@ fn run() -> loess_dem::Result<()> {
         at_rest,
         threads,
         sets,
+        packings,
     } = Args::parse();
+    let store = protocol::Packings::store_at(packings.as_deref())?;
     let moving = !at_rest;
     let mut scene = Scene::load(&path)?;
     for s in &sets {
@@ -72,7 +79,7 @@ fn run() -> loess_dem::Result<()> {
         let mut scene = scene.clone();
         scene.material.size_factor = f;
         let params = validate::validate(&scene, &path)?;
-        let (mut start_world, _) = protocol::prepare(&params, &())?;
+        let (mut start_world, _) = protocol::prepare_shared(&params, &(), store.as_deref())?;
         if moving {
             start_world.control.platens = PlatenDrive::Velocity {
                 speed: params.protocol.loading_rate,
@@ -80,6 +87,10 @@ fn run() -> loess_dem::Result<()> {
             };
         }
         let sp = step_params(&params, start_world.discs.mean_grain_radius());
+        // The test's law on every record, as a test's start puts it (genesis packs with the
+        // plain law).
+        let radii: Vec<f64> = start_world.discs.discs.iter().map(|d| d.radius).collect();
+        pairing::rebuild(&mut start_world, &params.law, &sp.kinds, &radii);
         let mut first: Option<Vec<Disc>> = None;
         for &n in &threads {
             let pool = loess_dem::job::thread_pool(Some(n), &path)?;

@@ -140,7 +140,7 @@ fn the_rolling_moment_turns_the_two_discs_oppositely_and_stores_its_energy() {
     let f = law::evaluate(&mut c, &g, DT, 0);
     let m = -kr * 0.7 * DT;
     assert!((f.moment - m).abs() < 1e-12 * m.abs());
-    let p = loess_dem::step::forces::pair_force(&g, &f).expect("a touching contact");
+    let p = loess_dem::step::forces::pair_force::<true>(&g, &f).expect("a touching contact");
     let (mut on_a, mut on_b) = (Wrench::default(), Wrench::default());
     p.onto_a(&mut on_a);
     p.onto_b(&mut on_b);

@@ -131,8 +131,9 @@ impl DiscPass {
     /// Disc–disc contacts: geometry, law, and the forces summed onto both discs in table
     /// order, overwriting `forces`. Bond breaks and births are counted into `bonds`. The table is cut
     /// into one part per thread of the current rayon pool when that is worth it
-    /// (`worth_splitting`), else it is one part. Returns the first overlap beyond
-    /// `max_overlap` of the smaller radius, in table order.
+    /// (`worth_splitting`), else it is one part; `sub_models` ([`law::sub_models`]) compiles
+    /// in the sub-models' tests. Returns the first overlap beyond `max_overlap` of the smaller
+    /// radius, in table order.
     ///
     /// # Panics
     /// Unless the table names only these discs and `forces` holds one per disc (what
@@ -148,6 +149,7 @@ impl DiscPass {
         dt: f64,
         step: u64,
         max_overlap: f64,
+        sub_models: bool,
     ) -> Violation {
         assert!(
             contacts.disc_bound() <= discs.len() && forces.len() == discs.len(),
@@ -174,12 +176,18 @@ impl DiscPass {
                 forces,
                 first_disc: 0,
             };
-            unsafe { whole.run::<false>(discs, dt, step, max_overlap) }
+            match sub_models {
+                true => unsafe { whole.run::<false, true>(discs, dt, step, max_overlap) },
+                false => unsafe { whole.run::<false, false>(discs, dt, step, max_overlap) },
+            }
         } else {
             layout
                 .split(pairs, records, &mut self.pair_forces, forces)
                 .into_par_iter()
-                .map(|p| unsafe { p.run::<true>(discs, dt, step, max_overlap) })
+                .map(|p| match sub_models {
+                    true => unsafe { p.run::<true, true>(discs, dt, step, max_overlap) },
+                    false => unsafe { p.run::<true, false>(discs, dt, step, max_overlap) },
+                })
                 .reduce(Findings::default, Findings::then)
         };
         layout.sum_shared(&self.pair_forces, &mut self.shared_sums, forces);
@@ -201,7 +209,7 @@ impl Part<'_> {
     /// discs): a part of a [`Layout`] fitted to the table (`SPLIT`), or the whole table as
     /// one part.
     #[inline(always)]
-    unsafe fn run<const SPLIT: bool>(
+    unsafe fn run<const SPLIT: bool, const SUB_MODELS: bool>(
         self,
         discs: &[Disc],
         dt: f64,
@@ -222,7 +230,9 @@ impl Part<'_> {
         // own discs lie in the block (the contract).
         if !SPLIT {
             let both = unsafe { block.onto_both() };
-            return unsafe { evaluate(discs, pairs, contacts, dt, step, max_overlap, both) };
+            return unsafe {
+                evaluate::<SUB_MODELS>(discs, pairs, contacts, dt, step, max_overlap, both)
+            };
         }
         let mut found = Findings::default();
         let mut from = 0;
@@ -230,7 +240,8 @@ impl Part<'_> {
             let to = (mark.contact as usize).min(pairs.len());
             let (p, c) = (&pairs[from..to], &mut contacts[from..to]);
             let both = unsafe { block.onto_both() };
-            found = found.then(unsafe { evaluate(discs, p, c, dt, step, max_overlap, both) });
+            found = found
+                .then(unsafe { evaluate::<SUB_MODELS>(discs, p, c, dt, step, max_overlap, both) });
             if to == pairs.len() {
                 break;
             }
@@ -241,7 +252,9 @@ impl Part<'_> {
                 }
             };
             let (p, c) = (&pairs[to..=to], &mut contacts[to..=to]);
-            found = found.then(unsafe { evaluate(discs, p, c, dt, step, max_overlap, marked) });
+            found = found.then(unsafe {
+                evaluate::<SUB_MODELS>(discs, p, c, dt, step, max_overlap, marked)
+            });
             from = to + 1;
         }
         found
@@ -456,7 +469,7 @@ impl Layout {
 /// # Safety
 /// Every pair's discs index `discs`.
 #[inline(always)]
-unsafe fn evaluate(
+unsafe fn evaluate<const SUB_MODELS: bool>(
     discs: &[Disc],
     pairs: &[Pair],
     contacts: &mut [Contact],
@@ -486,26 +499,35 @@ unsafe fn evaluate(
             continue;
         }
         let g = s.geometry(a, b);
-        let f = law::evaluate(c, &g, dt, step);
+        let f = law::evaluate_with::<SUB_MODELS>(c, &g, dt, step);
         if let Some(mode) = f.broke {
             found.breaks.record(mode);
         }
         if f.formed {
             found.breaks.formed += 1;
         }
-        emit(pair, pair_force(&g, &f));
+        emit(pair, pair_force::<SUB_MODELS>(&g, &f));
     }
     found
 }
 
 /// What a contact's forces put on its two bodies, or `None` for a gap or a contact carrying
-/// nothing, which adds nothing. The rolling moment turns B by `M_r` and A by `−M_r`.
+/// nothing, which adds nothing. With `ROLLING`, the rolling moment turns B by `M_r` and A by
+/// `−M_r` (a contact of a law without it has none).
 #[inline(always)]
-pub fn pair_force(g: &ContactGeometry, f: &ContactForce) -> Option<PairForce> {
-    (f.normal != 0.0 || f.shear != 0.0).then(|| PairForce {
-        force: g.normal * f.normal + perp(g.normal) * f.shear,
-        torque_a: g.arm_a * f.shear + f.moment,
-        torque_b: g.arm_b * f.shear - f.moment,
+pub fn pair_force<const ROLLING: bool>(g: &ContactGeometry, f: &ContactForce) -> Option<PairForce> {
+    let (torque_a, torque_b) = (g.arm_a * f.shear, g.arm_b * f.shear);
+    (f.normal != 0.0 || f.shear != 0.0).then(|| match ROLLING {
+        true => PairForce {
+            force: g.normal * f.normal + perp(g.normal) * f.shear,
+            torque_a: torque_a + f.moment,
+            torque_b: torque_b - f.moment,
+        },
+        false => PairForce {
+            force: g.normal * f.normal + perp(g.normal) * f.shear,
+            torque_a,
+            torque_b,
+        },
     })
 }
 
@@ -531,7 +553,9 @@ pub fn wall_pass(
             law::release(c);
             continue;
         };
-        let Some(p) = pair_force(&g, &law::evaluate(c, &g, dt, step)) else {
+        // Walls neither bond nor resist rolling.
+        let f = law::evaluate_with::<false>(c, &g, dt, step);
+        let Some(p) = pair_force::<false>(&g, &f) else {
             continue;
         };
         p.onto_b(&mut forces[j]);

@@ -84,9 +84,10 @@ fn carrying(
         forces[k].force += push;
         forces[k + 1].force += push;
         let g = geometry::disc_disc(a, b);
-        let f = law::evaluate(link, &g, dt, step);
+        // A link's bond has no friction and its discs no rolling resistance.
+        let f = law::evaluate_with::<false>(link, &g, dt, step);
         broke += usize::from(f.broke.is_some());
-        if let Some(pf) = pair_force(&g, &f) {
+        if let Some(pf) = pair_force::<false>(&g, &f) {
             pf.onto_a(&mut forces[k]);
             pf.onto_b(&mut forces[k + 1]);
         }

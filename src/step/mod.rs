@@ -188,6 +188,7 @@ impl StepPipeline {
             dt,
             step,
             params.max_overlap_ratio,
+            law::sub_models(&params.law),
         );
         watch.lap(|t| &mut t.disc_contacts);
         forces::wall_pass(

@@ -97,7 +97,6 @@ pub enum Bond {
         /// Shear strength as a force \[N\].
         shear: f64,
         /// Growth of the shear strength with compression, `tan φ_b`.
-        #[serde(default)]
         friction: f64,
     },
     /// An intact contact bond.
@@ -111,7 +110,6 @@ pub enum Bond {
         shear: f64,
         /// Growth of the shear strength with compression, `tan φ_b`: the bond fails in shear
         /// at `shear + friction · F_n`.
-        #[serde(default)]
         friction: f64,
     },
     /// A bond that broke, with how and at which step.
@@ -143,13 +141,10 @@ pub struct Contact {
     /// Bond state.
     pub bond: Bond,
     /// Rolling stiffness `k_r` [N m/rad] (0: free rolling).
-    #[serde(default)]
     pub kr: f64,
     /// Rolling limit per unit normal force, `μ_r R̄` \[m\].
-    #[serde(default)]
     pub roll_arm: f64,
     /// Rolling moment on B \[N m\] (its opposite on A), the incremental history.
-    #[serde(default)]
     pub moment: f64,
 }
 

@@ -108,13 +108,34 @@ pub fn release(c: &mut Contact) {
     c.moment = 0.0;
 }
 
-/// Advances one contact by `dt` and returns the forces on B (SPEC §2).
+/// Whether a contact under `law` may use a sub-model (rolling resistance or a Mohr–Coulomb
+/// bond): the passes then take the law with them ([`evaluate_with`]`::<true>`), and the
+/// paper's law skips their tests.
+pub fn sub_models(law: &ContactLaw) -> bool {
+    law.rolling.is_some() || law.bond_friction != 0.0
+}
+
+/// Advances one contact by `dt` and returns the forces on B (SPEC §2), every sub-model
+/// included.
 #[inline(always)]
 pub fn evaluate(c: &mut Contact, g: &ContactGeometry, dt: f64, step: u64) -> ContactForce {
+    evaluate_with::<true>(c, g, dt, step)
+}
+
+/// [`evaluate`], with the sub-models' tests compiled in only when `SUB_MODELS`: a contact
+/// without rolling stiffness or bond friction gets the same forces either way, so a pass
+/// whose law has neither ([`sub_models`]) skips them.
+#[inline(always)]
+pub fn evaluate_with<const SUB_MODELS: bool>(
+    c: &mut Contact,
+    g: &ContactGeometry,
+    dt: f64,
+    step: u64,
+) -> ContactForce {
     let formed = born(c, g.overlap);
-    let mut f = springs(c, g, dt, step);
+    let mut f = springs::<SUB_MODELS>(c, g, dt, step);
     f.formed = formed;
-    if c.kr != 0.0 {
+    if SUB_MODELS && c.kr != 0.0 {
         f.moment = rolling::moment(c, g.spin, dt);
     }
     f
@@ -147,7 +168,12 @@ fn born(c: &mut Contact, overlap: f64) -> bool {
 
 /// The contact's springs, bonded or plain, advanced by `dt` (SPEC §2).
 #[inline(always)]
-fn springs(c: &mut Contact, g: &ContactGeometry, dt: f64, step: u64) -> ContactForce {
+fn springs<const SUB_MODELS: bool>(
+    c: &mut Contact,
+    g: &ContactGeometry,
+    dt: f64,
+    step: u64,
+) -> ContactForce {
     let trial_shear = c.force_s - c.ks * g.sliding_speed * dt;
     let Bond::Intact {
         gap0,
@@ -160,7 +186,10 @@ fn springs(c: &mut Contact, g: &ContactGeometry, dt: f64, step: u64) -> ContactF
     };
     // A bond installed across a gap g0 is stress-free at that gap.
     let force_n = c.kn * (g.overlap + gap0);
-    let shear = contact_bond::shear_limit(shear, friction, force_n);
+    let shear = match SUB_MODELS {
+        true => contact_bond::shear_limit(shear, friction, force_n),
+        false => shear,
+    };
     match contact_bond::failure(force_n, trial_shear, tension, shear) {
         None => {
             c.force_n = force_n;
