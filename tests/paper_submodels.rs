@@ -50,3 +50,30 @@ fn rolling_resistance_lifts_the_unbonded_friction_angle() {
         "unbonded φ at μ_r 0, 0.1, 0.3: {steps:.1?}°"
     );
 }
+
+/// The study's combination (`sec5_submodels`: μ_r 0.1, φ_b 20°, cv 0.3) meets, on this
+/// specimen too, the two targets it meets in the `--quick` study: the unbonded φ in the 25–35°
+/// of compacted loess (there 27.3°), and c falling with the bond rate (there 425, 78, 20.5 kPa
+/// at BR 1, 0.6, 0.2). The unbonded c is left out: on this quarter-size specimen it comes
+/// within 0.1 kPa of BR 0.2's, where the study's is 3.1 against 20.5 kPa. The study's third
+/// measure, φ at BR 1 beside φ at BR 0.2, is not checked here: the halved box puts the paper's
+/// law at 26° for BR 1, where the study's specimen gives 12°, so it does not carry that claim.
+#[test]
+fn the_combination_meets_its_targets_on_a_reduced_specimen() {
+    let combination = [
+        "rolling=Linear(mu_r: 0.1)",
+        "shear_strength=MohrCoulomb(phi_b_deg: 20.0)",
+        "strength_scatter=Normal(cv: 0.3)",
+    ];
+    let rows = mohr_coulomb(&combination, &[1.0, 0.6, 0.2, 0.0]);
+    let c: Vec<f64> = rows[..3].iter().map(|r| r.1).collect();
+    assert!(
+        c.windows(2).all(|w| w[0] > w[1]),
+        "c at BR 1, 0.6, 0.2 with the combination: {c:.1?} kPa"
+    );
+    let unbonded = rows[3].2;
+    assert!(
+        (25.0..=35.0).contains(&unbonded),
+        "unbonded φ with the combination: {unbonded:.1}°"
+    );
+}
