@@ -66,8 +66,10 @@ pub fn resolve_key(scene: &Scene, key: &str, path: &Path) -> Result<String> {
 /// `MohrCoulomb(phi_b_deg: 20.0)` or `Membrane((...))`, and goes into the tree as serde
 /// writes one there; `None` is an option's, unless the slot holds a unit variant.
 fn parse_value(text: &str, current: &Value) -> std::result::Result<Value, String> {
+    // A variant's name is capitalised; `NaN` is a number, and refused below.
     if let Some(word) = identifier(text)
-        && !matches!(word, "true" | "false")
+        && word.starts_with(|c: char| c.is_ascii_uppercase())
+        && ron::from_str::<f64>(word).is_err()
         && (word != "None" || holds_variant(current))
     {
         return Ok(Value::String(word.into()));
