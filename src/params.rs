@@ -167,6 +167,31 @@ pub struct ContactLaw {
     pub scatter: StrengthScatter,
 }
 
+impl ContactLaw {
+    /// The paper's law of these springs, friction and bond strengths \[Pa\]: no dashpots,
+    /// no sub-models, no bonds born later.
+    pub fn linear_contact_bond(
+        stiffness: StiffnessModel,
+        fric: f64,
+        cb_tens: f64,
+        cb_shears: f64,
+    ) -> Self {
+        ContactLaw {
+            stiffness,
+            fric,
+            cb_tens,
+            cb_shears,
+            viscous_normal: 0.0,
+            viscous_shear: 0.0,
+            normal_gamma: 0.0,
+            bond_new_contacts: false,
+            rolling: None,
+            bond_friction: 0.0,
+            scatter: StrengthScatter::None,
+        }
+    }
+}
+
 /// Rolling resistance (PFC's `rrlinear`, SPEC §2): a moment spring `k_r = kr_ratio · ks R̄²`
 /// limited by `μ_r R̄ F_n`, with `R̄ = R_A R_B / (R_A + R_B)`.
 #[derive(Debug, Clone, Copy, PartialEq)]

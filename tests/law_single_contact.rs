@@ -4,7 +4,7 @@
 mod common;
 
 use loess_dem::math::Vec2;
-use loess_dem::params::{ContactLaw, StiffnessModel, StrengthScatter};
+use loess_dem::params::{ContactLaw, StiffnessModel};
 use loess_dem::step::geometry;
 use loess_dem::step::law::{self, linear};
 use loess_dem::world::contacts::{Bond, BreakMode, Contact};
@@ -17,22 +17,15 @@ const RB: f64 = 0.6e-3;
 const DT: f64 = 1.0e-7;
 
 fn law() -> ContactLaw {
-    ContactLaw {
-        stiffness: StiffnessModel::Deformability {
+    ContactLaw::linear_contact_bond(
+        StiffnessModel::Deformability {
             emod: EMOD,
             kratio: KRATIO,
         },
-        fric: 0.5,
-        cb_tens: 500.0e3,
-        cb_shears: 400.0e3,
-        viscous_normal: 0.0,
-        viscous_shear: 0.0,
-        normal_gamma: 0.0,
-        bond_new_contacts: false,
-        rolling: None,
-        bond_friction: 0.0,
-        scatter: StrengthScatter::None,
-    }
+        0.5,
+        500.0e3,
+        400.0e3,
+    )
 }
 
 /// Two discs with centres `gap + RA + RB` apart along x (negative gap = overlap).

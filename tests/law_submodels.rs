@@ -19,22 +19,15 @@ const DT: f64 = 1.0e-7;
 const DENSITY: f64 = 2716.0;
 
 fn law() -> ContactLaw {
-    ContactLaw {
-        stiffness: StiffnessModel::Deformability {
+    ContactLaw::linear_contact_bond(
+        StiffnessModel::Deformability {
             emod: 5.0e8,
             kratio: 3.0,
         },
-        fric: 0.5,
-        cb_tens: 500.0e3,
-        cb_shears: 400.0e3,
-        viscous_normal: 0.0,
-        viscous_shear: 0.0,
-        normal_gamma: 0.0,
-        bond_new_contacts: false,
-        rolling: None,
-        bond_friction: 0.0,
-        scatter: StrengthScatter::None,
-    }
+        0.5,
+        500.0e3,
+        400.0e3,
+    )
 }
 
 /// Two discs of radii `ra`, `rb` overlapping by `overlap` along x.

@@ -3,7 +3,7 @@
 
 mod common;
 use loess_dem::math::Vec2;
-use loess_dem::params::{ContactLaw, StiffnessModel, StrengthScatter};
+use loess_dem::params::{ContactLaw, StiffnessModel};
 use loess_dem::step::{geometry, law, neighbours};
 use loess_dem::world::contacts::Bond;
 use loess_dem::world::discs::Disc;
@@ -28,22 +28,15 @@ fn motion_and_growth_add_up_against_the_skin() {
 
 #[test]
 fn a_pair_bonded_across_a_gap_spinning_rigidly_has_no_shear() {
-    let law = ContactLaw {
-        stiffness: StiffnessModel::Deformability {
+    let law = ContactLaw::linear_contact_bond(
+        StiffnessModel::Deformability {
             emod: 5e8,
             kratio: 3.0,
         },
-        fric: 0.5,
-        cb_tens: 1e12,
-        cb_shears: 1e12,
-        viscous_normal: 0.0,
-        viscous_shear: 0.0,
-        normal_gamma: 0.0,
-        bond_new_contacts: false,
-        rolling: None,
-        bond_friction: 0.0,
-        scatter: StrengthScatter::None,
-    };
+        0.5,
+        1e12,
+        1e12,
+    );
     let (r, gap, omega) = (0.5e-3, 0.1 * 0.5e-3, 100.0);
     let mut a = Disc::new(Vec2::zeros(), r, 2716.0);
     let mut b = Disc::new(Vec2::new(2.0 * r + gap, 0.0), r, 2716.0);

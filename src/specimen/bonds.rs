@@ -11,8 +11,9 @@ use rand::seq::SliceRandom;
 /// (the contacts at the end of genesis), chosen uniformly with the world's random stream;
 /// each is stress-free as it stands, or, in the absolute mode, referred to zero overlap.
 /// Unbonded contacts keep their force. With `new_contacts`, every listed grain pair that is
-/// not a candidate gets a [`Bond::Ready`]: it is born bonded when it touches. The world's
-/// contact table must already hold every pair within `gap`. Returns the bond counts.
+/// not a candidate gets a [`Bond::Ready`](crate::world::contacts::Bond::Ready): it is born
+/// bonded when it touches. The world's contact table must already hold every pair within
+/// `gap`. Returns the bond counts.
 pub fn install(
     world: &mut World,
     law: &ContactLaw,
