@@ -250,7 +250,8 @@ fn print(paper: &Table, ran: &[(Variant, Outcome)]) {
                 } else {
                     &row.curves
                 },
-                fmt(row.strain_at_peak.map(|s| 100.0 * s), 2).replace('—', "— ") + " %",
+                row.strain_at_peak
+                    .map_or("—".into(), |s| format!("{:.2} %", 100.0 * s)),
             );
         }
     }
