@@ -19,7 +19,7 @@ pub fn draw(scatter: &StrengthScatter, pair: Pair, tension: f64, shear: f64) -> 
             let normal = Normal::new(1.0, cv).expect("validated: cv is finite and ≥ 0");
             let mut rng = stream(seed, pair);
             // Redrawn below zero: a strength is positive (3.3 deviations away at cv 0.3,
-            // so the mean moves by less than 10⁻⁴).
+            // which raises the mean by 5 · 10⁻⁴).
             let mut positive = || loop {
                 let f = normal.sample(&mut rng);
                 if f > 0.0 {
