@@ -136,7 +136,8 @@ pub enum StiffnessModel {
     },
 }
 
-/// The contact law's slots (SPEC §2): stiffness, friction, bond strengths, dashpots.
+/// The contact law's slots (SPEC §2): stiffness, friction, bond strengths, dashpots, and the
+/// sub-models beyond the paper.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ContactLaw {
     /// Spring stiffness model.
@@ -192,8 +193,8 @@ impl ContactLaw {
     }
 }
 
-/// Rolling resistance (PFC's `rrlinear`, SPEC §2): a moment spring `k_r = kr_ratio · ks R̄²`
-/// limited by `μ_r R̄ F_n`, with `R̄ = R_A R_B / (R_A + R_B)`.
+/// Rolling resistance (PFC's `rrlinear`; docs/scene.md, Sub-models): a moment spring
+/// `k_r = kr_ratio · ks R̄²` limited by `μ_r R̄ F_n`, with `R̄ = R_A R_B / (R_A + R_B)`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Rolling {
     /// Rolling friction coefficient μ_r.
@@ -203,7 +204,7 @@ pub struct Rolling {
 }
 
 /// The scatter of bond strengths: each bond's drawn from a seeded distribution whose mean is
-/// the scene's strength (SPEC §2).
+/// the scene's strength (docs/scene.md, Sub-models).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum StrengthScatter {
     /// Every bond has the scene's strengths.

@@ -1,5 +1,5 @@
-//! Rolling resistance between grains (PFC's `rrlinear`, SPEC §2): a moment spring on the
-//! relative rotation, capped like Coulomb friction.
+//! Rolling resistance between grains (PFC's `rrlinear`; docs/scene.md, Sub-models): a moment
+//! spring on the relative rotation, capped like Coulomb friction.
 
 use super::coulomb;
 use crate::params::Rolling;

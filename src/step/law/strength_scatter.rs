@@ -1,8 +1,9 @@
-//! Scatter of bond strengths (SPEC §2): each bond's tensile and shear strengths are the
-//! scene's times two independent factors of mean 1, drawn from a seeded distribution so that
-//! bonds fail one by one rather than all at one stress. A bond's draws come from its own
-//! ChaCha8 stream, numbered by its pair, so they depend on neither the order in which bonds
-//! are made nor the world's random stream (stream 0, which no pair numbers).
+//! Scatter of bond strengths (docs/scene.md, Sub-models): each bond's tensile and shear
+//! strengths are the scene's times two independent factors of mean 1, drawn from a seeded
+//! distribution so that bonds fail one by one rather than all at one stress. A bond's draws
+//! come from its own ChaCha8 stream, numbered by its pair, so they depend on neither the
+//! order in which bonds are made nor the world's random stream (stream 0, which no pair
+//! numbers).
 
 use crate::params::StrengthScatter;
 use crate::world::contacts::Pair;
