@@ -89,8 +89,7 @@ fn run() -> loess_dem::Result<()> {
         let sp = step_params(&params, start_world.discs.mean_grain_radius());
         // The test's law on every record, as a test's start puts it (genesis packs with the
         // plain law).
-        let radii: Vec<f64> = start_world.discs.discs.iter().map(|d| d.radius).collect();
-        pairing::rebuild(&mut start_world, &params.law, &sp.kinds, &radii);
+        pairing::restamp(&mut start_world, &params.law, &sp.kinds);
         let mut first: Option<Vec<Disc>> = None;
         for &n in &threads {
             let pool = loess_dem::job::thread_pool(Some(n), &path)?;

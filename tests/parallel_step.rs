@@ -43,8 +43,7 @@ fn check_threads(edit: impl FnOnce(&mut loess_dem::scene::Scene)) {
         top_only: false,
     };
     let sp = loess_dem::protocol::step_params(&params, start.discs.mean_grain_radius());
-    let radii: Vec<f64> = start.discs.discs.iter().map(|d| d.radius).collect();
-    pairing::rebuild(&mut start, &params.law, &sp.kinds, &radii);
+    pairing::restamp(&mut start, &params.law, &sp.kinds);
     let run = |threads: usize| {
         let pool = job::thread_pool(Some(threads), path).unwrap();
         let mut world = start.clone();

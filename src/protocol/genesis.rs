@@ -639,7 +639,6 @@ fn settle_properties(world: &mut World, params: &Params, kinds: &PairKinds) {
             ..Disc::new(d.pos, d.radius, density)
         };
     }
-    let radii: Vec<f64> = world.discs.discs.iter().map(|d| d.radius).collect();
-    pairing::rebuild(world, &params.law, kinds, &radii);
+    pairing::restamp(world, &params.law, kinds);
     world.clock.dt = 0.0; // masses changed: the next step sets a new time step
 }

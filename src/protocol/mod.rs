@@ -396,8 +396,7 @@ fn set_boundaries(world: &mut World, confining: f64, params: &Params) -> Lateral
     }
     // The test's law replaces the generation's on the existing records too: its friction,
     // and the rolling resistance genesis packs without.
-    let radii: Vec<f64> = world.discs.discs.iter().map(|d| d.radius).collect();
-    pairing::rebuild(world, &params.law, &pair_kinds(params), &radii);
+    pairing::restamp(world, &params.law, &pair_kinds(params));
     // New bodies: the next step rebuilds the neighbour lists and sets a new time step.
     world.verlet.disc_ref.clear();
     world.clock.dt = 0.0;

@@ -516,18 +516,17 @@ unsafe fn evaluate<const SUB_MODELS: bool>(
 /// `−M_r` (a contact of a law without it has none).
 #[inline(always)]
 pub fn pair_force<const ROLLING: bool>(g: &ContactGeometry, f: &ContactForce) -> Option<PairForce> {
-    let (torque_a, torque_b) = (g.arm_a * f.shear, g.arm_b * f.shear);
-    (f.normal != 0.0 || f.shear != 0.0).then(|| match ROLLING {
-        true => PairForce {
-            force: g.normal * f.normal + perp(g.normal) * f.shear,
-            torque_a: torque_a + f.moment,
-            torque_b: torque_b - f.moment,
-        },
-        false => PairForce {
+    (f.normal != 0.0 || f.shear != 0.0).then(|| {
+        let (mut torque_a, mut torque_b) = (g.arm_a * f.shear, g.arm_b * f.shear);
+        if ROLLING {
+            torque_a += f.moment;
+            torque_b -= f.moment;
+        }
+        PairForce {
             force: g.normal * f.normal + perp(g.normal) * f.shear,
             torque_a,
             torque_b,
-        },
+        }
     })
 }
 

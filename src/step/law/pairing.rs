@@ -105,6 +105,13 @@ pub fn set_friction(world: &mut World, kinds: &PairKinds) {
     }
 }
 
+/// Remakes every record's properties with the discs as they are (their radii and masses),
+/// keeping the history: [`rebuild`] at the current radii, to put a stage's law on them.
+pub fn restamp(world: &mut World, law: &ContactLaw, kinds: &PairKinds) {
+    let radii: Vec<f64> = world.discs.discs.iter().map(|d| d.radius).collect();
+    rebuild(world, law, kinds, &radii);
+}
+
 /// Remakes every record's properties with the discs at `radii` (one per disc) and their
 /// current masses, keeping the history (forces, moment, bond): when a record is made depends
 /// on the skin, so records made before and after a change of the radii must be made alike.
