@@ -5,7 +5,7 @@
 
 use clap::Parser;
 use loess_dem::error::Result;
-use loess_dem::job::checkpoint;
+use loess_dem::store;
 use loess_dem::output::vtk::Series;
 use loess_dem::protocol::{self, TestCheckpoint, TestState};
 use loess_dem::scene::{Scene, overrides, validate};
@@ -47,8 +47,8 @@ fn run(args: &Args) -> Result<()> {
         }
         Ok(t.elapsed().as_secs_f64() / args.repeat as f64)
     };
-    let write = timed(&mut || checkpoint::write(&file, &ron, &saved))?;
-    let read = timed(&mut || checkpoint::read::<TestCheckpoint>(&file, &ron).map(|_| ()))?;
+    let write = timed(&mut || store::write(&file, &ron, &saved))?;
+    let read = timed(&mut || store::read::<TestCheckpoint>(&file, &ron).map(|_| ()))?;
     let bytes = std::fs::metadata(&file)
         .map_err(|e| loess_dem::Error::io(&file, e))?
         .len();

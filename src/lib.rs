@@ -31,6 +31,7 @@ pub mod records;
 pub mod scene;
 pub mod specimen;
 pub mod step;
+pub mod store;
 pub mod sweep;
 pub mod units;
 pub mod world;

@@ -290,28 +290,28 @@ fn a_sweep_with_checkpoints_killed_outright_resumes_to_the_uninterrupted_cases()
 fn a_checkpoint_of_another_scene_or_build_is_refused() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("x.bin");
-    loess_dem::job::checkpoint::write(&path, "Scene(seed: 1)", &42u32).unwrap();
+    loess_dem::store::write(&path, "Scene(seed: 1)", &42u32).unwrap();
     assert_eq!(
-        loess_dem::job::checkpoint::read::<u32>(&path, "Scene(seed: 1)").unwrap(),
+        loess_dem::store::read::<u32>(&path, "Scene(seed: 1)").unwrap(),
         42
     );
-    let e = loess_dem::job::checkpoint::read::<u32>(&path, "Scene(seed: 2)")
+    let e = loess_dem::store::read::<u32>(&path, "Scene(seed: 2)")
         .unwrap_err()
         .to_string();
     assert!(e.contains("another scene"), "{e}");
     std::fs::write(&path, b"not a checkpoint").unwrap();
-    assert!(loess_dem::job::checkpoint::read::<u32>(&path, "Scene(seed: 1)").is_err());
+    assert!(loess_dem::store::read::<u32>(&path, "Scene(seed: 1)").is_err());
     // The header of the same version and format from a build of other source code.
     let header = (
         env!("CARGO_PKG_VERSION"),
-        loess_dem::job::checkpoint::FORMAT,
+        loess_dem::store::FORMAT,
         "Scene(seed: 1)",
         "0123456789abcdef",
     );
     let mut bytes = postcard::to_stdvec(&header).unwrap();
     bytes.extend(postcard::to_stdvec(&42u32).unwrap());
     std::fs::write(&path, bytes).unwrap();
-    let e = loess_dem::job::checkpoint::read::<u32>(&path, "Scene(seed: 1)")
+    let e = loess_dem::store::read::<u32>(&path, "Scene(seed: 1)")
         .unwrap_err()
         .to_string();
     assert!(e.contains("other code"), "{e}");
@@ -352,7 +352,7 @@ fn sigterm_during_genesis_stops_the_run_at_once() {
 /// older than `STALE_WRITE`, and leaves a fresh one (a writer at work) and the packings.
 #[test]
 fn a_packing_store_removes_what_killed_writers_left() {
-    use loess_dem::job::checkpoint::STALE_WRITE;
+    use loess_dem::store::STALE_WRITE;
     let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("stale_store");
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();

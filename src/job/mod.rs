@@ -18,6 +18,7 @@ use crate::protocol::{
 };
 use crate::records::Record;
 use crate::scene::{Scene, validate};
+use crate::store;
 use crate::units::to_kpa;
 use crate::world::World;
 use rayon::prelude::*;
@@ -307,7 +308,7 @@ impl Saved {
         };
         let specimen = match specimen_file.exists() {
             true => {
-                let s: checkpoint::SpecimenCheckpoint = checkpoint::read(&specimen_file, &ron)?;
+                let s: checkpoint::SpecimenCheckpoint = store::read(&specimen_file, &ron)?;
                 consistent(&specimen_file, &s.world)?;
                 Some(s)
             }
@@ -317,7 +318,7 @@ impl Saved {
         for &s3 in &params.protocol.confining {
             let path = checkpoint::test_path(out, s3);
             if path.exists() {
-                let test: TestCheckpoint = checkpoint::read(&path, &ron)?;
+                let test: TestCheckpoint = store::read(&path, &ron)?;
                 if let TestCheckpoint::Running(state) = &test {
                     consistent(&path, &state.world)?;
                 }
@@ -786,7 +787,7 @@ impl<'a> JobObserver<'a> {
             .unwrap_or_else(|e| e.into_inner());
         if !*saved {
             let path = checkpoint::specimen_path(self.job.out);
-            checkpoint::write(&path, self.job.scene, specimen)?;
+            store::write(&path, self.job.scene, specimen)?;
             *saved = true;
         }
         Ok(())
@@ -795,7 +796,7 @@ impl<'a> JobObserver<'a> {
     /// Writes a test's checkpoint.
     fn save(&self, state: &TestCheckpoint) -> Result<()> {
         let path = checkpoint::test_path(self.job.out, state.confining());
-        checkpoint::write(&path, self.job.scene, state)
+        store::write(&path, self.job.scene, state)
     }
 }
 

@@ -5,8 +5,8 @@
 
 use super::{Monitor, StopReason, genesis, pack};
 use crate::error::{Error, Result};
-use crate::job::checkpoint;
 use crate::params::{NumericsParams, Params};
+use crate::store;
 use crate::world::World;
 use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
@@ -44,11 +44,11 @@ type PackingSlot = Mutex<Option<Arc<Packing>>>;
 impl Packings {
     /// Packings that are also kept in `dir` (created if missing), one file per genesis, and
     /// taken from there by any later run of a build of the same source
-    /// ([`checkpoint::BUILD`]) that asks for the same genesis: the packing then has the bits
+    /// ([`store::BUILD`]) that asks for the same genesis: the packing then has the bits
     /// the genesis would give. A file of another build or another genesis is made again and
     /// replaced. Imported particle lists are only settled, and not stored. The temporary
     /// files of writers killed before their rename are removed
-    /// ([`checkpoint::remove_stale_writes`]).
+    /// ([`store::remove_stale_writes`]).
     pub fn stored(dir: impl Into<PathBuf>) -> Result<Packings> {
         let dir = dir.into();
         std::fs::create_dir_all(&dir).map_err(|e| Error::Invalid {
@@ -56,7 +56,7 @@ impl Packings {
             field: "--packings".into(),
             reason: format!("a packing store needs a folder it can make and write ({e})"),
         })?;
-        checkpoint::remove_stale_writes(&dir);
+        store::remove_stale_writes(&dir);
         Ok(Packings {
             store: Some(dir),
             ..Packings::default()
@@ -144,7 +144,7 @@ impl Packings {
         }
         let file = self.file(params, &key);
         // A missing file, or one of another build or genesis, or damaged, is made again.
-        let read = |f: &Path| checkpoint::read::<Packing>(f, &key).ok();
+        let read = |f: &Path| store::read::<Packing>(f, &key).ok();
         let made = match (file.as_deref().and_then(read)).filter(|p| p.world.check_tables().is_ok())
         {
             Some(stored) => Packing {
@@ -155,7 +155,7 @@ impl Packings {
                 let made = pack(params, monitor)?;
                 // A store that cannot take the packing (full, read-only) costs later runs a
                 // genesis, not this one its packing.
-                if let Some(Err(e)) = file.map(|f| checkpoint::write(&f, &key, &made)) {
+                if let Some(Err(e)) = file.map(|f| store::write(&f, &key, &made)) {
                     log::warn!("the packing store kept nothing: {e}");
                 }
                 made
