@@ -1,8 +1,9 @@
 //! Checked parameters in SI units: what the engine reads. Built once from a scene by
-//! [`crate::scene::validate`]; plain data with public fields.
+//! [`crate::scene::validate`]; plain data with public fields. The scene names the kinds that
+//! need no checking ([`TestKind`], [`Output`]) from here, so that the engine reads no scene type.
 
 use crate::math::Vec2;
-use crate::scene::{Output, TestKind};
+use serde::{Deserialize, Serialize};
 
 /// Everything a run needs, checked and in SI units.
 #[derive(Debug, Clone)]
@@ -344,4 +345,52 @@ pub struct NumericsParams {
     pub max_overlap_ratio: f64,
     /// Local damping coefficient α of the integrator (SPEC §2).
     pub local_damping: f64,
+}
+
+/// Kind of laboratory test.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum TestKind {
+    /// Biaxial compression at each confining pressure.
+    Biaxial,
+    /// Oedometer (K0) compression: fixed lateral walls, the top platen moving down.
+    Oedometer,
+}
+
+/// Which output files to write.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Output {
+    /// Write `curves.csv` (and its per-σ3 parts as the run goes).
+    pub curves: bool,
+    /// Write `specimen.csv`, the bonded specimen `x_m,y_m,radius_m` before consolidation.
+    pub specimen: bool,
+    /// Write ParaView frames of every test (`vtk/test_<σ3>kpa/series.pvd`); `None` writes none.
+    pub vtk: Option<VtkOutput>,
+}
+
+/// ParaView output: a frame at the start of each test, at the end of consolidation, every
+/// `every_strain` of shearing and at its end.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct VtkOutput {
+    /// Axial strain between two frames of the shearing.
+    pub every_strain: f64,
+}
+
+impl Default for VtkOutput {
+    fn default() -> Self {
+        VtkOutput {
+            every_strain: 0.005,
+        }
+    }
+}
+
+impl Default for Output {
+    fn default() -> Self {
+        Output {
+            curves: true,
+            specimen: false,
+            vtk: None,
+        }
+    }
 }

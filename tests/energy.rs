@@ -4,7 +4,7 @@
 mod common;
 use loess_dem::math::Vec2;
 use loess_dem::protocol::step_params;
-use loess_dem::step::{StepPipeline, law::linear};
+use loess_dem::step::{StepPipeline, law, law::linear};
 use loess_dem::world::World;
 use loess_dem::world::contacts::Bond;
 use loess_dem::world::discs::{Disc, DiscSet};
@@ -77,7 +77,7 @@ fn energies(local_damping: f64, steps: usize) -> Vec<f64> {
     for _ in 0..steps {
         pipeline.step(&mut world, &sp).unwrap();
         let now = world.kinetic_energy();
-        out.push(world.elastic_energy() + 0.5 * (kinetic + now));
+        out.push(law::stored_energy(&world) + 0.5 * (kinetic + now));
         kinetic = now;
     }
     out

@@ -63,6 +63,7 @@ pub fn fit(points: &[(f64, f64)]) -> Result<MohrCoulomb, String> {
     })
 }
 
-/// Smallest span of the confining pressures that a fit accepts \[kPa\] (the scene's pressures
-/// must differ by at least as much).
-pub const MIN_SPAN_KPA: f64 = crate::scene::validate::MIN_PRESSURE_GAP_KPA;
+/// Smallest span of the confining pressures that a fit accepts \[kPa\]: its slope is the
+/// strength difference over the pressure difference, noise over a smaller one (the scene's
+/// pressures must differ by at least as much).
+pub const MIN_SPAN_KPA: f64 = 1.0;

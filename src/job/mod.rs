@@ -599,7 +599,7 @@ fn analyse(
     let mut failed = Vec::new();
     let mut first_error = None;
     let mut finished = Vec::new();
-    let k0 = params.protocol.test == crate::scene::TestKind::Oedometer;
+    let k0 = params.protocol.test == crate::params::TestKind::Oedometer;
     for (&s3, run) in params.protocol.confining.iter().zip(runs) {
         match run {
             Ok((run, secs)) => {
@@ -628,8 +628,8 @@ fn analyse(
         .map(|t| (t.confining_kpa, t.sigma1_at_strength_kpa))
         .collect();
     let fit = match params.protocol.test {
-        crate::scene::TestKind::Biaxial => mohr_coulomb::fit(&points).map_err(Some),
-        crate::scene::TestKind::Oedometer => Err(None),
+        crate::params::TestKind::Biaxial => mohr_coulomb::fit(&points).map_err(Some),
+        crate::params::TestKind::Oedometer => Err(None),
     };
     let status = match (&first_error, interrupted) {
         (_, true) => Status::Interrupted,

@@ -8,7 +8,7 @@ use super::{CHECK_EVERY, StopReason, set_boundaries, test_step_params};
 use crate::error::{Error, Result};
 use crate::params::Params;
 use crate::records::Record;
-use crate::scene::TestKind;
+use crate::params::TestKind;
 use crate::step::StepPipeline;
 use crate::units::to_kpa;
 use crate::world::{LateralDrive, World};

@@ -10,6 +10,7 @@ pub mod overrides;
 pub mod validate;
 
 use crate::error::{Error, Result};
+pub use crate::params::{Output, TestKind, VtkOutput};
 use serde::{Deserialize, Deserializer, Serialize};
 use std::io::Read;
 use std::path::{Path, PathBuf};
@@ -623,15 +624,6 @@ pub enum PlatenMotion {
     Top,
 }
 
-/// Kind of laboratory test.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-pub enum TestKind {
-    /// Biaxial compression at each confining pressure.
-    Biaxial,
-    /// Oedometer (K0) compression: fixed lateral walls, the top platen moving down.
-    Oedometer,
-}
-
 /// Time integration and neighbour search.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -658,45 +650,6 @@ impl Default for Numerics {
             verlet_skin_ratio: 0.2,
             density_scaling: 1.0,
             max_overlap_ratio: 0.5,
-        }
-    }
-}
-
-/// Which output files to write.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct Output {
-    /// Write `curves.csv` (and its per-σ3 parts as the run goes).
-    pub curves: bool,
-    /// Write `specimen.csv`, the bonded specimen `x_m,y_m,radius_m` before consolidation.
-    pub specimen: bool,
-    /// Write ParaView frames of every test (`vtk/test_<σ3>kpa/series.pvd`); `None` writes none.
-    pub vtk: Option<VtkOutput>,
-}
-
-/// ParaView output: a frame at the start of each test, at the end of consolidation, every
-/// `every_strain` of shearing and at its end.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct VtkOutput {
-    /// Axial strain between two frames of the shearing.
-    pub every_strain: f64,
-}
-
-impl Default for VtkOutput {
-    fn default() -> Self {
-        VtkOutput {
-            every_strain: 0.005,
-        }
-    }
-}
-
-impl Default for Output {
-    fn default() -> Self {
-        Output {
-            curves: true,
-            specimen: false,
-            vtk: None,
         }
     }
 }

@@ -12,10 +12,9 @@ use crate::specimen::porosity;
 use crate::units::{KPA, MM, WATER_DENSITY};
 use std::path::Path;
 
-/// Smallest difference between two confining pressures \[kPa\]: closer ones make the
-/// Mohr–Coulomb fit ill-conditioned (its slope is the strength difference over the pressure
-/// difference).
-pub const MIN_PRESSURE_GAP_KPA: f64 = 1.0;
+/// Smallest difference between two confining pressures \[kPa\]: the Mohr–Coulomb fit's
+/// smallest span, below which it is ill-conditioned.
+pub const MIN_PRESSURE_GAP_KPA: f64 = crate::analysis::mohr_coulomb::MIN_SPAN_KPA;
 /// Most records of one test's curve (`final_strain / record_strain_interval`).
 pub const MAX_RECORDS: f64 = 1.0e5;
 /// Largest fraction of the smallest radius a platen or a servoed wall may move in one step.

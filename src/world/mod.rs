@@ -10,7 +10,6 @@ pub mod walls;
 
 use crate::math::Vec2;
 use crate::params::THICKNESS;
-use crate::step::law;
 use contacts::{BondCounts, Contact, ContactTable, DiscId, WallId};
 use discs::DiscSet;
 use membrane::Membrane;
@@ -280,17 +279,6 @@ impl World {
             .discs
             .iter()
             .map(|d| 0.5 * (d.mass * d.vel.norm_squared() + d.inertia * d.omega * d.omega))
-            .sum()
-    }
-
-    /// Elastic energy stored in the contacts \[J\] at the last step's forces, as the contact
-    /// law counts it ([`law::elastic_energy`]).
-    pub fn elastic_energy(&self) -> f64 {
-        self.contacts
-            .contacts()
-            .iter()
-            .chain(self.wall_contacts.contacts())
-            .map(law::elastic_energy)
             .sum()
     }
 

@@ -11,6 +11,7 @@ pub mod viscous;
 
 use crate::params::{ContactLaw, StiffnessModel, THICKNESS};
 use crate::step::geometry::ContactGeometry;
+use crate::world::World;
 use crate::world::contacts::{Bond, BreakMode, Contact};
 
 /// Forces on body B along the normal (positive pushes B away from A) and the tangent \[N\].
@@ -90,6 +91,15 @@ pub fn bar_modulus(law: &ContactLaw) -> f64 {
 pub fn elastic_energy(c: &Contact) -> f64 {
     let spring = |f: f64, k: f64| if k > 0.0 { f * f / (2.0 * k) } else { 0.0 };
     spring(c.force_n, c.kn) + spring(c.force_s, c.ks) + spring(c.moment, c.kr)
+}
+
+/// Elastic energy stored in every contact of `world` \[J\] at the last step's forces, as
+/// [`elastic_energy`] counts it.
+pub fn stored_energy(world: &World) -> f64 {
+    (world.contacts.contacts().iter())
+        .chain(world.wall_contacts.contacts())
+        .map(elastic_energy)
+        .sum()
 }
 
 /// Whether contact `c` can carry a force at `overlap`: bonded, or touching (or a state
