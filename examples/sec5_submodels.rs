@@ -21,7 +21,7 @@ mod common;
 use clap::Parser;
 use loess_dem::analysis::curves::CurveType;
 use loess_dem::error::{Error, Result};
-use loess_dem::job::Summary;
+use loess_dem::report::Summary;
 use loess_dem::paper::reference::{self, Table};
 use loess_dem::scene::{SweepMode, SweepParameter, overrides};
 use loess_dem::sweep::{CaseResult, SweepReport};

@@ -31,7 +31,6 @@
 
 use clap::Parser;
 use loess_dem::Result;
-use loess_dem::job::Summary;
 use loess_dem::output::plot::{self, Chart, Series, Style};
 use loess_dem::protocol::Packings;
 use loess_dem::scene::{Scene, overrides, validate};
@@ -308,7 +307,7 @@ fn one_case(
     threads: Option<usize>,
     packings: &Packings,
 ) -> Result<Run> {
-    let summary = match Summary::completed(dir, scene) {
+    let summary = match loess_dem::job::completed(dir, scene) {
         Some(s) => s,
         None => {
             let pool = loess_dem::job::thread_pool(threads, path)?;

@@ -5,6 +5,7 @@ use loess_dem::error::Result;
 use loess_dem::job::{self, JobOptions};
 use loess_dem::output::progress::Bars;
 use loess_dem::protocol::Packings;
+use loess_dem::report::Summary;
 use loess_dem::scene::{Scene, overrides, validate};
 use std::path::{Path, PathBuf};
 
@@ -454,7 +455,7 @@ pub fn exit_code(result: Result<()>) -> std::process::ExitCode {
 fn report(
     options: &JobOptions,
     quiet: bool,
-    job: impl FnOnce(&Bars) -> Result<job::Summary>,
+    job: impl FnOnce(&Bars) -> Result<Summary>,
 ) -> Result<()> {
     install_interrupt_handler();
     let bars = Bars::new(quiet);

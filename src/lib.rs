@@ -28,6 +28,7 @@ pub mod paper;
 pub mod params;
 pub mod protocol;
 pub mod records;
+pub mod report;
 pub mod scene;
 pub mod specimen;
 pub mod step;

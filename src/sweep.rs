@@ -9,6 +9,7 @@ use crate::error::{Error, Result};
 use crate::job;
 use crate::output;
 use crate::protocol::{Monitor, Packings};
+use crate::report::Summary;
 use crate::scene::{Scene, SweepMode, overrides, validate};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -332,7 +333,7 @@ pub fn completed(scene: &Scene, path: &Path, out: &Path) -> Result<SweepReport> 
     for case in all {
         let s = valid_case_scene(scene, &case, path)?;
         let folder = case.folder();
-        if let Some(summary) = job::Summary::completed(&out.join(&folder), &s) {
+        if let Some(summary) = job::completed(&out.join(&folder), &s) {
             let secs = summary.wall_seconds;
             done.push(CaseResult::from_run(case, folder, Ok(summary), secs));
         }
@@ -350,7 +351,7 @@ enum Earlier {
     /// Nothing of a run (or not a resume).
     Nothing,
     /// A completed run of the case's scene, kept.
-    Completed(Box<job::Summary>),
+    Completed(Box<Summary>),
     /// A run of the case's scene with a checkpoint, continued.
     Interrupted,
     /// A run of another scene (the sweep's scene changed since), cleared and run again.
@@ -363,7 +364,7 @@ impl Earlier {
             Earlier::Nothing
         } else if !job::ran(dir, scene) {
             Earlier::OtherScene
-        } else if let Some(done) = job::Summary::completed(dir, scene) {
+        } else if let Some(done) = job::completed(dir, scene) {
             Earlier::Completed(Box::new(done))
         } else if job::checkpoint::specimen_path(dir).exists() {
             Earlier::Interrupted
@@ -375,7 +376,7 @@ impl Earlier {
 
 impl CaseResult {
     /// The row of `case`, run into `folder` in `secs`, from the run's summary or its error.
-    pub fn from_run(case: Case, folder: String, result: Result<job::Summary>, secs: f64) -> Self {
+    pub fn from_run(case: Case, folder: String, result: Result<Summary>, secs: f64) -> Self {
         match result {
             Ok(s) => CaseResult {
                 case,

@@ -253,7 +253,7 @@ fn read_envelope(path: &Path) -> Result<Option<Envelope>> {
     if !path.exists() {
         return Ok(None);
     }
-    let summary = crate::job::Summary::read(path)?;
+    let summary = crate::report::Summary::read(path)?;
     Ok(summary.mohr_coulomb.map(|mc| Envelope {
         circles: summary
             .tests
