@@ -4,6 +4,7 @@
 //! curves into `out/k0_lammps/k0_lammps.{svg,png}`.
 //! `cargo run --release --example k0_lammps`
 
+use loess_dem::analysis::curves;
 use loess_dem::error::Result;
 use loess_dem::output::plot::{self, Chart, Series, Style};
 use loess_dem::paper::reference::Table;
@@ -46,8 +47,8 @@ fn run() -> Result<()> {
     ];
     let strain: Vec<f64> = records.iter().map(|r| r.axial_strain).collect();
     let at = |xs: &[f64], ys: &[f64], x: f64| {
-        let k = xs.partition_point(|&v| v < x).clamp(1, xs.len() - 1);
-        ys[k - 1] + (x - xs[k - 1]) / (xs[k] - xs[k - 1]) * (ys[k] - ys[k - 1])
+        let points: Vec<(f64, f64)> = xs.iter().copied().zip(ys.iter().copied()).collect();
+        curves::interpolate(&points, x, |&p| p)
     };
     let names = ["top", "bottom", "lateral"];
     println!(

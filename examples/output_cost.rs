@@ -5,10 +5,10 @@
 
 use clap::Parser;
 use loess_dem::error::Result;
-use loess_dem::store;
 use loess_dem::output::vtk::Series;
 use loess_dem::protocol::{self, TestCheckpoint, TestState};
 use loess_dem::scene::{Scene, overrides, validate};
+use loess_dem::store;
 use std::path::Path;
 use std::time::Instant;
 

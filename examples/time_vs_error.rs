@@ -31,6 +31,7 @@
 
 use clap::Parser;
 use loess_dem::Result;
+use loess_dem::analysis::curves;
 use loess_dem::output::plot::{self, Chart, Series, Style};
 use loess_dem::protocol::Packings;
 use loess_dem::scene::{Scene, overrides, validate};
@@ -350,11 +351,9 @@ fn curves(dir: &Path) -> Result<Curves> {
         .collect())
 }
 
-/// q at strain `e` on a curve of at least two points, by linear interpolation.
+/// q at strain `e` on a curve of `(ε, q)` points.
 fn at(curve: &[(f64, f64)], e: f64) -> f64 {
-    let k = curve.partition_point(|p| p.0 < e).clamp(1, curve.len() - 1);
-    let ((e0, q0), (e1, q1)) = (curve[k - 1], curve[k]);
-    q0 + (q1 - q0) * (e - e0) / (e1 - e0).max(1e-15)
+    curves::interpolate(curve, e, |&p| p)
 }
 
 /// RMS difference of two curves over the strain both reached, relative to the reference peak

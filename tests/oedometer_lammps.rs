@@ -3,6 +3,7 @@
 //! (`scenes/k0_lammps.ron`). Shortened to 0.5 % strain here; `examples/k0_lammps.rs` runs the
 //! whole 1 % and draws both curves.
 
+use loess_dem::analysis::curves;
 use loess_dem::records::Record;
 use loess_dem::scene::Scene;
 use std::path::Path;
@@ -26,12 +27,7 @@ fn lammps() -> Vec<(f64, [f64; 3])> {
 
 /// `curve` at `strain`, linear between its points.
 fn at(curve: &[(f64, [f64; 3])], strain: f64) -> [f64; 3] {
-    let k = curve
-        .partition_point(|p| p.0 < strain)
-        .clamp(1, curve.len() - 1);
-    let ((e0, a), (e1, b)) = (curve[k - 1], curve[k]);
-    let t = (strain - e0) / (e1 - e0);
-    [0, 1, 2].map(|j| a[j] + t * (b[j] - a[j]))
+    [0, 1, 2].map(|j| curves::interpolate(curve, strain, |p| (p.0, p.1[j])))
 }
 
 fn ours(records: &[Record]) -> Vec<(f64, [f64; 3])> {

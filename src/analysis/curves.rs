@@ -4,6 +4,25 @@ use super::fit_line;
 use crate::records::Record;
 use serde::{Deserialize, Serialize};
 
+/// `y` at `x` on the polyline through `points` (sorted by `x`, each read as `(x, y)` by `xy`):
+/// linear between two points, held at the first and the last; NaN on no points.
+pub fn interpolate<P>(points: &[P], x: f64, xy: impl Fn(&P) -> (f64, f64)) -> f64 {
+    let k = points.partition_point(|p| xy(p).0 < x);
+    match (
+        k.checked_sub(1).map(|j| xy(&points[j])),
+        points.get(k).map(&xy),
+    ) {
+        (Some((x0, y0)), Some((x1, y1))) => y0 + (x - x0) / (x1 - x0) * (y1 - y0),
+        (None, Some((_, y))) | (Some((_, y)), None) => y,
+        (None, None) => f64::NAN,
+    }
+}
+
+/// `value` of a test's records at axial strain `strain`, by [`interpolate`].
+pub fn at(records: &[Record], strain: f64, value: impl Fn(&Record) -> f64) -> f64 {
+    interpolate(records, strain, |r| (r.axial_strain, value(r)))
+}
+
 /// Shape of a stress–strain curve.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
@@ -80,5 +99,21 @@ pub fn modulus(records: &[Record], strength_kpa: f64, window: [f64; 2]) -> Optio
             let top = records.get(end.min(records.len() - 1))?;
             (top.axial_strain > 0.0).then(|| (top.deviatoric_kpa - q0) / top.axial_strain)
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::interpolate;
+
+    #[test]
+    fn interpolation_is_linear_inside_and_held_at_the_ends() {
+        let points = [(0.0, 1.0), (0.01, 3.0), (0.03, 2.0)];
+        let y = |x| interpolate(&points, x, |&p| p);
+        assert_eq!(y(0.005), 2.0);
+        assert!((y(0.02) - 2.5).abs() < 1e-12);
+        assert_eq!(y(0.01), 3.0);
+        assert_eq!((y(-1.0), y(1.0)), (1.0, 2.0));
+        assert!(interpolate(&[], 0.0, |&p: &(f64, f64)| p).is_nan());
     }
 }

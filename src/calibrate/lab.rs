@@ -1,6 +1,7 @@
 //! Laboratory stress–strain curves: the CSV a calibration fits, one curve per confining
 //! pressure and specimen (replicate specimens of one pressure are fitted together).
 
+use crate::analysis::curves;
 use crate::error::{Error, Result};
 use crate::protocol::Packings;
 use crate::records::Record;
@@ -62,7 +63,7 @@ impl LabCurve {
     /// A simulated test's curve sampled at this curve's strains: a replicate specimen that
     /// stands in for this one (linear between records, held past the last).
     pub fn resampled(&self, records: &[Record]) -> Self {
-        let at = |e: f64, value: fn(&Record) -> f64| super::misfit::at(records, e, value);
+        let at = |e: f64, value: fn(&Record) -> f64| curves::at(records, e, value);
         LabCurve {
             confining_kpa: self.confining_kpa,
             specimen: self.specimen.clone(),

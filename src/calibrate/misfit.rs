@@ -45,21 +45,6 @@ impl Default for Objective {
     }
 }
 
-/// A simulated quantity `value` at `strain`, linear between records (held at the last one
-/// past the end).
-pub(super) fn at(records: &[Record], strain: f64, value: impl Fn(&Record) -> f64) -> f64 {
-    let k = records.partition_point(|r| r.axial_strain < strain);
-    match (k.checked_sub(1).map(|j| &records[j]), records.get(k)) {
-        (Some(a), Some(b)) => {
-            let t = (strain - a.axial_strain) / (b.axial_strain - a.axial_strain);
-            value(a) + t * (value(b) - value(a))
-        }
-        (None, Some(b)) => value(b),
-        (Some(a), None) => value(a),
-        (None, None) => 0.0,
-    }
-}
-
 /// The root mean square of `sim − lab` over the lab points' strains.
 fn rms(
     records: &[Record],
@@ -68,7 +53,7 @@ fn rms(
 ) -> f64 {
     let (mut squares, mut n) = (0.0, 0usize);
     for (strain, measured) in lab {
-        squares += (at(records, strain, value) - measured).powi(2);
+        squares += (curves::at(records, strain, value) - measured).powi(2);
         n += 1;
     }
     (squares / n.max(1) as f64).sqrt()

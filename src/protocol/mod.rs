@@ -13,8 +13,8 @@ pub mod test;
 
 use crate::error::{Error, Result};
 use crate::math::Vec2;
-use crate::params::{AxialLinks, LateralParams, Params, THICKNESS};
 use crate::params::TestKind;
+use crate::params::{AxialLinks, LateralParams, Params, THICKNESS};
 use crate::specimen::{self, bonds};
 use crate::step::law::pairing::{self, PairKinds};
 use crate::step::law::{self, viscous};
