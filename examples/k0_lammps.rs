@@ -7,8 +7,8 @@
 use loess_dem::analysis::curves;
 use loess_dem::error::Result;
 use loess_dem::output::plot::{self, Chart, Series, Style};
-use loess_dem::paper::reference::Table;
 use loess_dem::scene::Scene;
+use loess_dem::tables::Table;
 use std::path::Path;
 
 fn main() -> loess_dem::Result<()> {

@@ -21,9 +21,9 @@ use clap::Parser;
 use loess_dem::analysis::fit_line;
 use loess_dem::calibrate::search::{self, Method, Objective, Settings};
 use loess_dem::error::{Error, Result};
-use loess_dem::paper::reference::{self, Table};
 use loess_dem::scene::{Scene, SweepMode, SweepParameter, overrides};
 use loess_dem::sweep::{CaseResult, SweepReport};
+use loess_dem::tables::Table;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
@@ -263,10 +263,9 @@ impl Floors {
         }
     }
 
-    /// The paper's, from its tables (`tests/reference/`).
+    /// The paper's, from its tables ([`Table::paper`]).
     fn paper() -> Result<Self> {
-        let dir = reference::default_dir();
-        let read = |name: &str| Table::read(&dir.join(name)).map(|t| t.rows);
+        let read = |name: &str| Table::paper(name).map(|t| t.rows);
         let row = |rows: &[Vec<f64>], x: f64| rows.iter().find(|r| r[0] == x).cloned();
         let t5 = read("table5_strength_peak.csv")?;
         let t2 = read("table2_emod_modulus_br100.csv")?;

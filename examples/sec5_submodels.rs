@@ -21,10 +21,10 @@ mod common;
 use clap::Parser;
 use loess_dem::analysis::curves::CurveType;
 use loess_dem::error::{Error, Result};
-use loess_dem::paper::reference::{self, Table};
 use loess_dem::report::Summary;
 use loess_dem::scene::{SweepMode, SweepParameter, overrides};
 use loess_dem::sweep::{CaseResult, SweepReport};
+use loess_dem::tables::Table;
 use std::path::{Path, PathBuf};
 
 /// Options: a paper example's, the variants to run, and the combination.
@@ -291,7 +291,7 @@ fn write_csv(path: &Path, ran: &[(Variant, Outcome)]) -> Result<()> {
 fn main() -> Result<()> {
     let args = Args::parse();
     let out: PathBuf = args.common.out("sec5_submodels");
-    let paper = Table::read(&reference::default_dir().join("table7_bond_rate_mohr_coulomb.csv"))?;
+    let paper = Table::paper("table7_bond_rate_mohr_coulomb.csv")?;
     let start = std::time::Instant::now();
     let wanted = |id: &str| args.only.is_empty() || args.only.iter().any(|o| o == id);
     let mut ran = Vec::new();

@@ -34,6 +34,7 @@ pub mod specimen;
 pub mod step;
 pub mod store;
 pub mod sweep;
+pub mod tables;
 pub mod units;
 pub mod world;
 

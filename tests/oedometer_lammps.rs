@@ -12,7 +12,7 @@ use std::path::Path;
 fn lammps() -> Vec<(f64, [f64; 3])> {
     let path = Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("tests/reference/lammps/k0_frictional_walls.csv");
-    let table = loess_dem::paper::reference::Table::read(&path).unwrap();
+    let table = loess_dem::tables::Table::read(&path).unwrap();
     let col = |name: &str| table.column(name, &path).unwrap();
     let (e, top, bottom) = (
         col("axial_strain"),

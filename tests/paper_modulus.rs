@@ -1,6 +1,6 @@
 //! The paper's modulus studies (Tables 2, 3 and 4) on a reduced specimen: the claims, not the
-//! absolute numbers (SPEC §6). Paper values come from `tests/reference/`, through the study's
-//! comparison.
+//! absolute numbers (SPEC §6). Paper values come from the built-in tables
+//! (`src/tables/paper/`), through the study's comparison.
 //!
 //! Reduced specimen: grains 40/19.1 times larger than the paper's (≈ 1,550 discs instead of
 //! 6,811), the paper's box, rate and parameters; unconfined tests stop at half the peak.

@@ -1,5 +1,6 @@
 //! The paper's Mohr–Coulomb studies (Tables 6, 7 and 9) on reduced specimens: the claims,
-//! with their tolerances. Paper values come from `tests/reference/` through the comparison.
+//! with their tolerances. Paper values come from the built-in tables (`src/tables/paper/`)
+//! through the comparison.
 //!
 //! Tables 6 and 7: the `--quick` specimen (1,553 discs) at three confining pressures. Table 9:
 //! the paper's box halved as well (about 390 discs) at its four pressures, since it runs five

@@ -1,4 +1,4 @@
-//! Specimen relations against the paper's Table 1 (`tests/reference/table1_specimens.csv`).
+//! Specimen relations against the paper's Table 1 (`src/tables/paper/table1_specimens.csv`).
 
 mod common;
 use loess_dem::specimen::{porosity, psd};

@@ -5,7 +5,7 @@ use clap::Parser;
 use loess_dem::error::{Error, Result};
 use loess_dem::job::checkpoint::Every;
 use loess_dem::output::progress::Bars;
-use loess_dem::paper::{self, Study, compare, figures, reference};
+use loess_dem::paper::{self, Study, compare, figures};
 use loess_dem::protocol::Packings;
 use loess_dem::scene::{Scene, overrides};
 use loess_dem::sweep;
@@ -138,7 +138,7 @@ fn run(study: &'static Study, args: &Args) -> Result<()> {
     let out = args.out(study.id);
     let start = std::time::Instant::now();
     let report = args.sweep(&scene, &path, &out)?;
-    let comparison = compare::compare(study, &report, reference::default_dir())?;
+    let comparison = compare::compare(study, &report)?;
     print!("{}", comparison.text());
     for dir in figures::write(&comparison, &report, &out)? {
         println!("{}: no curves here, no figures for it", dir.display());

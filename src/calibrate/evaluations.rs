@@ -175,12 +175,12 @@ fn read(path: &Path, head: &str, params: usize, pressures: usize) -> Result<Vec<
             ),
         ));
     }
-    let mut reader = csv::Reader::from_reader(text.as_bytes());
+    let mut reader = crate::tables::reader(&text);
     let mut rows = Vec::new();
     for row in reader.records() {
         // A line cut short by a kill is not a result: it is run again.
         let Ok(row) = row else { continue };
-        let line = row.position().map_or(0, |p| p.line() as usize);
+        let line = crate::tables::line(&row);
         let num = |k: usize| -> Result<f64> {
             row.get(k)
                 .and_then(|f| f.parse::<f64>().ok())

@@ -6,6 +6,7 @@ use crate::error::{Error, Result};
 use crate::protocol::Packings;
 use crate::records::Record;
 use crate::scene::Scene;
+use crate::tables;
 use std::path::Path;
 
 /// Largest lab curve file read [bytes].
@@ -112,11 +113,11 @@ pub fn read(path: &Path) -> Result<Vec<LabCurve>> {
         line,
         reason,
     };
-    let mut reader = csv::ReaderBuilder::new()
-        .trim(csv::Trim::All)
-        .comment(Some(b'#'))
-        .from_reader(text.as_bytes());
-    let header = reader.headers().map_err(|e| bad(1, e.to_string()))?.clone();
+    let mut reader = tables::reader(&text);
+    let header = reader
+        .headers()
+        .map_err(|e| tables::error(path, e, 1))?
+        .clone();
     let find = |name: &str| header.iter().position(|h| h == name);
     let mut at = [0usize; 3];
     for (slot, name) in at.iter_mut().zip(COLUMNS) {
@@ -135,11 +136,8 @@ pub fn read(path: &Path) -> Result<Vec<LabCurve>> {
     let specimen_column = find(COLUMNS[4]);
     let mut curves: Vec<LabCurve> = Vec::new();
     for row in reader.records() {
-        let row = row.map_err(|e| {
-            let line = e.position().map_or(0, |p| p.line() as usize);
-            bad(line, e.to_string())
-        })?;
-        let line = row.position().map_or(0, |p| p.line() as usize);
+        let row = row.map_err(|e| tables::error(path, e, 0))?;
+        let line = tables::line(&row);
         let number = |column: usize| -> Result<f64> {
             let field = row.get(column).unwrap_or("");
             let name = &header[column];

@@ -3,15 +3,16 @@
 //! ([`crate::analysis::degradation`]), and the bond rate they predict for any density between
 //! and any number of cycles.
 
+use crate::analysis::curves;
 use crate::analysis::degradation::{self, Degradation};
 use crate::error::{Error, Result};
-use crate::paper::reference::Table;
 use crate::scene::{Porosity2d, Scene, overrides};
-use crate::specimen::porosity::{TABLE1_POROSITY_2D, table1_porosity_2d};
+use crate::specimen::porosity::{self, table1_porosity_2d};
+use crate::tables::Table;
 use std::path::Path;
 
-/// The paper's Table 10, shipped with the program.
-pub const TABLE10: &str = include_str!("../../tests/reference/table10_bond_rate_calibration.csv");
+/// The paper's Table 10, built into the program ([`Table::paper`]).
+pub const TABLE10: &str = "table10_bond_rate_calibration.csv";
 
 /// Cycles of the table's last column: a prediction beyond them extrapolates the law.
 pub const TABLE10_CYCLES: f64 = 12.0;
@@ -52,14 +53,19 @@ pub struct WetDry {
 impl WetDry {
     /// The laws of the paper's Table 10.
     pub fn paper() -> WetDry {
-        WetDry::parse(TABLE10, Path::new("table10_bond_rate_calibration.csv"))
+        (Table::paper(TABLE10))
+            .and_then(|t| WetDry::from_table(&t, Path::new(TABLE10)))
             .expect("the shipped Table 10 is well formed")
     }
 
     /// Reads a table of `wet_dry_cycles` and one `br_rho_<a>_<b>` column per dry density
     /// `a.b` g/cm³, and fits each column's law.
     pub fn parse(text: &str, path: &Path) -> Result<WetDry> {
-        let table = Table::parse(text, path)?;
+        WetDry::from_table(&Table::parse(text, path)?, path)
+    }
+
+    /// [`WetDry::parse`] of a table read already.
+    pub fn from_table(table: &Table, path: &Path) -> Result<WetDry> {
         let cycles = table.column("wet_dry_cycles", path)?;
         let mut densities = Vec::new();
         for name in table.columns.iter().filter(|c| c.starts_with("br_rho_")) {
@@ -100,8 +106,10 @@ impl WetDry {
             ));
         }
         let rho: Vec<f64> = self.densities.iter().map(|d| d.dry_density_g_cm3).collect();
-        let rates: Vec<f64> = self.densities.iter().map(|d| d.law.at(cycles)).collect();
-        between(&rho, &rates, density).ok_or_else(|| {
+        let rates: Vec<(f64, f64)> = (rho.iter().zip(&self.densities))
+            .map(|(&r, d)| (r, d.law.at(cycles)))
+            .collect();
+        between(&rates, density).ok_or_else(|| {
             format!(
                 "--density {density}: the calibrated laws cover {} to {} g/cm³",
                 rho[0],
@@ -147,13 +155,13 @@ impl WetDry {
 
 /// The 2D porosity of Table 1 at `density`, linear between its densities.
 pub fn porosity_2d(density: f64) -> Option<f64> {
-    let (rho, n): (Vec<f64>, Vec<f64>) = TABLE1_POROSITY_2D.iter().copied().unzip();
-    between(&rho, &n, density)
+    between(porosity::table1(), density)
 }
 
-/// `y` at `x`, linear between the points `(xs, ys)` (`xs` increasing); `None` outside them.
-fn between(xs: &[f64], ys: &[f64], x: f64) -> Option<f64> {
-    let k = xs.windows(2).position(|w| w[0] <= x && x <= w[1])?;
-    let t = (x - xs[k]) / (xs[k + 1] - xs[k]);
-    Some(ys[k] + t * (ys[k + 1] - ys[k]))
+/// `y` at `x` on the points `(x, y)` (by increasing `x`), linear between them; `None` outside.
+fn between(points: &[(f64, f64)], x: f64) -> Option<f64> {
+    let (first, last) = (points.first()?.0, points.last()?.0);
+    (first..=last)
+        .contains(&x)
+        .then(|| curves::interpolate(points, x, |&p| p))
 }

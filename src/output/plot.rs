@@ -3,6 +3,7 @@
 
 use crate::error::{Error, Result};
 use crate::records::Record;
+use crate::tables;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::{Path, PathBuf};
@@ -220,16 +221,9 @@ impl Figure for Panels<'_> {
 
 /// Reads the records of a `curves.csv`.
 pub fn read_curves(path: &Path) -> Result<Vec<Record>> {
-    let bad = |line: usize, reason: String| Error::CsvFile {
-        path: path.to_path_buf(),
-        line,
-        reason,
-    };
-    let mut reader = csv::Reader::from_path(path).map_err(|e| bad(1, e.to_string()))?;
-    reader
-        .deserialize()
-        .enumerate()
-        .map(|(k, r)| r.map_err(|e| bad(k + 2, e.to_string())))
+    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    (tables::reader(&text).deserialize())
+        .map(|r| r.map_err(|e| tables::error(path, e, 0)))
         .collect()
 }
 

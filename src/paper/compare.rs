@@ -5,7 +5,6 @@ use crate::analysis::fit_line;
 use crate::error::{Error, Result};
 use crate::output::plot::{Chart, Series, Style};
 use crate::sweep::{CaseResult, SweepReport};
-use std::path::Path;
 
 /// One case: its swept values, our value and the paper's for each of the study's quantities.
 #[derive(Debug, Clone, PartialEq)]
@@ -61,12 +60,8 @@ fn ours(c: &CaseResult, q: Quantity) -> Option<f64> {
     }
 }
 
-/// Puts the sweep `report` of `study` beside the paper's tables found in `reference_dir`.
-pub fn compare(
-    study: &'static Study,
-    report: &SweepReport,
-    reference_dir: &Path,
-) -> Result<Comparison> {
+/// Puts the sweep `report` of `study` beside the paper's tables.
+pub fn compare(study: &'static Study, report: &SweepReport) -> Result<Comparison> {
     if report.keys != study.keys {
         return Err(Error::Invalid {
             path: "sweep.json".into(),
@@ -84,15 +79,7 @@ pub fn compare(
             let paper = study
                 .quantities
                 .iter()
-                .map(|&q| {
-                    reference::lookup(
-                        study.references,
-                        &report.keys,
-                        &c.case.values,
-                        q,
-                        reference_dir,
-                    )
-                })
+                .map(|&q| reference::lookup(study.references, &report.keys, &c.case.values, q))
                 .collect::<Result<_>>()?;
             Ok(Row {
                 case: c.case.index,

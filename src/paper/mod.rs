@@ -3,7 +3,8 @@
 //! fitted lines the paper reports, and the figures.
 //!
 //! The sweep is run by [`crate::sweep`]; this module only reads its report and the paper's
-//! tables (`tests/reference/*.csv`), so a study can be compared again without rerunning it.
+//! tables ([`crate::tables::Table::paper`]), so a study can be compared again without
+//! rerunning it.
 
 pub mod compare;
 pub mod figures;
@@ -53,7 +54,7 @@ impl Quantity {
 /// Where a study's paper values come from: one table, for the cases it applies to.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Reference {
-    /// File name under `tests/reference/`.
+    /// File name of the paper's table ([`crate::tables::Table::paper`]).
     pub file: &'static str,
     /// The table applies to cases whose swept `key` equals `value` (e.g. Table 3 per bond rate).
     pub when: &'static [(&'static str, f64)],

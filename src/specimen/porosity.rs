@@ -1,5 +1,9 @@
 //! Void ratio and 2D porosity (paper Eq. 8–13, SPEC §1).
 
+use crate::tables::Table;
+use std::path::Path;
+use std::sync::OnceLock;
+
 /// 3D void ratio from the dry density, Eq. 9: `e = Gs ρw / ρd − 1` (ρ in g/cm³, ρw = 1).
 pub fn void_ratio(specific_gravity: f64, dry_density_g_cm3: f64) -> f64 {
     specific_gravity / dry_density_g_cm3 - 1.0
@@ -10,13 +14,27 @@ pub fn porosity(void_ratio: f64) -> f64 {
     void_ratio / (1.0 + void_ratio)
 }
 
-/// Table 1 of the paper: (dry density [g/cm³], 2D porosity).
-pub const TABLE1_POROSITY_2D: [(f64, f64); 4] =
-    [(1.4, 0.23), (1.5, 0.22), (1.6, 0.20), (1.7, 0.19)];
+/// Table 1 of the paper ([`Table::paper`]): (dry density [g/cm³], 2D porosity), by
+/// increasing density.
+pub fn table1() -> &'static [(f64, f64)] {
+    static POINTS: OnceLock<Vec<(f64, f64)>> = OnceLock::new();
+    POINTS.get_or_init(|| {
+        let name = "table1_specimens.csv";
+        let table = Table::paper(name).expect("the shipped Table 1 is well formed");
+        let column = |c| {
+            table
+                .column(c, Path::new(name))
+                .expect("Table 1 has its columns")
+        };
+        (column("dry_density_g_cm3").into_iter())
+            .zip(column("porosity_2d"))
+            .collect()
+    })
+}
 
 /// The Table 1 2D porosity for a dry density listed there.
 pub fn table1_porosity_2d(dry_density_g_cm3: f64) -> Option<f64> {
-    TABLE1_POROSITY_2D
+    table1()
         .iter()
         .find(|(rho, _)| (rho - dry_density_g_cm3).abs() < 1e-9)
         .map(|&(_, n)| n)

@@ -33,11 +33,10 @@ pub fn params(scene: &Scene) -> Params {
     validate::validate(scene, Path::new("<test>")).expect("test scenes are valid")
 }
 
-/// Reads a reference CSV of the paper (`tests/reference/`) as rows of numbers.
+/// The rows of numbers of one of the paper's tables ([`loess_dem::tables::Table::paper`]).
 pub fn reference(name: &str) -> Vec<Vec<f64>> {
-    let path = loess_dem::paper::reference::default_dir().join(name);
-    loess_dem::paper::reference::Table::read(&path)
-        .expect("reference tables are shipped")
+    (loess_dem::tables::Table::paper(name))
+        .expect("the paper's tables are built in")
         .rows
 }
 
@@ -86,7 +85,7 @@ pub fn run_preset_with(
     overrides: &[&str],
     edit: impl FnOnce(&mut Scene),
 ) -> loess_dem::paper::Comparison {
-    use loess_dem::paper::{self, compare, figures, reference};
+    use loess_dem::paper::{self, compare, figures};
     let study = paper::study(id).expect("a study of SPEC §6");
     let path = figures::preset_path(study.id, preset);
     let mut scene = Scene::load(&path).expect("paper scenes load");
@@ -109,7 +108,7 @@ pub fn run_preset_with(
             c.error
         );
     }
-    compare::compare(study, &report, reference::default_dir()).expect("reference tables read")
+    compare::compare(study, &report).expect("reference tables read")
 }
 
 /// Column `k` (a quantity of the study) of every row: ours, and the paper's.
