@@ -4,8 +4,14 @@
 //! (when the skin demands it) their poses are pushed to Rapier, `BroadPhaseBvh::update` reports
 //! the pairs whose boxes, loosened by half the skin, overlap, and the pairs closer than the skin
 //! are merged into the world's contact tables, history kept
-//! ([`ContactTable::merge`](crate::world::contacts::ContactTable::merge)). Rapier's solver and
-//! narrow phase are never called (see `RAPIER_NOTES.md`).
+//! ([`ContactTable::merge`](crate::world::contacts::ContactTable::merge)).
+//!
+//! Rapier's solver and narrow phase are never called: our contact law replaces the solver, and
+//! a narrow phase every step would cost about 3 ms on 7,000 discs where the whole force pass
+//! costs 0.1–0.2 ms (rapier2d-f64 0.36, one core). What the broad phase needs when driven by
+//! hand: a `length_unit` of about a diameter (it fattens every box by 4 % of it, and 1 m would
+//! pair every disc with thousands), and its pair events applied as sorted sets (their order
+//! shifts as pairs come and go).
 
 use crate::math::to_glam;
 use crate::params::ContactLaw;
