@@ -383,6 +383,13 @@ const CORPUS: &[Case] = &[
         &["nan.csv:2", "radius_m"],
     ),
     case(
+        "two coincident particles",
+        r#"Scene(specimen: (particles: FromCsv("twins.csv")))"#,
+        &[],
+        BAD,
+        &["twins.csv:5", "line 2", "max_overlap_ratio"],
+    ),
+    case(
         "missing particle file",
         r#"Scene(specimen: (particles: FromCsv("absent.csv")))"#,
         &[],
@@ -482,6 +489,9 @@ fn run(case: &Case) -> (i32, String, Duration) {
     write("s.ron", case.scene);
     write("no_header.csv", "0.01,0.01,0.001\n");
     write("nan.csv", "x_m,y_m,radius_m\n0.01,0.01,NaN\n");
+    // Line 5 repeats line 2, after a blank line and a disc that touches neither.
+    let twins = "x_m,y_m,radius_m\n0.01,0.01,0.001\n\n0.02,0.03,0.001\n0.01,0.01,0.001\n";
+    write("twins.csv", twins);
     let start = Instant::now();
     let out = Command::new(env!("CARGO_BIN_EXE_loess-dem"))
         .current_dir(dir.path())

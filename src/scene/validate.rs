@@ -33,7 +33,8 @@ pub fn validate(scene: &Scene, path: &Path) -> Result<Params> {
     limits(&check, &scene.limits)?;
     let material = material(&check, &scene.material)?;
     let (law, bonding) = contact(&check, &scene.contact, scene.seed)?;
-    let specimen = specimen(&check, &scene.specimen, &material, &scene.limits, law.fric)?;
+    let numerics = numerics(&check, &scene.numerics, scene.contact.damping.local)?;
+    let specimen = specimen(&check, &scene.specimen, &material, &scene.limits, &law, &numerics)?;
     let params = Params {
         name: scene.name.clone(),
         seed: scene.seed,
@@ -44,7 +45,7 @@ pub fn validate(scene: &Scene, path: &Path) -> Result<Params> {
         law,
         bonding,
         protocol: protocol(&check, &scene.protocol, &scene.limits)?,
-        numerics: numerics(&check, &scene.numerics, scene.contact.damping.local)?,
+        numerics,
         output: output(&check, &scene.output, &scene.protocol)?,
     };
     resources(&check, &params, &scene.limits)?;
@@ -185,7 +186,8 @@ fn specimen(
     s: &super::Specimen,
     material: &MaterialParams,
     limits: &Limits,
-    fric: f64,
+    law: &ContactLaw,
+    numerics: &NumericsParams,
 ) -> Result<SpecimenParams> {
     let width = check.positive_si("specimen.width_mm", s.width_mm, MM)?;
     let height = check.positive_si("specimen.height_mm", s.height_mm, MM)?;
@@ -208,7 +210,9 @@ fn specimen(
                 ));
             }
             let file = check.path.parent().unwrap_or(Path::new(".")).join(file);
-            Some(read_particles(&file, width, height)?)
+            let discs = read_particles(&file, width, height)?;
+            refuse_overlaps(&file, &discs, numerics.max_overlap_ratio)?;
+            Some(discs.into_iter().map(|(pos, r, _)| (pos, r)).collect::<Vec<_>>())
         }
     };
     let count = match &particles {
@@ -234,7 +238,7 @@ fn specimen(
         width,
         height,
         particles,
-        relax_friction: s.relax_friction.unwrap_or(fric),
+        relax_friction: s.relax_friction.unwrap_or(law.fric),
     })
 }
 
@@ -728,9 +732,9 @@ fn resources(check: &Checker, p: &Params, limits: &Limits) -> Result<()> {
     Ok(())
 }
 
-/// Reads `x_m,y_m,radius_m` rows; every disc must lie inside the box, give or take less than
-/// half its radius of overlap with a wall.
-fn read_particles(file: &Path, width: f64, height: f64) -> Result<Vec<(Vec2, f64)>> {
+/// Reads `x_m,y_m,radius_m` rows, each with its line; every disc must lie inside the box, give
+/// or take less than half its radius of overlap with a wall.
+fn read_particles(file: &Path, width: f64, height: f64) -> Result<Vec<(Vec2, f64, usize)>> {
     let text = super::read_text(file, MAX_PARTICLE_FILE_BYTES)?;
     let bad = |line: usize, reason: String| Error::CsvFile {
         path: file.to_path_buf(),
@@ -776,12 +780,43 @@ fn read_particles(file: &Path, width: f64, height: f64) -> Result<Vec<(Vec2, f64
                 ),
             ));
         }
-        discs.push((Vec2::new(x, y), r));
+        discs.push((Vec2::new(x, y), r, k + 1));
     }
     if discs.is_empty() {
         return Err(bad(1, "no particles".into()));
     }
     Ok(discs)
+}
+
+/// Refuses what the first step would: two discs of `file` overlapping by more than
+/// `max_ratio` of the smaller radius (`numerics.max_overlap_ratio`). A sweep along x over the
+/// discs sorted by it finds every such pair.
+fn refuse_overlaps(file: &Path, discs: &[(Vec2, f64, usize)], max_ratio: f64) -> Result<()> {
+    let mut order: Vec<usize> = (0..discs.len()).collect();
+    order.sort_by(|&a, &b| discs[a].0.x.total_cmp(&discs[b].0.x));
+    let r_max = discs.iter().map(|d| d.1).fold(0.0, f64::max);
+    for (k, &a) in order.iter().enumerate() {
+        let (pa, ra, _) = discs[a];
+        for &b in &order[k + 1..] {
+            let (pb, rb, _) = discs[b];
+            if pb.x - pa.x > ra + r_max {
+                break;
+            }
+            let ratio = (ra + rb - (pb - pa).norm()) / ra.min(rb);
+            if ratio > max_ratio {
+                let (first, second) = if discs[a].2 < discs[b].2 { (a, b) } else { (b, a) };
+                return Err(Error::CsvFile {
+                    path: file.to_path_buf(),
+                    line: discs[second].2,
+                    reason: format!(
+                        "this disc overlaps the disc of line {} by {ratio:.3} of the smaller radius; a run refuses more than numerics.max_overlap_ratio = {max_ratio} (coincident or duplicated rows?)",
+                        discs[first].2
+                    ),
+                });
+            }
+        }
+    }
+    Ok(())
 }
 
 /// A number as a message shows it: plain when short, in scientific notation when not.
