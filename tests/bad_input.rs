@@ -105,6 +105,13 @@ const CORPUS: &[Case] = &[
         &["GiB", "limits.max_memory_gib"],
     ),
     case(
+        "a size factor typed 1.2 for 12",
+        "Scene(material: (size_factor: 1.2))",
+        &[],
+        BAD,
+        &["core-hours", "limits.max_core_hours", "size_factor"],
+    ),
+    case(
         "a zero band sets no size",
         "Scene(material: (psd: [(d_min_mm: 0.048, d_max_mm: 0.066, fraction: 1.0), (d_min_mm: 1e-9, d_max_mm: 1e-9, fraction: 0.0)]))",
         &[],

@@ -57,6 +57,8 @@ pub struct Limits {
     pub max_steps: f64,
     /// Most memory the tests of one run are estimated to hold at once \[GiB\].
     pub max_memory_gib: f64,
+    /// Most core time the shearing of a run's tests is estimated to take \[core-hours\].
+    pub max_core_hours: f64,
     /// Most cases of a sweep.
     pub max_sweep_cases: u64,
 }
@@ -67,6 +69,7 @@ impl Default for Limits {
             max_particles: 2_000_000,
             max_steps: 1.0e9,
             max_memory_gib: 8.0,
+            max_core_hours: 1000.0,
             max_sweep_cases: 100_000,
         }
     }

@@ -76,6 +76,7 @@ fn limits(check: &Checker, l: &Limits) -> Result<()> {
     check.at_least("limits.max_particles", l.max_particles, 1)?;
     check.positive("limits.max_steps", l.max_steps)?;
     check.positive("limits.max_memory_gib", l.max_memory_gib)?;
+    check.positive("limits.max_core_hours", l.max_core_hours)?;
     check.at_least("limits.max_sweep_cases", l.max_sweep_cases, 1)
 }
 
@@ -707,6 +708,18 @@ fn resources(check: &Checker, p: &Params, limits: &Limits) -> Result<()> {
                 particles,
                 p.protocol.confining.len(),
                 limits.max_memory_gib
+            ),
+        ));
+    }
+    let core_hours = e.core_seconds / 3600.0;
+    if core_hours.is_nan() || core_hours > limits.max_core_hours {
+        return Err(check.invalid(
+            "specimen",
+            format!(
+                "shearing the run's {} tests would take an estimated {core_hours:.3e} core-hours ({particles:.3e} discs, {:.3e} steps each), beyond limits.max_core_hours = {}: check material.size_factor, the specimen's size and the loading rate, or raise the limit on purpose",
+                p.protocol.confining.len(),
+                e.shear_steps,
+                limits.max_core_hours
             ),
         ));
     }
