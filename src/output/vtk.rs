@@ -100,7 +100,7 @@ impl Series {
 
 fn export(path: &Path, piece: PolyDataPiece) -> Result<()> {
     let vtk = Vtk {
-        version: Version { major: 1, minor: 0 },
+        version: Version::new_xml(1, 0),
         title: String::new(),
         byte_order: ByteOrder::LittleEndian,
         data: DataSet::PolyData {
