@@ -462,16 +462,17 @@ fn report(
     let result = job(&bars);
     bars.clear();
     if let Err(loess_dem::Error::Interrupted { .. }) = &result {
+        let out = options.out_dir.display();
         if job::checkpoint::specimen_path(&options.out_dir).exists() {
             eprintln!(
-                "checkpoints, curves so far and summary.json (status interrupted) are in {}; continue with:\n  loess-dem resume {}",
-                options.out_dir.display(),
-                options.out_dir.display()
+                "checkpoints, curves so far and summary.json (status interrupted) are in {out}; continue with:\n  loess-dem resume {out}"
+            );
+        } else if job::checkpoint::packing_path(&options.out_dir).exists() {
+            eprintln!(
+                "interrupted in the specimen's genesis; its checkpoint is in {out}/checkpoint; continue with:\n  loess-dem resume {out}"
             );
         } else {
-            eprintln!(
-                "interrupted before the specimen was bonded (genesis is not checkpointed): run the scene again"
-            );
+            eprintln!("interrupted before anything was checkpointed: run the scene again");
         }
     }
     let summary = result?;

@@ -45,9 +45,15 @@ impl Header {
 
 /// Writes `value` with the header of `scene` to `path`, atomically.
 pub fn write<T: Serialize>(path: &Path, scene: &str, value: &T) -> Result<()> {
+    let value = postcard::to_stdvec(value).expect("stored state serialises");
+    write_encoded(path, scene, &value)
+}
+
+/// [`write()`] of a value already encoded (postcard), as an erased checkpoint gives it.
+pub fn write_encoded(path: &Path, scene: &str, value: &[u8]) -> Result<()> {
     let io = |e| Error::io(path, e);
     let mut bytes = postcard::to_stdvec(&Header::of(scene)).expect("a header serialises");
-    bytes.extend(postcard::to_stdvec(value).expect("checkpoint state serialises"));
+    bytes.extend_from_slice(value);
     if let Some(parent) = path.parent() {
         std::fs::create_dir_all(parent).map_err(io)?;
     }

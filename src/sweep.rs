@@ -281,6 +281,13 @@ fn execute(
     let pool = job::thread_pool(options.threads, path)?;
     let packings = options.packings.clone().unwrap_or_default();
     let every = options.checkpoint;
+    if resume {
+        // Packings under way go to the shared packings first, so that whichever case makes
+        // one continues it (a checkpoint that cannot be read is reported by its case).
+        for case in &mine {
+            let _ = job::resume_packing(&out.join(case.folder()), &packings);
+        }
+    }
     let cases: Vec<CaseResult> = pool.install(|| {
         mine.par_iter()
             .zip(&scenes)
@@ -298,7 +305,7 @@ fn execute(
                         let secs = done.wall_seconds;
                         return CaseResult::from_run(case.clone(), folder, Ok(*done), secs);
                     }
-                    Earlier::Interrupted => job::resume_here(&dir, every, monitor),
+                    Earlier::Interrupted => job::resume_here(&dir, every, monitor, Some(&packings)),
                     Earlier::OtherScene => std::fs::remove_dir_all(&dir)
                         .map_err(|e| Error::io(&dir, e))
                         .and_then(|()| {
@@ -366,7 +373,9 @@ impl Earlier {
             Earlier::OtherScene
         } else if let Some(done) = job::completed(dir, scene) {
             Earlier::Completed(Box::new(done))
-        } else if job::checkpoint::specimen_path(dir).exists() {
+        } else if job::checkpoint::specimen_path(dir).exists()
+            || job::checkpoint::packing_path(dir).exists()
+        {
             Earlier::Interrupted
         } else {
             Earlier::Nothing

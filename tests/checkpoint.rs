@@ -2,20 +2,28 @@
 //! uninterrupted test, in consolidation and in shearing; a real SIGINT to the program writes
 //! a checkpoint, the curves so far and an interrupted summary, and `resume` then gives the
 //! uninterrupted run's files; a sweep killed outright resumes to the uninterrupted cases; a
-//! signal during genesis stops the run at once.
+//! genesis stopped mid-way (in memory, by SIGINT, by SIGKILL, in a run and in a sweep case)
+//! resumes to the uninterrupted packing.
 
 mod common;
-use loess_dem::protocol::{self, Monitor, Observer, TestCheckpoint, TestState};
+use loess_dem::protocol::genesis::Genesis;
+use loess_dem::protocol::observer::Saved;
+use loess_dem::protocol::{
+    self, Monitor, Observer, Packings, SpecimenReport, SpecimenState, Task, TestCheckpoint,
+};
+use loess_dem::world::World;
 use serde_json::Value;
 use std::path::Path;
 use std::process::{Child, Command, Stdio};
 use std::sync::Mutex;
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::{Duration, Instant};
 
-/// Asks for one checkpoint at the first check at or past `strain`, keeps it, then interrupts.
+/// Asks for one checkpoint at the first check at or past `strain`, keeps its bytes, then
+/// interrupts.
 struct InterruptAt {
     strain: f64,
-    kept: Mutex<Option<TestCheckpoint>>,
+    kept: Mutex<Option<Vec<u8>>>,
 }
 
 impl Monitor for InterruptAt {
@@ -23,14 +31,14 @@ impl Monitor for InterruptAt {
 }
 
 impl Observer for InterruptAt {
-    fn checkpoint_due(&self, _: f64, strain: f64) -> bool {
+    fn checkpoint_due(&self, _: Task, strain: f64) -> bool {
         strain >= self.strain
     }
 
-    fn checkpoint(&self, state: &TestCheckpoint) -> loess_dem::Result<()> {
+    fn checkpoint(&self, _: Task, saved: &Saved) -> loess_dem::Result<()> {
         let mut kept = self.kept.lock().unwrap();
         if kept.is_none() {
-            *kept = Some(state.clone());
+            *kept = Some(saved.state.encode());
         }
         Ok(())
     }
@@ -61,12 +69,15 @@ fn a_test_resumed_from_its_checkpoint_gives_the_uninterrupted_bits() {
             matches!(stopped, Err(loess_dem::Error::Interrupted { .. })),
             "{stopped:?}"
         );
-        let Some(TestCheckpoint::Running(state)) = observer.kept.into_inner().unwrap() else {
+        // Through the bytes a checkpoint file holds.
+        let bytes = observer
+            .kept
+            .into_inner()
+            .unwrap()
+            .expect("a checkpoint was written");
+        let Ok(TestCheckpoint::Running(state)) = postcard::from_bytes(&bytes) else {
             panic!("no running checkpoint at strain {at}");
         };
-        // Through the bytes a checkpoint file holds.
-        let bytes = postcard::to_stdvec(&*state).unwrap();
-        let state: TestState = postcard::from_bytes(&bytes).unwrap();
         let resumed = state.run(&params, &()).unwrap();
         assert_eq!(resumed, whole, "resumed at strain {at}");
     }
@@ -317,34 +328,211 @@ fn a_checkpoint_of_another_scene_or_build_is_refused() {
     assert!(e.contains("other code"), "{e}");
 }
 
+/// Interrupts the specimen's packing at its `at`-th check, keeping its checkpoint's bytes.
+struct InterruptPackingAt {
+    at: usize,
+    checks: AtomicUsize,
+    kept: Mutex<Option<Vec<u8>>>,
+}
+
+impl Monitor for InterruptPackingAt {
+    fn progress(&self, _: &str, _: &str, _: f64) {}
+}
+
+impl Observer for InterruptPackingAt {
+    fn checkpoint_due(&self, task: Task, _: f64) -> bool {
+        task == Task::Specimen && self.checks.fetch_add(1, Ordering::Relaxed) + 1 >= self.at
+    }
+
+    fn checkpoint(&self, _: Task, saved: &Saved) -> loess_dem::Result<()> {
+        self.kept
+            .lock()
+            .unwrap()
+            .get_or_insert_with(|| saved.state.encode());
+        Ok(())
+    }
+
+    fn interrupted(&self) -> bool {
+        self.kept.lock().unwrap().is_some()
+    }
+}
+
+/// The bonded specimen's bytes and its report without the wall times.
+fn specimen_bits((world, mut report): (World, SpecimenReport)) -> (Vec<u8>, SpecimenReport) {
+    report.seconds = 0.0;
+    if let Some(g) = &mut report.genesis {
+        g.seconds = 0.0;
+    }
+    (postcard::to_stdvec(&world).unwrap(), report)
+}
+
 #[test]
-fn sigterm_during_genesis_stops_the_run_at_once() {
+fn a_genesis_resumed_from_its_checkpoint_gives_the_uninterrupted_packing() {
+    let mut scene = common::small_scene();
+    scene.seed = 11;
+    let params = common::params(&scene);
+    let whole = specimen_bits(protocol::prepare(&params, &()).unwrap());
+    let checks = (whole.1.steps / protocol::CHECK_EVERY) as usize;
+    let genesis = whole.1.genesis.as_ref().unwrap();
+    assert!(
+        genesis.stages.len() >= 3 && genesis.floater_rounds >= 1,
+        "{genesis:?}"
+    );
+    // In the growth, and late, among the friction stages or the floater rounds.
+    for at in [checks / 20, 3 * checks / 4] {
+        let observer = InterruptPackingAt {
+            at,
+            checks: AtomicUsize::new(0),
+            kept: Mutex::new(None),
+        };
+        let stopped = protocol::prepare(&params, &observer);
+        assert!(
+            matches!(stopped, Err(loess_dem::Error::Interrupted { .. })),
+            "{:?}",
+            stopped.map(|s| s.1)
+        );
+        let bytes = observer
+            .kept
+            .into_inner()
+            .unwrap()
+            .expect("a checkpoint was written");
+        let state: Genesis = postcard::from_bytes(&bytes).unwrap();
+        assert!(
+            state.steps() > 0 && state.steps() < whole.1.steps,
+            "check {at}"
+        );
+        let packings = Packings::default();
+        packings.resume_from(&params, SpecimenState::Genesis(Box::new(state)));
+        let resumed =
+            specimen_bits(protocol::prepare_shared(&params, &(), Some(&packings)).unwrap());
+        assert_eq!(
+            resumed.1, whole.1,
+            "the report of a genesis resumed at check {at}"
+        );
+        assert!(
+            resumed.0 == whole.0,
+            "the packing of a genesis resumed at check {at}"
+        );
+    }
+}
+
+/// Waits for `path`'s first (or next) write, or for the bonded specimen's checkpoint in `run`,
+/// which replaces it when the genesis ends first.
+fn wait_for_packing(child: &mut Child, run: &Path, path: &Path) {
+    let written = |p: &Path| std::fs::metadata(p).and_then(|m| m.modified()).ok();
+    let before = written(path);
+    wait_until(child, "a packing checkpoint", || {
+        written(path).is_some_and(|t| Some(t) != before)
+            || run.join("checkpoint/specimen.bin").exists()
+    });
+}
+
+#[test]
+fn a_run_stopped_in_its_genesis_resumes_to_the_uninterrupted_files() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
-    // The reduced specimen of the paper's box (about 1,550 discs): its genesis takes a minute
-    // or more, so the signal lands in it.
-    std::fs::write(d.join("s.ron"), "Scene(material: (size_factor: 40.0))").unwrap();
-    let mut child = loess_dem(d, &["run", "s.ron", "--out", "cut", "--quiet"])
+    std::fs::write(d.join("s.ron"), format!("Scene({SMALL})")).unwrap();
+    let clean = loess_dem(d, &["run", "s.ron", "--out", "clean", "--quiet"])
+        .output()
+        .unwrap();
+    assert!(
+        clean.status.success(),
+        "{}",
+        String::from_utf8_lossy(&clean.stderr)
+    );
+    // A checkpoint every 0.6 s of a genesis of about ten; SIGINT after the first.
+    let every = ["--quiet", "--checkpoint-every", "0.01m"];
+    let mut child = loess_dem(d, &[&["run", "s.ron", "--out", "cut"][..], &every].concat())
         .spawn()
         .unwrap();
-    // The resolved scene is written just before genesis starts.
-    wait_until(&mut child, "the resolved scene", || {
-        d.join("cut/scene.resolved.ron").exists()
-    });
-    std::thread::sleep(Duration::from_millis(500));
-    let sent = Instant::now();
+    let (cut, packing) = (d.join("cut"), d.join("cut/checkpoint/packing.bin"));
+    wait_for_packing(&mut child, &cut, &packing);
     let kill = Command::new("kill")
-        .args(["-TERM", &child.id().to_string()])
+        .args(["-INT", &child.id().to_string()])
         .status()
         .unwrap();
     assert!(kill.success());
     let out = child.wait_with_output().unwrap();
     let stderr = String::from_utf8_lossy(&out.stderr);
-    // A check comes every 100 steps (milliseconds); 20 s is a margin for a loaded machine,
-    // well under the genesis the run would otherwise finish first.
-    assert!(sent.elapsed() < Duration::from_secs(20), "{stderr}");
     assert_eq!(out.status.code(), Some(130), "{stderr}");
-    assert!(stderr.contains("genesis is not checkpointed"), "{stderr}");
+    assert!(stderr.contains("loess-dem resume"), "{stderr}");
+    // A resume killed outright (SIGKILL: no handler runs) after its next checkpoint; resuming
+    // again continues from that one.
+    let mut child = loess_dem(d, &[&["resume", "cut"][..], &every].concat())
+        .spawn()
+        .unwrap();
+    wait_for_packing(&mut child, &cut, &packing);
+    child.kill().unwrap();
+    child.wait().unwrap();
+    let resumed = loess_dem(d, &["resume", "cut", "--quiet"])
+        .output()
+        .unwrap();
+    assert!(
+        resumed.status.success(),
+        "{}",
+        String::from_utf8_lossy(&resumed.stderr)
+    );
+    let curves = |run: &str| std::fs::read_to_string(d.join(run).join("curves.csv")).unwrap();
+    assert_eq!(
+        curves("cut"),
+        curves("clean"),
+        "curves.csv of the resumed run"
+    );
+    assert_eq!(
+        summary_without_times(&cut),
+        summary_without_times(&d.join("clean"))
+    );
+    assert!(
+        !cut.join("checkpoint").exists(),
+        "a completed run keeps no checkpoint"
+    );
+}
+
+#[test]
+fn a_sweep_killed_in_its_genesis_resumes_to_the_uninterrupted_cases() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let scene = format!(
+        "Scene({SMALL}, sweep: Some((parameters: [(key: \"bond_rate\", values: [1.0, 0.5])])))"
+    );
+    std::fs::write(d.join("s.ron"), scene).unwrap();
+    let sweep = |args: &[&str]| {
+        let mut all = vec!["sweep", "s.ron", "--quiet", "--threads", "2"];
+        all.extend(args);
+        loess_dem(d, &all)
+    };
+    let clean = sweep(&["--out", "clean"]).output().unwrap();
+    assert!(
+        clean.status.success(),
+        "{}",
+        String::from_utf8_lossy(&clean.stderr)
+    );
+    // The cases share one genesis: whichever makes it checkpoints it in its folder.
+    let mut child = sweep(&["--out", "cut", "--checkpoint-every", "0.01m"])
+        .spawn()
+        .unwrap();
+    let packing = |k: u32| d.join(format!("cut/case_00{k}/checkpoint/packing.bin"));
+    wait_until(&mut child, "a packing checkpoint", || {
+        packing(0).exists() || packing(1).exists()
+    });
+    child.kill().unwrap();
+    child.wait().unwrap();
+    let resumed = sweep(&["--out", "cut", "--resume"]).output().unwrap();
+    assert!(
+        resumed.status.success(),
+        "{}",
+        String::from_utf8_lossy(&resumed.stderr)
+    );
+    for case in ["case_000", "case_001"] {
+        let curves = |run: &str| std::fs::read_to_string(d.join(run).join(case).join("curves.csv"));
+        assert_eq!(curves("cut").unwrap(), curves("clean").unwrap(), "{case}");
+        let summary = summary_without_times(&d.join("cut").join(case));
+        assert_eq!(
+            summary,
+            summary_without_times(&d.join("clean").join(case)),
+            "{case}"
+        );
+    }
 }
 
 /// A writer killed between its write and its rename leaves a temporary file; a packing store

@@ -193,6 +193,8 @@ impl protocol::Monitor for GenesisReports {
     }
 }
 
+impl protocol::Observer for GenesisReports {}
+
 /// The bonded specimen of `params` from a fresh view of the store in `dir`, and whether
 /// genesis ran for it.
 fn from_store(params: &loess_dem::params::Params, dir: &std::path::Path) -> (Vec<u8>, bool) {

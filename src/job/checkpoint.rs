@@ -29,6 +29,12 @@ pub fn specimen_path(out: &Path) -> PathBuf {
     dir(out).join("specimen.bin")
 }
 
+/// The checkpoint file of the specimen's packing under way (genesis, or an imported packing's
+/// relaxation), until the bonded specimen's is written.
+pub fn packing_path(out: &Path) -> PathBuf {
+    dir(out).join("packing.bin")
+}
+
 /// The checkpoint file of the test at `confining` \[Pa\].
 pub fn test_path(out: &Path, confining: f64) -> PathBuf {
     dir(out).join(format!("test_{}kpa.bin", to_kpa(confining)))

@@ -12,8 +12,10 @@ use crate::error::{Error, Result};
 use crate::output;
 use crate::output::{CurveWriter, vtk};
 use crate::params::Params;
+use crate::protocol::observer::Saved as SavedState;
 use crate::protocol::{
-    self, Monitor, Observer, Packings, SpecimenReport, TestCheckpoint, TestRun, TestState,
+    self, Monitor, Observer, Packings, SpecimenReport, SpecimenState, Task, TestCheckpoint,
+    TestRun, TestState,
 };
 use crate::records::Record;
 use crate::report::{FailedTest, OedometerSummary, Status, Summary, TestSummary};
@@ -90,25 +92,57 @@ pub fn run(
 pub fn resume(options: &JobOptions, monitor: &dyn Monitor) -> Result<Summary> {
     let scene_path = options.out_dir.join("scene.resolved.ron");
     let pool = thread_pool(options.threads, &scene_path)?;
-    pool.install(|| resume_here(&options.out_dir, options.checkpoint, monitor))
+    let shared = options.packings.as_deref();
+    pool.install(|| resume_here(&options.out_dir, options.checkpoint, monitor, shared))
 }
 
-/// [`resume`] on the current rayon pool (a sweep resumes its cases this way).
-pub fn resume_here(out: &Path, every: checkpoint::Every, monitor: &dyn Monitor) -> Result<Summary> {
+/// [`resume`] on the current rayon pool (a sweep resumes its cases this way, sharing their
+/// packings through `shared`). A run stopped in its genesis continues the genesis.
+pub fn resume_here(
+    out: &Path,
+    every: checkpoint::Every,
+    monitor: &dyn Monitor,
+    shared: Option<&Packings>,
+) -> Result<Summary> {
     let start = Instant::now();
     let saved = Saved::read(out)?;
-    let specimen = saved.specimen.ok_or_else(|| Error::Input {
-        path: checkpoint::specimen_path(out),
-        reason: "no checkpoint here: the run was stopped before one was written (run it again)"
-            .into(),
-    })?;
+    let job = Job::new(&saved.params, &saved.scene, out, every);
     let tests = saved
         .tests
         .into_iter()
         .map(|(s3, t)| (s3.to_bits(), t))
         .collect();
-    let job = Job::new(&saved.params, &saved.scene, out, every);
-    job.run(specimen.world, specimen.report, tests, monitor, start)
+    let (world, report) = match saved.specimen {
+        Some(specimen) => (specimen.world, specimen.report),
+        None => {
+            let Some(packing) = saved.packing else {
+                return Err(Error::Input {
+                    path: checkpoint::specimen_path(out),
+                    reason: "no checkpoint here: the run was stopped before one was written \
+                             (run it again)"
+                        .into(),
+                });
+            };
+            let own = Packings::default();
+            let packings = shared.unwrap_or(&own);
+            packings.resume_from(&saved.params, packing);
+            job.prepare(monitor, Some(packings))?
+        }
+    };
+    job.run(world, report, tests, monitor, start)
+}
+
+/// Hands the packing under way that a checkpoint in `out` holds (a run stopped in its
+/// genesis) to `packings`, so that whichever case of a sweep makes that packing continues it;
+/// a folder without one is left alone.
+pub fn resume_packing(out: &Path, packings: &Packings) -> Result<()> {
+    if checkpoint::packing_path(out).exists() && !checkpoint::specimen_path(out).exists() {
+        let saved = Saved::read(out)?;
+        if let Some(packing) = saved.packing {
+            packings.resume_from(&saved.params, packing);
+        }
+    }
+    Ok(())
 }
 
 /// What a run's folder holds for a resume or a snapshot: its scene and the checkpoints.
@@ -117,6 +151,8 @@ struct Saved {
     /// The resolved scene, as the checkpoints were written for it.
     scene: String,
     specimen: Option<checkpoint::SpecimenCheckpoint>,
+    /// The packing under way, when the run stopped before the specimen was bonded.
+    packing: Option<SpecimenState>,
     /// Each test's checkpoint, with its σ3 [Pa], in the scene's order.
     tests: Vec<(f64, TestCheckpoint)>,
 }
@@ -144,6 +180,11 @@ impl Saved {
             }
             false => None,
         };
+        let packing_file = checkpoint::packing_path(out);
+        let packing = match specimen.is_none() && packing_file.exists() {
+            true => Some(SpecimenState::read(&packing_file, &ron, &params)?),
+            false => None,
+        };
         let mut tests = Vec::new();
         for &s3 in &params.protocol.confining {
             let path = checkpoint::test_path(out, s3);
@@ -159,6 +200,7 @@ impl Saved {
             params,
             scene: ron,
             specimen,
+            packing,
             tests,
         })
     }
@@ -292,7 +334,7 @@ fn run_in(
     let params = validate::validate(scene, scene_path)?;
     let ron = write_scene(scene, out)?;
     let job = Job::new(&params, &ron, out, every);
-    let (world, specimen) = protocol::prepare_shared(&params, monitor, shared)?;
+    let (world, specimen) = job.prepare(monitor, shared)?;
     job.run(world, specimen, HashMap::new(), monitor, start)
 }
 
@@ -318,6 +360,21 @@ impl<'a> Job<'a> {
             out,
             every,
         }
+    }
+
+    /// Prepares the bonded specimen, writing the packing's checkpoints (when due, and on an
+    /// interrupt) into the job's folder.
+    fn prepare(
+        &self,
+        monitor: &dyn Monitor,
+        shared: Option<&Packings>,
+    ) -> Result<(World, SpecimenReport)> {
+        let observer = PackingObserver {
+            job: self,
+            monitor,
+            last: Mutex::new(Instant::now()),
+        };
+        protocol::prepare_shared(self.params, &observer, shared)
     }
 
     /// Runs every test from the bonded specimen `world`, or from its checkpoint in `saved`
@@ -504,8 +561,8 @@ pub fn simulate(
 ) -> Result<Simulation> {
     let start = Instant::now();
     let params = validate::validate(scene, scene_path)?;
-    let (world, specimen) = protocol::prepare_shared(&params, monitor, shared)?;
     let observer = InMemory(monitor);
+    let (world, specimen) = protocol::prepare_shared(&params, &observer, shared)?;
     let runs: Vec<Result<(TestRun, f64)>> = params
         .protocol
         .confining
@@ -536,6 +593,39 @@ impl Monitor for InMemory<'_> {
 }
 
 impl Observer for InMemory<'_> {
+    fn interrupted(&self) -> bool {
+        protocol::observer::interrupt_requested()
+    }
+}
+
+/// The observer of a job's packing: progress to the monitor, its checkpoints (when due, and on
+/// an interrupt) to `checkpoint/packing.bin`, interrupts from the signal handler.
+struct PackingObserver<'a> {
+    job: &'a Job<'a>,
+    monitor: &'a dyn Monitor,
+    /// When the last checkpoint was written.
+    last: Mutex<Instant>,
+}
+
+impl Monitor for PackingObserver<'_> {
+    fn progress(&self, task: &str, stage: &str, fraction: f64) {
+        self.monitor.progress(task, stage, fraction);
+    }
+}
+
+impl Observer for PackingObserver<'_> {
+    fn checkpoint_due(&self, _: Task, _: f64) -> bool {
+        let last = *self.last.lock().unwrap_or_else(|e| e.into_inner());
+        self.job.every.due((last, 0.0), 0.0)
+    }
+
+    fn checkpoint(&self, _: Task, saved: &SavedState) -> Result<()> {
+        let path = checkpoint::packing_path(self.job.out);
+        store::write_encoded(&path, self.job.scene, &saved.state.encode())?;
+        *self.last.lock().unwrap_or_else(|e| e.into_inner()) = Instant::now();
+        Ok(())
+    }
+
     fn interrupted(&self) -> bool {
         protocol::observer::interrupt_requested()
     }
@@ -619,6 +709,11 @@ impl<'a> JobObserver<'a> {
             let path = checkpoint::specimen_path(self.job.out);
             store::write(&path, self.job.scene, specimen)?;
             *saved = true;
+            // The packing under way is done: its checkpoint would only take room.
+            let packing = checkpoint::packing_path(self.job.out);
+            if packing.exists() {
+                std::fs::remove_file(&packing).map_err(|e| Error::io(&packing, e))?;
+            }
         }
         Ok(())
     }
@@ -687,25 +782,30 @@ impl Observer for JobObserver<'_> {
         }
     }
 
-    fn checkpoint_due(&self, confining: f64, strain: f64) -> bool {
+    fn checkpoint_due(&self, task: Task, strain: f64) -> bool {
+        let Task::Test(confining) = task else {
+            return false;
+        };
         let last = self.last.lock().unwrap_or_else(|e| e.into_inner());
         last.get(&confining.to_bits())
             .is_some_and(|&l| self.job.every.due(l, strain))
     }
 
-    fn checkpoint(&self, state: &TestCheckpoint) -> Result<()> {
+    fn checkpoint(&self, task: Task, saved: &SavedState) -> Result<()> {
         // A test that ends is saved only when checkpoints are asked for; an interrupted job
         // saves its finished tests itself.
-        let running = matches!(state, TestCheckpoint::Running(_));
-        if !(running || self.job.every.any()) {
+        let Task::Test(confining) = task else {
+            return Ok(());
+        };
+        if saved.finished && !self.job.every.any() {
             return Ok(());
         }
-        self.save(state)?;
-        let strain = recorded(state).last().map_or(0.0, |r| r.axial_strain);
+        let path = checkpoint::test_path(self.job.out, confining);
+        store::write_encoded(&path, self.job.scene, &saved.state.encode())?;
         self.last
             .lock()
             .unwrap_or_else(|e| e.into_inner())
-            .insert(state.confining().to_bits(), (Instant::now(), strain));
+            .insert(confining.to_bits(), (Instant::now(), saved.strain));
         Ok(())
     }
 

@@ -1,7 +1,8 @@
 //! Consolidation (SPEC §4 step 3): platen servo and lateral boundary at σ3 until the
 //! stresses and the unbalanced-force ratio are within tolerance.
 
-use super::{CHECK_EVERY, REFERENCE_STRESS, StopReason};
+use super::executor::{CHECK_EVERY, REFERENCE_STRESS};
+use super::stop::StopReason;
 use crate::error::Result;
 use crate::params::{Params, THICKNESS};
 use crate::step::{StepParams, StepPipeline};

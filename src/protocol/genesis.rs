@@ -7,7 +7,10 @@
 //! stress: the friction that reaches the target porosity is found by lowering it in steps
 //! (Chareyre's REFD method), from a saved state whenever a step overshoots.
 
-use super::{CHECK_EVERY, Monitor, StopReason, run_stage};
+use super::executor::{CHECK_EVERY, Flow, Progress, REFERENCE_STRESS, Stage};
+use super::observer::Observer;
+use super::settings;
+use super::stop::StopReason;
 use crate::error::{Error, Result};
 use crate::params::{ContactLaw, GenerationParams, Params, THICKNESS};
 use crate::specimen::GROWTH_START;
@@ -97,7 +100,7 @@ pub struct GenesisReport {
     pub stages: Vec<FrictionStage>,
     /// Steps of genesis.
     pub steps: u64,
-    /// Wall time of genesis \[s\].
+    /// Wall time of genesis \[s\] (since its resume, for a resumed one).
     pub seconds: f64,
     /// How the last equilibrium ended.
     pub stop: StopReason,
@@ -106,6 +109,7 @@ pub struct GenesisReport {
 /// The radius servo: every grain's radius is its shape radius times one multiplier. The
 /// multiplier first grows at the growth rate until the mean stress reaches `p0` (or full
 /// size); from then on it drives the mean stress to `p0`.
+#[derive(Debug, Clone, Serialize, Deserialize)]
 struct RadiusServo {
     shape: Vec<f64>,
     scale: f64,
@@ -258,96 +262,254 @@ pub fn mechanical_coordination(world: &World) -> f64 {
     }
 }
 
-/// The state genesis can go back to when a friction step overshoots.
-struct Saved {
+/// The state genesis can go back to: before a friction step that may overshoot, and before a
+/// floater round.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+struct RestorePoint {
     world: World,
     shape: Vec<f64>,
     scale: f64,
 }
 
-/// Genesis proper: the world holds the grains at [`GROWTH_START`] of `target_radii` in their
-/// rigid, frictionless box. Ends at `p0` within tolerance of the target porosity, with the
-/// grains' masses and contact stiffnesses set from their final radii.
-pub fn generate(
-    world: &mut World,
-    target_radii: Vec<f64>,
-    sp: &mut StepParams,
-    params: &Params,
-    monitor: &dyn Monitor,
-) -> Result<GenesisReport> {
-    let start = Instant::now();
-    let g = &params.generation;
-    let target = params.material.porosity_2d;
-    let mean_radius = target_radii.iter().sum::<f64>() / target_radii.len().max(1) as f64;
-    let across = params.specimen.width.max(params.specimen.height) / (2.0 * mean_radius);
-    let growth = growth_steps(params.numerics.dt_safety, across);
-    sp.rotation = !g.fixed_rotation;
-    let mut packer = Packer {
-        servo: RadiusServo {
-            shape: target_radii,
-            scale: GROWTH_START,
-            rate: 0.0,
-            max_rate: (1.0 - GROWTH_START) / growth as f64,
-            target: g.stress,
-            growing: true,
-            boost: 1.0,
-            last_error: 0.0,
-            stamped: None,
-        },
-        pipeline: StepPipeline::new(),
-        sp,
-        params,
-        monitor,
-    };
-    let mut search = FrictionSearch::new(target, g);
-    let mut mu = g.friction_start;
-    let (mut refinements, mut steps) = (0, 0u64);
-    let mut stages: Vec<FrictionStage> = Vec::new();
-    let mut saved: Option<Saved> = None;
-    packer.set_friction(world, mu);
-    loop {
-        let (stage, stop) = packer.equilibrate(world, mu)?;
-        steps += stage.steps;
-        let porosity = stage.porosity;
-        stages.push(stage);
+/// Floater elimination at the end of genesis, once the porosity is in its band.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+struct Floaters {
+    /// Rounds kept.
+    rounds: u32,
+    /// How the friction stage that reached the band ended.
+    friction_stop: StopReason,
+    /// How the last round kept ended.
+    stop: StopReason,
+    /// The state before the round under way, to go back to if it leaves the band.
+    before: Option<RestorePoint>,
+}
+
+/// A genesis in progress, between two steps: the grains at their current radii, the radius
+/// servo, the friction search and every equilibrium so far. Everything a step reads is here,
+/// so that a checkpoint of it continues bit for bit.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct Genesis {
+    world: World,
+    servo: RadiusServo,
+    search: FrictionSearch,
+    /// Grain friction μ_g of the equilibrium under way.
+    friction: f64,
+    /// Mean of the target radii: it sets the Verlet skin throughout.
+    mean_radius: f64,
+    /// The floor of the unbalanced-force ratio of the equilibrium under way (from the radii
+    /// at its start).
+    floor: f64,
+    /// Steps of the equilibrium under way, and of the whole genesis.
+    equilibrium_steps: u64,
+    steps: u64,
+    /// Friction steps retried from a restore point.
+    refinements: u32,
+    /// Every friction equilibrium so far.
+    stages: Vec<FrictionStage>,
+    /// The state before the last friction step, to go back to on an overshoot.
+    restore: Option<RestorePoint>,
+    /// Floater elimination, once under way.
+    floaters: Option<Floaters>,
+}
+
+impl Genesis {
+    /// Genesis of `world`, which holds the grains at [`GROWTH_START`] of `target_radii` in
+    /// their rigid, frictionless box, at the start friction.
+    pub fn new(mut world: World, target_radii: Vec<f64>, params: &Params) -> Self {
+        let g = &params.generation;
+        let mean_radius = target_radii.iter().sum::<f64>() / target_radii.len().max(1) as f64;
+        let across = params.specimen.width.max(params.specimen.height) / (2.0 * mean_radius);
+        let growth = growth_steps(params.numerics.dt_safety, across);
+        let kinds = step_params(params, mean_radius, g.friction_start).kinds;
+        pairing::set_friction(&mut world, &kinds);
+        let mut genesis = Genesis {
+            world,
+            servo: RadiusServo {
+                shape: target_radii,
+                scale: GROWTH_START,
+                rate: 0.0,
+                max_rate: (1.0 - GROWTH_START) / growth as f64,
+                target: g.stress,
+                growing: true,
+                boost: 1.0,
+                last_error: 0.0,
+                stamped: None,
+            },
+            search: FrictionSearch::new(params.material.porosity_2d, g),
+            friction: g.friction_start,
+            mean_radius,
+            floor: 0.0,
+            equilibrium_steps: 0,
+            steps: 0,
+            refinements: 0,
+            stages: Vec::new(),
+            restore: None,
+            floaters: None,
+        };
+        genesis.begin_equilibrium();
+        genesis
+    }
+
+    /// Steps of genesis so far.
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+
+    /// The packed world, once genesis is done.
+    pub fn into_world(self) -> World {
+        self.world
+    }
+
+    /// Starts an equilibrium at the current friction, radii and masses.
+    fn begin_equilibrium(&mut self) {
+        self.equilibrium_steps = 0;
+        self.floor = REFERENCE_STRESS * 2.0 * self.world.discs.mean_grain_radius() * THICKNESS;
+    }
+
+    /// The state to go back to if the next step overshoots.
+    fn save(&self) -> RestorePoint {
+        RestorePoint {
+            world: self.world.clone(),
+            shape: self.servo.shape.clone(),
+            scale: self.servo.scale,
+        }
+    }
+}
+
+/// The step settings of genesis at grain friction `friction`: the plain law (rolling
+/// resistance is the test's, as its friction is, so that the cases of a sub-model study
+/// shear one packing) and the skin of the target radii.
+fn step_params(params: &Params, mean_radius: f64, friction: f64) -> StepParams {
+    let mut sp = settings::step_params(params, mean_radius);
+    sp.law.rolling = None;
+    sp.kinds.grain_friction = friction;
+    sp.rotation = !params.generation.fixed_rotation;
+    sp
+}
+
+/// A genesis run under its parameters: the [`Stage`] of the specimen's genesis. Each step is
+/// one step of the equilibrium under way; the end of one decides the next: a lower friction,
+/// a retry from the restore point, a floater round, or the end.
+pub struct Packer<'a> {
+    /// The genesis.
+    pub state: Genesis,
+    params: &'a Params,
+    sp: StepParams,
+    started: Instant,
+}
+
+impl<'a> Packer<'a> {
+    /// Runs `state` under `params`.
+    pub fn new(state: Genesis, params: &'a Params) -> Self {
+        let sp = step_params(params, state.mean_radius, state.friction);
+        Packer {
+            state,
+            params,
+            sp,
+            started: Instant::now(),
+        }
+    }
+
+    /// Sets the grain friction of every existing contact and of the pairs still to come.
+    fn set_friction(&mut self, mu: f64) {
+        self.state.friction = mu;
+        self.sp.kinds.grain_friction = mu;
+        pairing::set_friction(&mut self.state.world, &self.sp.kinds);
+    }
+
+    /// Goes back to `point`, with a fresh pipeline for the world it restores.
+    fn restore(&mut self, point: &RestorePoint, pipeline: &mut StepPipeline) {
+        let s = &mut self.state;
+        s.world = point.world.clone();
+        s.servo.shape.clone_from(&point.shape);
+        s.servo.scale = point.scale;
+        s.servo.stamped = None;
+        *pipeline = StepPipeline::new();
+    }
+
+    /// Why the equilibrium under way has ended, if it has: `p0` and the unbalanced-force
+    /// ratio within tolerance at a check (the radii grown), or the stage's step limit.
+    fn ended(&self) -> Option<StopReason> {
+        let (g, s) = (&self.params.generation, &self.state);
+        let k = s.equilibrium_steps;
+        if k.is_multiple_of(CHECK_EVERY) {
+            let error = (mean_stress(&s.world) - g.stress).abs() / g.stress;
+            let ratio = s.world.unbalanced_ratio(s.floor);
+            if !s.servo.growing && error < g.stress_tolerance && ratio < g.equilibrium_ratio {
+                return Some(StopReason::Equilibrium { ratio });
+            }
+        }
+        let max = self.params.protocol.max_stage_steps;
+        (k >= max).then_some(StopReason::MaxSteps(max))
+    }
+
+    /// After an equilibrium that ended with `stop`: too dense goes back to the restore point
+    /// and a friction between; in the band, floater elimination; too loose, a lower friction.
+    fn next(
+        &mut self,
+        stop: StopReason,
+        pipeline: &mut StepPipeline,
+    ) -> Result<Flow<GenesisReport>> {
+        let (params, s) = (self.params, &self.state);
+        let g = &params.generation;
+        let target = params.material.porosity_2d;
+        let stage = FrictionStage {
+            friction: s.friction,
+            porosity: s.world.porosity(),
+            stress_kpa: to_kpa(mean_stress(&s.world)),
+            floater_fraction: floater_fraction(&s.world),
+            steps: s.equilibrium_steps,
+            kept: true,
+        };
+        let (mu, porosity) = (s.friction, stage.porosity);
+        if let Some(f) = &s.floaters {
+            // A floater round that the servo compacted out of the band is undone, and ends
+            // the elimination.
+            if porosity < target - g.porosity_tolerance {
+                let before = f
+                    .before
+                    .clone()
+                    .expect("a round under way has its restore point");
+                self.restore(&before, pipeline);
+                return Ok(self.finish());
+            }
+            let f = self
+                .state
+                .floaters
+                .as_mut()
+                .expect("floaters are under way");
+            (f.rounds, f.stop) = (f.rounds + 1, stop);
+            return Ok(self.floater_round());
+        }
+        self.state.stages.push(stage);
         if porosity < target - g.porosity_tolerance {
             // Too dense: at the start friction the target is out of reach; later, go back.
-            let Some(s) = saved.as_ref().filter(|_| refinements < MAX_REFINEMENTS) else {
-                return Err(too_loose(g, target, &stages));
+            let s = &mut self.state;
+            let Some(point) = s
+                .restore
+                .clone()
+                .filter(|_| s.refinements < MAX_REFINEMENTS)
+            else {
+                return Err(too_loose(g, target, &s.stages));
             };
-            stages.last_mut().expect("a stage was pushed").kept = false;
-            packer.restore(world, s);
-            refinements += 1;
-            search.dense = Some((mu, porosity));
-            mu = search.next();
-            packer.set_friction(world, mu);
-            continue;
+            s.stages.last_mut().expect("a stage was pushed").kept = false;
+            self.restore(&point, pipeline);
+            let s = &mut self.state;
+            s.refinements += 1;
+            s.search.dense = Some((mu, porosity));
+            let next = s.search.next();
+            self.set_friction(next);
+            self.state.begin_equilibrium();
+            return Ok(Flow::Continue);
         }
         if porosity <= target + g.porosity_tolerance {
-            let (floater_rounds, floater_steps, floater_stop) =
-                packer.eliminate_floaters(world, mu)?;
-            steps += floater_steps;
-            let stop = if floater_rounds > 0 {
-                floater_stop
-            } else {
-                stop
-            };
-            let report = GenesisReport {
-                target_porosity: target,
-                porosity: world.porosity(),
-                friction: mu,
-                stress_kpa: to_kpa(mean_stress(world)),
-                mechanical_coordination: mechanical_coordination(world),
-                floater_fraction: floater_fraction(world),
-                floater_rounds,
-                stages,
-                steps,
-                seconds: start.elapsed().as_secs_f64(),
-                stop,
-            };
-            settle_properties(world, params, &packer.sp.kinds);
-            packer.sp.rotation = true;
-            return Ok(report);
+            self.state.floaters = Some(Floaters {
+                rounds: 0,
+                friction_stop: stop,
+                stop: StopReason::Skipped,
+                before: None,
+            });
+            return Ok(self.floater_round());
         }
         if mu == 0.0 {
             return Err(Error::Generation(format!(
@@ -357,10 +519,123 @@ pub fn generate(
                 to_kpa(g.stress)
             )));
         }
-        saved = Some(packer.save(world));
-        search.keep(mu, porosity);
-        mu = search.next();
-        packer.set_friction(world, mu);
+        let point = self.state.save();
+        let s = &mut self.state;
+        s.restore = Some(point);
+        s.search.keep(mu, porosity);
+        let next = s.search.next();
+        self.set_friction(next);
+        self.state.begin_equilibrium();
+        Ok(Flow::Continue)
+    }
+
+    /// Starts a floater round ([`grow_floaters`], then a new equilibrium) while the floaters
+    /// exceed the limit and the porosity has room above the tolerance band's low end; ends
+    /// genesis otherwise.
+    fn floater_round(&mut self) -> Flow<GenesisReport> {
+        let params = self.params;
+        let g = &params.generation;
+        let low = params.material.porosity_2d - g.porosity_tolerance;
+        let s = &mut self.state;
+        let rounds = s.floaters.as_ref().map_or(0, |f| f.rounds);
+        if rounds >= MAX_FLOATER_ROUNDS || floater_fraction(&s.world) <= g.floater_limit {
+            return self.finish();
+        }
+        let before = s.save();
+        // Half the room: the servo compacts the packing again after the growth.
+        let budget = 0.5 * (s.world.porosity() - low) * s.world.enclosed_area();
+        let grown = grow_floaters(
+            &mut s.world,
+            &mut s.servo,
+            &params.law,
+            &self.sp.kinds,
+            self.sp.skin,
+            budget,
+        );
+        if grown == 0 {
+            return self.finish();
+        }
+        if let Some(f) = &mut s.floaters {
+            f.before = Some(before);
+        }
+        s.begin_equilibrium();
+        Flow::Continue
+    }
+
+    /// The end of genesis: the report, then the grains' masses and contact stiffnesses set
+    /// from their final radii.
+    fn finish(&mut self) -> Flow<GenesisReport> {
+        let (params, s) = (self.params, &mut self.state);
+        let f = s
+            .floaters
+            .as_ref()
+            .expect("genesis ends in floater elimination");
+        let stop = if f.rounds > 0 {
+            f.stop
+        } else {
+            f.friction_stop
+        };
+        let report = GenesisReport {
+            target_porosity: params.material.porosity_2d,
+            porosity: s.world.porosity(),
+            friction: s.friction,
+            stress_kpa: to_kpa(mean_stress(&s.world)),
+            mechanical_coordination: mechanical_coordination(&s.world),
+            floater_fraction: floater_fraction(&s.world),
+            floater_rounds: f.rounds,
+            stages: s.stages.clone(),
+            steps: s.steps,
+            seconds: self.started.elapsed().as_secs_f64(),
+            stop,
+        };
+        settle_properties(&mut s.world, params, &self.sp.kinds);
+        Flow::Done(report)
+    }
+}
+
+impl Stage for Packer<'_> {
+    type Output = GenesisReport;
+
+    fn step(
+        &mut self,
+        pipeline: &mut StepPipeline,
+        _observer: &dyn Observer,
+    ) -> Result<Flow<GenesisReport>> {
+        let (law, s) = (&self.params.law, &mut self.state);
+        s.equilibrium_steps += 1;
+        // Right after each check: the rate for the coming interval.
+        if s.equilibrium_steps % CHECK_EVERY == 1 {
+            s.servo.update(&s.world);
+        }
+        s.servo.restamp(&mut s.world, law, &self.sp.kinds);
+        s.servo.step(&mut s.world);
+        pipeline.step(&mut s.world, &self.sp)?;
+        s.steps += 1;
+        match self.ended() {
+            Some(stop) => self.next(stop, pipeline),
+            None => Ok(Flow::Continue),
+        }
+    }
+
+    fn steps(&self) -> u64 {
+        self.state.steps
+    }
+
+    fn progress(&self) -> Progress {
+        let max = self.params.protocol.max_stage_steps;
+        Progress {
+            task: format!("specimen (μ_g = {:.3})", self.state.friction),
+            stage: "generation",
+            fraction: (self.state.equilibrium_steps as f64 / max as f64).min(1.0),
+        }
+    }
+
+    fn world(&self) -> &World {
+        &self.state.world
+    }
+
+    fn checkpoint(&self) -> impl Serialize {
+        &self.state
     }
 }
 
@@ -369,6 +644,7 @@ pub fn generate(
 /// loose) and the highest one found too dense from there, or extrapolated from the last two
 /// kept; at most one `friction_factor` step down without a bracket, at least a tenth of the
 /// bracket in from either end.
+#[derive(Debug, Clone, Serialize, Deserialize)]
 struct FrictionSearch {
     target: f64,
     factor: f64,
@@ -454,125 +730,6 @@ fn too_loose(g: &GenerationParams, target: f64, stages: &[FrictionStage]) -> Err
             tried.join(", ")
         )
     })
-}
-
-/// The machinery of one genesis, apart from the world it packs: the radius servo, the step
-/// pipeline and the settings.
-struct Packer<'a> {
-    servo: RadiusServo,
-    pipeline: StepPipeline,
-    sp: &'a mut StepParams,
-    params: &'a Params,
-    monitor: &'a dyn Monitor,
-}
-
-impl Packer<'_> {
-    /// Sets the grain friction of every existing contact and of the pairs still to come.
-    fn set_friction(&mut self, world: &mut World, mu: f64) {
-        self.sp.kinds.grain_friction = mu;
-        pairing::set_friction(world, &self.sp.kinds);
-    }
-
-    /// The state to go back to if the next step overshoots.
-    fn save(&self, world: &World) -> Saved {
-        Saved {
-            world: world.clone(),
-            shape: self.servo.shape.clone(),
-            scale: self.servo.scale,
-        }
-    }
-
-    /// Goes back to `saved`, with a fresh pipeline for the world it restores.
-    fn restore(&mut self, world: &mut World, saved: &Saved) {
-        *world = saved.world.clone();
-        self.servo.shape.clone_from(&saved.shape);
-        self.servo.scale = saved.scale;
-        self.servo.stamped = None;
-        self.pipeline = StepPipeline::new();
-    }
-
-    /// One equilibrium at friction `mu`: the servo holds `p0` until the stress and the
-    /// unbalanced-force ratio are within tolerance (or the stage's step limit).
-    fn equilibrate(&mut self, world: &mut World, mu: f64) -> Result<(FrictionStage, StopReason)> {
-        let (params, monitor) = (self.params, self.monitor);
-        let g = &params.generation;
-        let floor = super::REFERENCE_STRESS * 2.0 * world.discs.mean_grain_radius() * THICKNESS;
-        let max = params.protocol.max_stage_steps;
-        let task = format!("specimen (μ_g = {mu:.3})");
-        let servo = std::cell::RefCell::new(&mut self.servo);
-        let kinds = self.sp.kinds;
-        let (stop, steps) = run_stage(
-            &mut self.pipeline,
-            world,
-            self.sp,
-            max,
-            |world, k| {
-                // Right after each check: the rate for the coming interval.
-                if k % CHECK_EVERY == 1 {
-                    servo.borrow_mut().update(world);
-                }
-                let mut servo = servo.borrow_mut();
-                servo.restamp(world, &params.law, &kinds);
-                servo.step(world);
-                Ok(())
-            },
-            |world, k| {
-                monitor.progress(&task, "generation", (k as f64 / max as f64).min(1.0));
-                let error = (mean_stress(world) - g.stress).abs() / g.stress;
-                let ratio = world.unbalanced_ratio(floor);
-                (!servo.borrow().growing
-                    && error < g.stress_tolerance
-                    && ratio < g.equilibrium_ratio)
-                    .then_some(StopReason::Equilibrium { ratio })
-            },
-        )?;
-        let stage = FrictionStage {
-            friction: mu,
-            porosity: world.porosity(),
-            stress_kpa: to_kpa(mean_stress(world)),
-            floater_fraction: floater_fraction(world),
-            steps,
-            kept: true,
-        };
-        Ok((stage, stop))
-    }
-
-    /// Floater elimination at the end of genesis: rounds of [`grow_floaters`], each followed by
-    /// a new equilibrium, while the floaters exceed the limit and the porosity has room above
-    /// the tolerance band's low end; a round that leaves the band (the servo compacts the
-    /// packing after the growth) is undone and ends the elimination. Returns the rounds kept and
-    /// the steps.
-    fn eliminate_floaters(&mut self, world: &mut World, mu: f64) -> Result<(u32, u64, StopReason)> {
-        let params = self.params;
-        let g = &params.generation;
-        let low = params.material.porosity_2d - g.porosity_tolerance;
-        let (mut rounds, mut steps) = (0, 0);
-        let mut stop = StopReason::Skipped;
-        while rounds < MAX_FLOATER_ROUNDS && floater_fraction(world) > g.floater_limit {
-            let before = self.save(world);
-            // Half the room: the servo compacts the packing again after the growth.
-            let budget = 0.5 * (world.porosity() - low) * world.enclosed_area();
-            if grow_floaters(
-                world,
-                &mut self.servo,
-                &params.law,
-                &self.sp.kinds,
-                self.sp.skin,
-                budget,
-            ) == 0
-            {
-                break;
-            }
-            let (stage, s) = self.equilibrate(world, mu)?;
-            steps += stage.steps;
-            if stage.porosity < low {
-                self.restore(world, &before);
-                break;
-            }
-            (rounds, stop) = (rounds + 1, s);
-        }
-        Ok((rounds, steps, stop))
-    }
 }
 
 /// Grows floaters, those with the smallest gap first, until each overlaps its nearest

@@ -1,11 +1,21 @@
 //! What a running job tells the outside world and asks of it: progress, records,
 //! checkpoints and interrupts. The stages compute; observers write files and draw bars.
 
-use super::test::TestCheckpoint;
 use crate::error::Result;
 use crate::records::Record;
 use crate::world::World;
+use serde::Serialize;
 use std::sync::atomic::{AtomicBool, Ordering};
+
+/// Whose stages run: the specimen's (genesis, or an imported packing's relaxation), or the
+/// test's at a confining pressure \[Pa\].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Task {
+    /// Genesis or relaxation of the specimen.
+    Specimen,
+    /// The test at this confining pressure \[Pa\].
+    Test(f64),
+}
 
 /// Progress reports from a running job; `()` reports nothing.
 pub trait Monitor: Sync {
@@ -25,14 +35,14 @@ pub trait Observer: Monitor {
         Ok(())
     }
 
-    /// Whether the test at `confining` should write a checkpoint now, at axial strain
-    /// `strain` (asked every [`super::CHECK_EVERY`] steps).
-    fn checkpoint_due(&self, _confining: f64, _strain: f64) -> bool {
+    /// Whether `task` should write a checkpoint now, at axial strain `strain` (0 before
+    /// shearing; asked every [`super::CHECK_EVERY`] steps).
+    fn checkpoint_due(&self, _task: Task, _strain: f64) -> bool {
         false
     }
 
-    /// Writes a test's checkpoint (when due, when the test ends, and on an interrupt).
-    fn checkpoint(&self, _state: &TestCheckpoint) -> Result<()> {
+    /// Writes a checkpoint of `task` (when due, when a test ends, and on an interrupt).
+    fn checkpoint(&self, _task: Task, _saved: &Saved) -> Result<()> {
         Ok(())
     }
 
@@ -55,6 +65,30 @@ pub trait Observer: Monitor {
 }
 
 impl Observer for () {}
+
+/// A stage's state as a checkpoint holds it, its type erased: the observer stores it without
+/// knowing the stage, and resuming code decodes it as the type it wrote.
+pub trait Checkpoint {
+    /// The state's bytes (postcard).
+    fn encode(&self) -> Vec<u8>;
+}
+
+impl<T: Serialize> Checkpoint for T {
+    fn encode(&self) -> Vec<u8> {
+        postcard::to_stdvec(self).expect("checkpoint state serialises")
+    }
+}
+
+/// A checkpoint to write: the state, the axial strain it was taken at (0 before shearing),
+/// and whether the task has finished (a test's result, kept for a resume).
+pub struct Saved<'a> {
+    /// The state.
+    pub state: &'a dyn Checkpoint,
+    /// Axial strain at the checkpoint.
+    pub strain: f64,
+    /// Whether it is the finished task's result.
+    pub finished: bool,
+}
 
 /// Set by the first interrupt request; the stages stop at their next check.
 static INTERRUPT: AtomicBool = AtomicBool::new(false);

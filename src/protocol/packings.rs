@@ -3,28 +3,16 @@
 //! With a store folder, a generated packing is also kept on disk for later runs, as PFC users
 //! save a specimen once and restore it for each test.
 
-use super::{Monitor, StopReason, genesis, pack};
+use super::observer::Observer;
+use super::packing::{Packing, SpecimenState, pack};
 use crate::error::{Error, Result};
 use crate::params::{NumericsParams, Params};
 use crate::store;
-use crate::world::World;
-use serde::{Deserialize, Serialize};
+
 use std::collections::HashMap;
 use std::hash::{DefaultHasher, Hash, Hasher};
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
-
-/// The packed specimen before bonding, as genesis (or settling) left it.
-#[derive(Debug, Serialize, Deserialize)]
-pub struct Packing {
-    pub(super) world: World,
-    pub(super) genesis: Option<genesis::GenesisReport>,
-    pub(super) steps: u64,
-    pub(super) stop: StopReason,
-    /// Read from a store rather than made in this process.
-    #[serde(skip)]
-    pub(super) stored: bool,
-}
 
 /// Packings shared by the cases of a sweep, keyed by what genesis reads: the cases that vary
 /// only the test, the bonds or the friction share one genesis (the same bits as their own);
@@ -36,6 +24,8 @@ pub struct Packings {
     sources: Mutex<HashMap<String, Params>>,
     /// Folder that keeps generated packings across runs ([`Packings::stored`]).
     store: Option<PathBuf>,
+    /// Packings under way that a checkpoint left, by key ([`Packings::resume_from`]).
+    starts: Mutex<HashMap<String, SpecimenState>>,
 }
 
 /// One key's packing: empty until made; locked while it is being made.
@@ -122,14 +112,29 @@ impl Packings {
         Ok(())
     }
 
+    /// Makes the packing of `params`, when it is made here, continue from `state` (a
+    /// checkpoint's) instead of starting anew; of two states, the one further on is kept.
+    pub fn resume_from(&self, params: &Params, state: SpecimenState) {
+        let key = Self::key(&self.source(params));
+        let mut starts = self.starts.lock().unwrap_or_else(|e| e.into_inner());
+        if starts.get(&key).is_none_or(|s| s.steps() < state.steps()) {
+            starts.insert(key, state);
+        }
+    }
+
+    /// The parameters `params`'s packing is made with: its source's, for a shared key.
+    fn source(&self, params: &Params) -> Params {
+        (self.sources.lock().unwrap_or_else(|e| e.into_inner()))
+            .get(&Self::key(params))
+            .cloned()
+            .unwrap_or_else(|| params.clone())
+    }
+
     /// The packing of `params`, made now unless a case made it before or the store holds it
     /// (a second caller with the same key waits for the first, then shares its result; a
     /// failure is not kept). A shared key's packing is made with its source's parameters.
-    pub(super) fn get(&self, params: &Params, monitor: &dyn Monitor) -> Result<Arc<Packing>> {
-        let source = (self.sources.lock().unwrap_or_else(|e| e.into_inner()))
-            .get(&Self::key(params))
-            .cloned();
-        let params = source.as_ref().unwrap_or(params);
+    pub(super) fn get(&self, params: &Params, observer: &dyn Observer) -> Result<Arc<Packing>> {
+        let params = &self.source(params);
         let key = Self::key(params);
         let slot = self
             .slots
@@ -152,7 +157,8 @@ impl Packings {
                 ..stored
             },
             None => {
-                let made = pack(params, monitor)?;
+                let start = (self.starts.lock().unwrap_or_else(|e| e.into_inner())).remove(&key);
+                let made = pack(params, observer, start)?;
                 // A store that cannot take the packing (full, read-only) costs later runs a
                 // genesis, not this one its packing.
                 if let Some(Err(e)) = file.map(|f| store::write(&f, &key, &made)) {

@@ -2,11 +2,12 @@
 //! oedometer), ramped up from rest, the lateral boundary as in consolidation, a record every
 //! strain interval.
 
-use super::StopReason;
 use super::observer::Observer;
+use super::stop::StopReason;
 use crate::error::Result;
 use crate::params::Params;
 use crate::records::{Record, StressMeter};
+use crate::step::law;
 use crate::step::{StepParams, StepPipeline};
 use crate::world::{LateralDrive, PlatenDrive, World};
 use serde::{Deserialize, Serialize};
@@ -53,7 +54,7 @@ impl Shearing {
             steps: 0,
             peak: f64::NEG_INFINITY,
             t0: world.clock.time,
-            ramp: super::ramp_time(params, world),
+            ramp: ramp_time(params, world),
             consolidation,
         })
     }
@@ -105,4 +106,15 @@ impl Shearing {
     pub fn progress(&self, world: &World, params: &Params) -> f64 {
         self.meter.axial_strain(world) / params.protocol.final_strain
     }
+}
+
+/// Duration of the platens' ramp-up \[s\]: `loading_ramp_transits` elastic wave transits of
+/// the specimen height, at the bar speed `sqrt(E / ρ)` with `E` the contact modulus (Emod,
+/// or kn / t for given stiffnesses) and `ρ` the bulk density of the grains.
+pub fn ramp_time(params: &Params, world: &World) -> f64 {
+    let modulus = law::bar_modulus(&params.law);
+    let density = world.discs.grain_area() / world.enclosed_area()
+        * params.material.grain_density
+        * params.numerics.density_scaling;
+    params.protocol.loading_ramp_transits * world.height() / (modulus / density).sqrt()
 }

@@ -1,15 +1,17 @@
 //! One test, consolidation then shearing, as a state that can be saved between any two steps
 //! and continued bit for bit: everything a step reads is in [`TestState`].
 
+use super::boundaries::set_boundaries;
 use super::consolidate::Consolidation;
-use super::observer::Observer;
+use super::executor::{self, Flow, Progress, Stage as Staged};
+use super::observer::{Observer, Saved, Task};
+use super::settings::test_step_params;
 use super::shear::Shearing;
-use super::{CHECK_EVERY, StopReason, set_boundaries, test_step_params};
-use crate::error::{Error, Result};
-use crate::params::Params;
-use crate::params::TestKind;
+use super::stop::StopReason;
+use crate::error::Result;
+use crate::params::{Params, TestKind};
 use crate::records::Record;
-use crate::step::StepPipeline;
+use crate::step::{StepParams, StepPipeline};
 use crate::units::to_kpa;
 use crate::world::{LateralDrive, World};
 use serde::{Deserialize, Serialize};
@@ -110,92 +112,34 @@ impl TestState {
         })
     }
 
-    /// Steps of the current stage so far.
-    fn stage_steps(&self) -> u64 {
-        match &self.stage {
-            Stage::Consolidation(c) => c.steps,
-            Stage::Shearing(s) => s.steps,
-        }
-    }
-
-    /// Runs the test from its state to the end: every [`CHECK_EVERY`] steps the observer
-    /// gets the progress, a checkpoint when it asks for one, and on an interrupt a
-    /// checkpoint and an [`Error::Interrupted`].
-    pub fn run(mut self, params: &Params, observer: &dyn Observer) -> Result<TestRun> {
-        let task = format!("σ3 = {} kPa", to_kpa(self.confining));
-        let sp = test_step_params(params, self.world.discs.mean_grain_radius());
-        let mut pipeline = StepPipeline::new();
-        loop {
-            let (world, confining) = (&mut self.world, self.confining);
-            match &mut self.stage {
-                Stage::Consolidation(c) => {
-                    if let Some(stop) = c.step(world, &mut pipeline, &sp, params, confining)? {
-                        observer.frame(confining, 0.0, world)?;
-                        let done = (stop, c.steps);
-                        let shear = Shearing::start(
-                            world,
-                            confining,
-                            self.lateral,
-                            done,
-                            params,
-                            observer,
-                        )?;
-                        self.stage = Stage::Shearing(shear);
-                    }
-                }
-                Stage::Shearing(s) => {
-                    if s.step(world, &mut pipeline, &sp, params, observer)? {
-                        let strain = s.meter.axial_strain(world);
-                        observer.frame(confining, strain, world)?;
-                        observer.progress(&task, "shearing", 1.0);
-                        let run = self.finish();
-                        observer.checkpoint(&TestCheckpoint::Done(run.clone()))?;
-                        return Ok(run);
-                    }
-                }
-            }
-            if self.stage_steps().is_multiple_of(CHECK_EVERY) {
-                self.observe(&task, params, observer)?;
-            }
-        }
-    }
-
-    /// Reports progress; writes a checkpoint when due; stops on an interrupt.
-    fn observe(&self, task: &str, params: &Params, observer: &dyn Observer) -> Result<()> {
-        let strain = match &self.stage {
-            Stage::Consolidation(c) => {
-                observer.progress(task, "consolidation", c.progress(params));
-                0.0
-            }
-            Stage::Shearing(s) => {
-                observer.progress(task, "shearing", s.progress(&self.world, params));
-                let strain = s.meter.axial_strain(&self.world);
-                if observer.frame_due(self.confining, strain) {
-                    observer.frame(self.confining, strain, &self.world)?;
-                }
-                strain
-            }
+    /// Runs the test from its state to the end, under the executor; its result then goes
+    /// to the observer as the test's last checkpoint.
+    pub fn run(self, params: &Params, observer: &dyn Observer) -> Result<TestRun> {
+        let task = Task::Test(self.confining);
+        let mut testing = Testing {
+            sp: test_step_params(params, self.world.discs.mean_grain_radius()),
+            state: self,
+            params,
         };
-        let interrupted = observer.interrupted();
-        if interrupted || observer.checkpoint_due(self.confining, strain) {
-            observer.checkpoint(&TestCheckpoint::Running(Box::new(self.clone())))?;
-        }
-        if interrupted {
-            return Err(Error::Interrupted {
-                step: self.world.clock.step,
-            });
-        }
-        Ok(())
+        let run = executor::run(&mut testing, task, observer)?;
+        let done = TestCheckpoint::Done(run.clone());
+        let saved = Saved {
+            state: &done,
+            strain: run.records.last().map_or(0.0, |r| r.axial_strain),
+            finished: true,
+        };
+        observer.checkpoint(task, &saved)?;
+        Ok(run)
     }
 
     /// The result of a test whose shearing has ended.
-    fn finish(self) -> TestRun {
-        let Stage::Shearing(s) = self.stage else {
+    fn finish(&mut self) -> TestRun {
+        let Stage::Shearing(s) = &mut self.stage else {
             unreachable!("a test finishes in shearing")
         };
         TestRun {
             confining: self.confining,
-            records: s.records,
+            records: std::mem::take(&mut s.records),
             consolidation: s.consolidation.0,
             steps: [s.consolidation.1, s.steps],
             refreshes: self.world.verlet.refreshes - self.refreshes0,
@@ -203,4 +147,96 @@ impl TestState {
             ramp: s.ramp,
         }
     }
+}
+
+/// Runs one test on a copy of the bonded specimen: consolidation to `confining` \[Pa\], then
+/// shearing to the final strain, with `observer` told of each record.
+pub fn run_test(
+    world: World,
+    confining: f64,
+    params: &Params,
+    observer: &dyn Observer,
+) -> Result<TestRun> {
+    TestState::start(world, confining, params, observer)?.run(params, observer)
+}
+
+/// A test run under its parameters: the executor's [`Staged`] of consolidation, then shearing.
+struct Testing<'a> {
+    state: TestState,
+    params: &'a Params,
+    sp: StepParams,
+}
+
+impl Staged for Testing<'_> {
+    type Output = TestRun;
+
+    fn step(
+        &mut self,
+        pipeline: &mut StepPipeline,
+        observer: &dyn Observer,
+    ) -> Result<Flow<TestRun>> {
+        let (params, sp) = (self.params, &self.sp);
+        let s = &mut self.state;
+        let (world, confining) = (&mut s.world, s.confining);
+        match &mut s.stage {
+            Stage::Consolidation(c) => {
+                if let Some(stop) = c.step(world, pipeline, sp, params, confining)? {
+                    observer.frame(confining, 0.0, world)?;
+                    let done = (stop, c.steps);
+                    let shear =
+                        Shearing::start(world, confining, s.lateral, done, params, observer)?;
+                    s.stage = Stage::Shearing(shear);
+                }
+            }
+            Stage::Shearing(sh) => {
+                if sh.step(world, pipeline, sp, params, observer)? {
+                    let strain = sh.meter.axial_strain(world);
+                    observer.frame(confining, strain, world)?;
+                    observer.progress(&label(confining), "shearing", 1.0);
+                    return Ok(Flow::Done(s.finish()));
+                }
+            }
+        }
+        Ok(Flow::Continue)
+    }
+
+    fn steps(&self) -> u64 {
+        match &self.state.stage {
+            Stage::Consolidation(c) => c.steps,
+            Stage::Shearing(s) => s.steps,
+        }
+    }
+
+    fn progress(&self) -> Progress {
+        let (s, params) = (&self.state, self.params);
+        let (stage, fraction) = match &s.stage {
+            Stage::Consolidation(c) => ("consolidation", c.progress(params)),
+            Stage::Shearing(sh) => ("shearing", sh.progress(&s.world, params)),
+        };
+        Progress {
+            task: label(s.confining),
+            stage,
+            fraction,
+        }
+    }
+
+    fn strain(&self) -> Option<f64> {
+        match &self.state.stage {
+            Stage::Consolidation(_) => None,
+            Stage::Shearing(s) => Some(s.meter.axial_strain(&self.state.world)),
+        }
+    }
+
+    fn world(&self) -> &World {
+        &self.state.world
+    }
+
+    fn checkpoint(&self) -> impl Serialize {
+        TestCheckpoint::Running(Box::new(self.state.clone()))
+    }
+}
+
+/// The progress bar's name of the test at `confining` \[Pa\].
+fn label(confining: f64) -> String {
+    format!("σ3 = {} kPa", to_kpa(confining))
 }

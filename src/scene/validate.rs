@@ -34,7 +34,14 @@ pub fn validate(scene: &Scene, path: &Path) -> Result<Params> {
     let material = material(&check, &scene.material)?;
     let (law, bonding) = contact(&check, &scene.contact, scene.seed)?;
     let numerics = numerics(&check, &scene.numerics, scene.contact.damping.local)?;
-    let specimen = specimen(&check, &scene.specimen, &material, &scene.limits, &law, &numerics)?;
+    let specimen = specimen(
+        &check,
+        &scene.specimen,
+        &material,
+        &scene.limits,
+        &law,
+        &numerics,
+    )?;
     let params = Params {
         name: scene.name.clone(),
         seed: scene.seed,
@@ -213,7 +220,12 @@ fn specimen(
             let file = check.path.parent().unwrap_or(Path::new(".")).join(file);
             let discs = read_particles(&file, width, height)?;
             refuse_overlaps(&file, &discs, numerics.max_overlap_ratio)?;
-            Some(discs.into_iter().map(|(pos, r, _)| (pos, r)).collect::<Vec<_>>())
+            Some(
+                discs
+                    .into_iter()
+                    .map(|(pos, r, _)| (pos, r))
+                    .collect::<Vec<_>>(),
+            )
         }
     };
     let count = match &particles {
@@ -817,7 +829,11 @@ fn refuse_overlaps(file: &Path, discs: &[(Vec2, f64, usize)], max_ratio: f64) ->
             }
             let ratio = (ra + rb - (pb - pa).norm()) / ra.min(rb);
             if ratio > max_ratio {
-                let (first, second) = if discs[a].2 < discs[b].2 { (a, b) } else { (b, a) };
+                let (first, second) = if discs[a].2 < discs[b].2 {
+                    (a, b)
+                } else {
+                    (b, a)
+                };
                 return Err(Error::CsvFile {
                     path: file.to_path_buf(),
                     line: discs[second].2,
