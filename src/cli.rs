@@ -1,4 +1,4 @@
-//! Command line: `run` and `check`.
+//! The command line: one options struct per subcommand, each carried out by its `run`.
 
 use clap::{Parser, Subcommand};
 use loess_dem::error::Result;
@@ -22,174 +22,211 @@ pub struct Cli {
 #[derive(Debug, Subcommand)]
 pub enum Command {
     /// Run a scene: generate, bond, consolidate and shear at every confining pressure.
-    Run {
-        /// Scene file (RON).
-        scene: PathBuf,
-        /// Output folder [default: out/<scene name>/].
-        #[arg(long)]
-        out: Option<PathBuf>,
-        /// Worker threads, 1 to 256 (0 or none: one per core); results do not depend on it.
-        #[arg(long, value_parser = job::parse_threads)]
-        threads: Option<usize>,
-        /// Seed of the random stream, replacing the scene's.
-        #[arg(long)]
-        seed: Option<u64>,
-        /// Override a scene field, e.g. `--set bond_rate=0.4` or
-        /// `--set protocol.confining_kpa=[100,300]` (repeatable; see docs/scene.md).
-        #[arg(long = "set", value_name = "KEY=VALUE")]
-        overrides: Vec<String>,
-        /// No progress bars.
-        #[arg(long, short)]
-        quiet: bool,
-        /// Write each test's checkpoint this often: `15m` (wall-clock minutes) or `0.5%`
-        /// (axial strain); repeatable, the first due wins. Ctrl-C writes one anyway.
-        #[arg(long, value_name = "EVERY")]
-        checkpoint_every: Vec<String>,
-        /// Clear a non-empty output folder first (without it, such a folder is refused).
-        #[arg(long)]
-        force: bool,
-        #[command(flatten)]
-        store: PackingStore,
-    },
+    Run(RunArgs),
     /// Continue an interrupted run from the checkpoints in its output folder; the result is
     /// the one the uninterrupted run gives.
-    Resume {
-        /// Output folder of the interrupted run.
-        dir: PathBuf,
-        /// Worker threads, 1 to 256 (0 or none: one per core); results do not depend on it.
-        #[arg(long, value_parser = job::parse_threads)]
-        threads: Option<usize>,
-        /// No progress bars.
-        #[arg(long, short)]
-        quiet: bool,
-        /// Write each test's checkpoint this often, as for `run`.
-        #[arg(long, value_name = "EVERY")]
-        checkpoint_every: Vec<String>,
-    },
+    Resume(ResumeArgs),
     /// Run the scene's parameter sweep: one case per combination, cases in parallel.
-    Sweep {
-        /// Scene file (RON) with a `sweep`.
-        scene: PathBuf,
-        /// Output folder [default: out/<scene name>/].
-        #[arg(long)]
-        out: Option<PathBuf>,
-        /// Worker threads, 1 to 256 (0 or none: one per core); results do not depend on it.
-        #[arg(long, value_parser = job::parse_threads)]
-        threads: Option<usize>,
-        /// Override a scene field in every case (repeatable).
-        #[arg(long = "set", value_name = "KEY=VALUE")]
-        overrides: Vec<String>,
-        /// Run only the cases whose index is K modulo N (K from 0), e.g. one task of a Slurm array.
-        #[arg(long, value_name = "K/N")]
-        shard: Option<loess_dem::sweep::Shard>,
-        /// No progress bars.
-        #[arg(long, short)]
-        quiet: bool,
-        /// Continue an unfinished sweep in the output folder: completed cases are kept,
-        /// interrupted ones continue from their checkpoints, the others run again (and a
-        /// case whose scene changed since runs again from the start).
-        #[arg(long)]
-        resume: bool,
-        /// Write each case's test checkpoints this often, as for `run` (a killed sweep then
-        /// resumes its running cases where they were).
-        #[arg(long, value_name = "EVERY")]
-        checkpoint_every: Vec<String>,
-        #[command(flatten)]
-        store: PackingStore,
-    },
+    Sweep(SweepArgs),
     /// Join the sweep.json of shard folders into one sweep.csv and sweep.json.
-    Merge {
-        /// Shard output folders.
-        #[arg(required = true)]
-        dirs: Vec<PathBuf>,
-        /// Folder for the merged table.
-        #[arg(long, default_value = "out/merged")]
-        out: PathBuf,
-    },
+    Merge(MergeArgs),
     /// Write the grains of a run's checkpoints as particle CSVs (`x_m,y_m,radius_m`, loadable
     /// with `FromCsv`): the bonded specimen and every running test at its last checkpoint.
-    Snapshot {
-        /// Output folder of a run with checkpoints (`--checkpoint-every`, or interrupted).
-        dir: PathBuf,
-    },
+    Snapshot(SnapshotArgs),
     /// Draw the stress–strain, volumetric and Mohr-circle figures (SVG and PNG) of a run's or
     /// a sweep's output folder.
-    Plot {
-        /// Output folder of `run` (with curves.csv) or of `sweep` (with case folders).
-        dir: PathBuf,
-    },
+    Plot(PlotArgs),
     /// Fit scene parameters (bond rate, strengths, ...) to lab stress–strain curves: a
     /// space-filling start, then Brent or Nelder–Mead (docs/calibration.md). Running the same
     /// command again continues from `evaluations.csv`.
-    Calibrate {
-        /// Calibration file (RON).
-        calibration: PathBuf,
-        /// Output folder [default: out/calibration/<file name>/].
-        #[arg(long)]
-        out: Option<PathBuf>,
-        /// Worker threads, 1 to 256 (0 or none: one per core); results do not depend on it.
-        #[arg(long, value_parser = job::parse_threads)]
-        threads: Option<usize>,
-        /// No progress bar.
-        #[arg(long, short)]
-        quiet: bool,
-        /// Clear an output folder that holds another calibration.
-        #[arg(long)]
-        force: bool,
-        /// Write the start (every start point at every seed) as a sweep scene to this file
-        /// and stop: run it with `loess-dem sweep --shard K/N`, then pass its folders with
-        /// --from-sweep.
-        #[arg(long, value_name = "FILE")]
-        write_start: Option<PathBuf>,
-        /// Read the finished cases of a start sweep's folder into the log first (repeatable:
-        /// one per shard).
-        #[arg(long, value_name = "DIR")]
-        from_sweep: Vec<PathBuf>,
-        #[command(flatten)]
-        store: PackingStore,
-    },
+    Calibrate(CalibrateArgs),
     /// The bond rate of a compacted loess after wet–dry cycles, from the laws fitted to the
     /// paper's Table 10, and the biaxial series run at it (paper §4).
-    Predict {
-        /// Dry density [g/cm³], from 1.4 to 1.7 (between the table's densities, the laws and
-        /// Table 1's porosity are interpolated linearly).
-        #[arg(long)]
-        density: f64,
-        /// Wet–dry cycles (0: intact; beyond 12 the law is extrapolated).
-        #[arg(long)]
-        cycles: f64,
-        /// Scene of the specimen and test [default: the §4 scene, Table 8's parameters,
-        /// scenes/paper/sec4_wet_dry.ron].
-        scene: Option<PathBuf>,
-        /// Print the bond rate only; do not run the series.
-        #[arg(long)]
-        bond_rate_only: bool,
-        /// Override a scene field, as for `run` (repeatable).
-        #[arg(long = "set", value_name = "KEY=VALUE")]
-        overrides: Vec<String>,
-        /// Output folder [default: out/predict_rho<ρd>_n<N>/].
-        #[arg(long)]
-        out: Option<PathBuf>,
-        /// Worker threads, 1 to 256 (0 or none: one per core); results do not depend on it.
-        #[arg(long, value_parser = job::parse_threads)]
-        threads: Option<usize>,
-        /// No progress bars.
-        #[arg(long, short)]
-        quiet: bool,
-        /// Clear a non-empty output folder first.
-        #[arg(long)]
-        force: bool,
-        #[command(flatten)]
-        store: PackingStore,
-    },
+    Predict(PredictArgs),
     /// Validate a scene and print what it derives, without running it.
-    Check {
-        /// Scene file (RON).
-        scene: PathBuf,
-        /// Override a scene field first, as for `run` (repeatable).
-        #[arg(long = "set", value_name = "KEY=VALUE")]
-        overrides: Vec<String>,
-    },
+    Check(CheckArgs),
+}
+
+/// The options of `run`.
+#[derive(Debug, clap::Args)]
+pub struct RunArgs {
+    /// Scene file (RON).
+    pub scene: PathBuf,
+    /// Output folder [default: out/<scene name>/].
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Worker threads, 1 to 256 (0 or none: one per core); results do not depend on it.
+    #[arg(long, value_parser = job::parse_threads)]
+    pub threads: Option<usize>,
+    /// Seed of the random stream, replacing the scene's.
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Override a scene field, e.g. `--set bond_rate=0.4` or
+    /// `--set protocol.confining_kpa=[100,300]` (repeatable; see docs/scene.md).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub overrides: Vec<String>,
+    /// No progress bars.
+    #[arg(long, short)]
+    pub quiet: bool,
+    /// Write checkpoints of the genesis and of each test this often: `15m` (wall-clock
+    /// minutes) or `0.5%` (a test's axial strain); repeatable, the first due wins. Ctrl-C
+    /// writes one anyway.
+    #[arg(long, value_name = "EVERY")]
+    pub checkpoint_every: Vec<String>,
+    /// Clear a non-empty output folder first (without it, such a folder is refused).
+    #[arg(long)]
+    pub force: bool,
+    #[command(flatten)]
+    pub store: PackingStore,
+}
+
+/// The options of `resume`.
+#[derive(Debug, clap::Args)]
+pub struct ResumeArgs {
+    /// Output folder of the interrupted run.
+    pub dir: PathBuf,
+    /// Worker threads, 1 to 256 (0 or none: one per core); results do not depend on it.
+    #[arg(long, value_parser = job::parse_threads)]
+    pub threads: Option<usize>,
+    /// No progress bars.
+    #[arg(long, short)]
+    pub quiet: bool,
+    /// Write checkpoints this often, as for `run`.
+    #[arg(long, value_name = "EVERY")]
+    pub checkpoint_every: Vec<String>,
+}
+
+/// The options of `sweep`.
+#[derive(Debug, clap::Args)]
+pub struct SweepArgs {
+    /// Scene file (RON) with a `sweep`.
+    pub scene: PathBuf,
+    /// Output folder [default: out/<scene name>/].
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Worker threads, 1 to 256 (0 or none: one per core); results do not depend on it.
+    #[arg(long, value_parser = job::parse_threads)]
+    pub threads: Option<usize>,
+    /// Override a scene field in every case (repeatable).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub overrides: Vec<String>,
+    /// Run only the cases whose index is K modulo N (K from 0), e.g. one task of a Slurm array.
+    #[arg(long, value_name = "K/N")]
+    pub shard: Option<loess_dem::sweep::Shard>,
+    /// No progress bars.
+    #[arg(long, short)]
+    pub quiet: bool,
+    /// Continue an unfinished sweep in the output folder: completed cases are kept,
+    /// interrupted ones continue from their checkpoints, the others run again (and a
+    /// case whose scene changed since runs again from the start).
+    #[arg(long)]
+    pub resume: bool,
+    /// Write each case's checkpoints this often, as for `run` (a killed sweep then resumes
+    /// its running cases where they were).
+    #[arg(long, value_name = "EVERY")]
+    pub checkpoint_every: Vec<String>,
+    #[command(flatten)]
+    pub store: PackingStore,
+}
+
+/// The options of `merge`.
+#[derive(Debug, clap::Args)]
+pub struct MergeArgs {
+    /// Shard output folders.
+    #[arg(required = true)]
+    pub dirs: Vec<PathBuf>,
+    /// Folder for the merged table.
+    #[arg(long, default_value = "out/merged")]
+    pub out: PathBuf,
+}
+
+/// The options of `snapshot`.
+#[derive(Debug, clap::Args)]
+pub struct SnapshotArgs {
+    /// Output folder of a run with checkpoints (`--checkpoint-every`, or interrupted).
+    pub dir: PathBuf,
+}
+
+/// The options of `plot`.
+#[derive(Debug, clap::Args)]
+pub struct PlotArgs {
+    /// Output folder of `run` (with curves.csv) or of `sweep` (with case folders).
+    pub dir: PathBuf,
+}
+
+/// The options of `calibrate`.
+#[derive(Debug, clap::Args)]
+pub struct CalibrateArgs {
+    /// Calibration file (RON).
+    pub calibration: PathBuf,
+    /// Output folder [default: out/calibration/<file name>/].
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Worker threads, 1 to 256 (0 or none: one per core); results do not depend on it.
+    #[arg(long, value_parser = job::parse_threads)]
+    pub threads: Option<usize>,
+    /// No progress bar.
+    #[arg(long, short)]
+    pub quiet: bool,
+    /// Clear an output folder that holds another calibration.
+    #[arg(long)]
+    pub force: bool,
+    /// Write the start (every start point at every seed) as a sweep scene to this file
+    /// and stop: run it with `loess-dem sweep --shard K/N`, then pass its folders with
+    /// --from-sweep.
+    #[arg(long, value_name = "FILE")]
+    pub write_start: Option<PathBuf>,
+    /// Read the finished cases of a start sweep's folder into the log first (repeatable:
+    /// one per shard).
+    #[arg(long, value_name = "DIR")]
+    pub from_sweep: Vec<PathBuf>,
+    #[command(flatten)]
+    pub store: PackingStore,
+}
+
+/// The options of `predict`.
+#[derive(Debug, clap::Args)]
+pub struct PredictArgs {
+    /// Dry density [g/cm³], from 1.4 to 1.7 (between the table's densities, the laws and
+    /// Table 1's porosity are interpolated linearly).
+    #[arg(long)]
+    pub density: f64,
+    /// Wet–dry cycles (0: intact; beyond 12 the law is extrapolated).
+    #[arg(long)]
+    pub cycles: f64,
+    /// Scene of the specimen and test [default: the §4 scene, Table 8's parameters,
+    /// scenes/paper/sec4_wet_dry.ron].
+    pub scene: Option<PathBuf>,
+    /// Print the bond rate only; do not run the series.
+    #[arg(long)]
+    pub bond_rate_only: bool,
+    /// Override a scene field, as for `run` (repeatable).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub overrides: Vec<String>,
+    /// Output folder [default: out/predict_rho<ρd>_n<N>/].
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Worker threads, 1 to 256 (0 or none: one per core); results do not depend on it.
+    #[arg(long, value_parser = job::parse_threads)]
+    pub threads: Option<usize>,
+    /// No progress bars.
+    #[arg(long, short)]
+    pub quiet: bool,
+    /// Clear a non-empty output folder first.
+    #[arg(long)]
+    pub force: bool,
+    #[command(flatten)]
+    pub store: PackingStore,
+}
+
+/// The options of `check`.
+#[derive(Debug, clap::Args)]
+pub struct CheckArgs {
+    /// Scene file (RON).
+    pub scene: PathBuf,
+    /// Override a scene field first, as for `run` (repeatable).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub overrides: Vec<String>,
 }
 
 /// `--packings DIR`: where generated packings are kept across runs.
@@ -228,7 +265,22 @@ pub fn run(cli: Cli) -> Result<()> {
         log::set_max_level(log::LevelFilter::Warn);
     }
     match cli.command {
-        Command::Run {
+        Command::Run(args) => args.run(),
+        Command::Resume(args) => args.run(),
+        Command::Sweep(args) => args.run(),
+        Command::Merge(args) => args.run(),
+        Command::Snapshot(args) => args.run(),
+        Command::Plot(args) => args.run(),
+        Command::Calibrate(args) => args.run(),
+        Command::Predict(args) => args.run(),
+        Command::Check(args) => args.run(),
+    }
+}
+
+impl RunArgs {
+    /// Carries out `loess-dem run`.
+    fn run(self) -> Result<()> {
+        let RunArgs {
             scene,
             out,
             threads,
@@ -238,35 +290,45 @@ pub fn run(cli: Cli) -> Result<()> {
             checkpoint_every,
             force,
             store,
-        } => {
-            let mut s = load(&scene, &overrides)?;
-            if let Some(seed) = seed {
-                s.seed = seed;
-            }
-            let out_dir = out.unwrap_or_else(|| Path::new("out").join(&s.name));
-            let options = JobOptions {
-                threads,
-                checkpoint: job::checkpoint::Every::from_args(&checkpoint_every, &scene)?,
-                force,
-                packings: Packings::store_at(store.packings.as_deref())?,
-                ..JobOptions::new(out_dir)
-            };
-            report(&options, quiet, |bars| job::run(&s, &scene, &options, bars))
+        } = self;
+        let mut s = load(&scene, &overrides)?;
+        if let Some(seed) = seed {
+            s.seed = seed;
         }
-        Command::Resume {
+        let out_dir = out.unwrap_or_else(|| Path::new("out").join(&s.name));
+        let options = JobOptions {
+            threads,
+            checkpoint: job::checkpoint::Every::from_args(&checkpoint_every, &scene)?,
+            force,
+            packings: Packings::store_at(store.packings.as_deref())?,
+            ..JobOptions::new(out_dir)
+        };
+        report(&options, quiet, |bars| job::run(&s, &scene, &options, bars))
+    }
+}
+
+impl ResumeArgs {
+    /// Carries out `loess-dem resume`.
+    fn run(self) -> Result<()> {
+        let ResumeArgs {
             dir,
             threads,
             quiet,
             checkpoint_every,
-        } => {
-            let options = JobOptions {
-                threads,
-                checkpoint: job::checkpoint::Every::from_args(&checkpoint_every, &dir)?,
-                ..JobOptions::new(dir)
-            };
-            report(&options, quiet, |bars| job::resume(&options, bars))
-        }
-        Command::Sweep {
+        } = self;
+        let options = JobOptions {
+            threads,
+            checkpoint: job::checkpoint::Every::from_args(&checkpoint_every, &dir)?,
+            ..JobOptions::new(dir)
+        };
+        report(&options, quiet, |bars| job::resume(&options, bars))
+    }
+}
+
+impl SweepArgs {
+    /// Carries out `loess-dem sweep`.
+    fn run(self) -> Result<()> {
+        let SweepArgs {
             scene,
             out,
             threads,
@@ -276,52 +338,72 @@ pub fn run(cli: Cli) -> Result<()> {
             resume,
             checkpoint_every,
             store,
-        } => {
-            let s = load(&scene, &overrides)?;
-            let options = loess_dem::sweep::SweepOptions {
-                threads,
-                shard,
-                checkpoint: job::checkpoint::Every::from_args(&checkpoint_every, &scene)?,
-                packings: Packings::store_at(store.packings.as_deref())?,
-            };
-            let out_dir = out.unwrap_or_else(|| Path::new("out").join(&s.name));
-            install_interrupt_handler();
-            let bars = Bars::new(quiet);
-            let sweep = if resume {
-                loess_dem::sweep::resume
-            } else {
-                loess_dem::sweep::run
-            };
-            let result = sweep(&s, &scene, &out_dir, &options, &bars);
-            bars.clear();
-            let report = result?;
-            if loess_dem::protocol::observer::interrupt_requested() {
-                print_sweep(&report, &out_dir).ok();
-                eprintln!(
-                    "interrupted; continue with:\n  loess-dem sweep {} --out {} --resume",
-                    scene.display(),
-                    out_dir.display()
-                );
-                return Err(loess_dem::Error::Interrupted { step: 0 });
-            }
-            print_sweep(&report, &out_dir)
+        } = self;
+        let s = load(&scene, &overrides)?;
+        let options = loess_dem::sweep::SweepOptions {
+            threads,
+            shard,
+            checkpoint: job::checkpoint::Every::from_args(&checkpoint_every, &scene)?,
+            packings: Packings::store_at(store.packings.as_deref())?,
+        };
+        let out_dir = out.unwrap_or_else(|| Path::new("out").join(&s.name));
+        install_interrupt_handler();
+        let bars = Bars::new(quiet);
+        let sweep = if resume {
+            loess_dem::sweep::resume
+        } else {
+            loess_dem::sweep::run
+        };
+        let result = sweep(&s, &scene, &out_dir, &options, &bars);
+        bars.clear();
+        let report = result?;
+        if loess_dem::protocol::observer::interrupt_requested() {
+            print_sweep(&report, &out_dir).ok();
+            eprintln!(
+                "interrupted; continue with:\n  loess-dem sweep {} --out {} --resume",
+                scene.display(),
+                out_dir.display()
+            );
+            return Err(loess_dem::Error::Interrupted { step: 0 });
         }
-        Command::Merge { dirs, out } => {
-            let report = loess_dem::sweep::merge(&dirs, &out)?;
-            print_sweep(&report, &out)
+        print_sweep(&report, &out_dir)
+    }
+}
+
+impl MergeArgs {
+    /// Carries out `loess-dem merge`.
+    fn run(self) -> Result<()> {
+        let MergeArgs { dirs, out } = self;
+        let report = loess_dem::sweep::merge(&dirs, &out)?;
+        print_sweep(&report, &out)
+    }
+}
+
+impl SnapshotArgs {
+    /// Carries out `loess-dem snapshot`.
+    fn run(self) -> Result<()> {
+        let SnapshotArgs { dir } = self;
+        for (file, what) in job::snapshot(&dir)? {
+            println!("{}: {what}", file.display());
         }
-        Command::Snapshot { dir } => {
-            for (file, what) in job::snapshot(&dir)? {
-                println!("{}: {what}", file.display());
-            }
-            Ok(())
-        }
-        Command::Plot { dir } => {
-            let files = loess_dem::output::plot::plot(&dir)?;
-            println!("{} figures in {}", files.len(), dir.display());
-            Ok(())
-        }
-        Command::Calibrate {
+        Ok(())
+    }
+}
+
+impl PlotArgs {
+    /// Carries out `loess-dem plot`.
+    fn run(self) -> Result<()> {
+        let PlotArgs { dir } = self;
+        let files = loess_dem::output::plot::plot(&dir)?;
+        println!("{} figures in {}", files.len(), dir.display());
+        Ok(())
+    }
+}
+
+impl CalibrateArgs {
+    /// Carries out `loess-dem calibrate`.
+    fn run(self) -> Result<()> {
+        let CalibrateArgs {
             calibration,
             out,
             threads,
@@ -330,42 +412,47 @@ pub fn run(cli: Cli) -> Result<()> {
             write_start,
             from_sweep,
             store,
-        } => {
-            let problem = loess_dem::calibrate::Problem::load(&calibration)?;
-            if let Some(file) = write_start {
-                let sweep = problem.start_sweep();
-                loess_dem::output::write_text(&file, &sweep.to_ron())?;
-                println!(
-                    "{}: {} cases (start points × seeds); run them with\n  loess-dem sweep {} --shard K/N --out DIR_K\nthen continue with\n  loess-dem calibrate {} --from-sweep DIR_0 --from-sweep DIR_1 ...",
-                    file.display(),
-                    loess_dem::sweep::cases(&sweep, &file)?.len(),
-                    file.display(),
-                    calibration.display()
-                );
-                return Ok(());
-            }
-            let stem = calibration.file_stem().unwrap_or_default();
-            let options = loess_dem::calibrate::Options {
-                out: out.unwrap_or_else(|| Path::new("out/calibration").join(stem)),
-                force,
-                from_sweeps: from_sweep,
-                packings: Packings::store_at(store.packings.as_deref())?,
-            };
-            install_interrupt_handler();
-            let pool = job::thread_pool(threads, &calibration)?;
-            let bars = Bars::new(quiet);
-            let result = pool.install(|| loess_dem::calibrate::run(&problem, &options, &bars));
-            bars.clear();
-            if let Err(loess_dem::Error::Interrupted { .. }) = &result {
-                eprintln!(
-                    "the evaluations so far are in {}; continue with the same command",
-                    options.out.join("evaluations.csv").display()
-                );
-            }
-            print_calibration(&result?, &options.out);
-            Ok(())
+        } = self;
+        let problem = loess_dem::calibrate::Problem::load(&calibration)?;
+        if let Some(file) = write_start {
+            let sweep = problem.start_sweep();
+            loess_dem::output::write_text(&file, &sweep.to_ron())?;
+            println!(
+                "{}: {} cases (start points × seeds); run them with\n  loess-dem sweep {} --shard K/N --out DIR_K\nthen continue with\n  loess-dem calibrate {} --from-sweep DIR_0 --from-sweep DIR_1 ...",
+                file.display(),
+                loess_dem::sweep::cases(&sweep, &file)?.len(),
+                file.display(),
+                calibration.display()
+            );
+            return Ok(());
         }
-        Command::Predict {
+        let stem = calibration.file_stem().unwrap_or_default();
+        let options = loess_dem::calibrate::Options {
+            out: out.unwrap_or_else(|| Path::new("out/calibration").join(stem)),
+            force,
+            from_sweeps: from_sweep,
+            packings: Packings::store_at(store.packings.as_deref())?,
+        };
+        install_interrupt_handler();
+        let pool = job::thread_pool(threads, &calibration)?;
+        let bars = Bars::new(quiet);
+        let result = pool.install(|| loess_dem::calibrate::run(&problem, &options, &bars));
+        bars.clear();
+        if let Err(loess_dem::Error::Interrupted { .. }) = &result {
+            eprintln!(
+                "the evaluations so far are in {}; continue with the same command",
+                options.out.join("evaluations.csv").display()
+            );
+        }
+        print_calibration(&result?, &options.out);
+        Ok(())
+    }
+}
+
+impl PredictArgs {
+    /// Carries out `loess-dem predict`.
+    fn run(self) -> Result<()> {
+        let PredictArgs {
             density,
             cycles,
             scene,
@@ -376,66 +463,70 @@ pub fn run(cli: Cli) -> Result<()> {
             quiet,
             force,
             store,
-        } => {
-            use loess_dem::calibrate::wet_dry;
-            let laws = wet_dry::WetDry::paper();
-            let (base, path) = match &scene {
-                Some(p) => (Scene::load(p)?, p.clone()),
-                None => {
-                    let path = PathBuf::from("<built-in scenes/paper/sec4_wet_dry.ron>");
-                    (Scene::parse(wet_dry::PREDICT_SCENE, &path)?, path)
-                }
-            };
-            let prediction = laws.predict(base, &path, density, cycles)?;
+        } = self;
+        use loess_dem::calibrate::wet_dry;
+        let laws = wet_dry::WetDry::paper();
+        let (base, path) = match &scene {
+            Some(p) => (Scene::load(p)?, p.clone()),
+            None => {
+                let path = PathBuf::from("<built-in scenes/paper/sec4_wet_dry.ron>");
+                (Scene::parse(wet_dry::PREDICT_SCENE, &path)?, path)
+            }
+        };
+        let prediction = laws.predict(base, &path, density, cycles)?;
+        println!(
+            "bond rate after {cycles} wet–dry cycles at ρd {density} g/cm³: {:.4}",
+            prediction.bond_rate
+        );
+        for d in &laws.densities {
+            let law = d.law;
             println!(
-                "bond rate after {cycles} wet–dry cycles at ρd {density} g/cm³: {:.4}",
-                prediction.bond_rate
+                "  law of ρd {}: BR∞ {:.3}, N₀ {:.2} cycles, R² {:.3}",
+                d.dry_density_g_cm3, law.br_inf, law.n0, law.r2
             );
-            for d in &laws.densities {
-                let law = d.law;
-                println!(
-                    "  law of ρd {}: BR∞ {:.3}, N₀ {:.2} cycles, R² {:.3}",
-                    d.dry_density_g_cm3, law.br_inf, law.n0, law.r2
-                );
-            }
-            if cycles > wet_dry::TABLE10_CYCLES {
-                println!(
-                    "  note: beyond Table 10's {} cycles, the law is extrapolated",
-                    wet_dry::TABLE10_CYCLES
-                );
-            }
-            if let Some(n) = prediction.interpolated_porosity {
-                println!("  porosity n2d {n:.4}, linear between Table 1's densities");
-            }
-            if bond_rate_only {
-                return Ok(());
-            }
-            let mut s = prediction.scene;
-            for o in &overrides {
-                overrides::apply(&mut s, o, &path)?;
-            }
-            let out_dir = out.unwrap_or_else(|| Path::new("out").join(&s.name));
-            let options = JobOptions {
-                threads,
-                force,
-                packings: Packings::store_at(store.packings.as_deref())?,
-                ..JobOptions::new(out_dir)
-            };
-            report(&options, quiet, |bars| job::run(&s, &path, &options, bars))
         }
-        Command::Check { scene, overrides } => {
-            let s = load(&scene, &overrides)?;
-            let params = validate::validate(&s, &scene)?;
-            let cases = match s.sweep {
-                Some(_) => Some(loess_dem::sweep::validate_cases(&s, &scene)?),
-                None => None,
-            };
-            print!("{}", job::describe(&params)?);
-            if let Some(n) = cases {
-                println!("{:<28}{n} cases, every one valid", "sweep");
-            }
-            Ok(())
+        if cycles > wet_dry::TABLE10_CYCLES {
+            println!(
+                "  note: beyond Table 10's {} cycles, the law is extrapolated",
+                wet_dry::TABLE10_CYCLES
+            );
         }
+        if let Some(n) = prediction.interpolated_porosity {
+            println!("  porosity n2d {n:.4}, linear between Table 1's densities");
+        }
+        if bond_rate_only {
+            return Ok(());
+        }
+        let mut s = prediction.scene;
+        for o in &overrides {
+            overrides::apply(&mut s, o, &path)?;
+        }
+        let out_dir = out.unwrap_or_else(|| Path::new("out").join(&s.name));
+        let options = JobOptions {
+            threads,
+            force,
+            packings: Packings::store_at(store.packings.as_deref())?,
+            ..JobOptions::new(out_dir)
+        };
+        report(&options, quiet, |bars| job::run(&s, &path, &options, bars))
+    }
+}
+
+impl CheckArgs {
+    /// Carries out `loess-dem check`.
+    fn run(self) -> Result<()> {
+        let CheckArgs { scene, overrides } = self;
+        let s = load(&scene, &overrides)?;
+        let params = validate::validate(&s, &scene)?;
+        let cases = match s.sweep {
+            Some(_) => Some(loess_dem::sweep::validate_cases(&s, &scene)?),
+            None => None,
+        };
+        print!("{}", job::describe(&params)?);
+        if let Some(n) = cases {
+            println!("{:<28}{n} cases, every one valid", "sweep");
+        }
+        Ok(())
     }
 }
 
