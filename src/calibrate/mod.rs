@@ -11,6 +11,8 @@ pub mod noise;
 pub mod posterior;
 pub mod search;
 pub mod surrogate;
+#[cfg(test)]
+mod tests;
 pub mod wet_dry;
 
 mod evaluator;

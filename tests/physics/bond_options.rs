@@ -2,7 +2,7 @@
 //! absolute install (a bond across a gap starts in tension `kn g`) and bonds born on the
 //! contacts that form during a test.
 
-mod common;
+use crate::common;
 use loess_dem::params::{BondingParams, StiffnessModel};
 use loess_dem::protocol::{step_params, test_step_params};
 use loess_dem::specimen::bonds;

@@ -3,7 +3,7 @@
 //! ours carries. Kept as a known departure under PFC's protocol, the one that turns every
 //! hypothesis on.
 
-mod common;
+use crate::common;
 use loess_dem::analysis::fit_line;
 use loess_dem::paper::figures::{Preset, QUICK};
 

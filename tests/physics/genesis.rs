@@ -3,7 +3,7 @@
 //! stress-free, a clear error for a target out of reach, and a packing shared across
 //! numerical settings (`Packings::share`) or kept in a store on disk.
 
-mod common;
+use crate::common;
 use loess_dem::protocol::{self, genesis};
 use loess_dem::scene::Scene;
 use loess_dem::step::{StepPipeline, geometry, law};

@@ -2,7 +2,7 @@
 //! clear error (instability naming step and body, or a scene error naming the field) — never
 //! a panic, never silent garbage.
 
-mod common;
+use crate::common;
 use loess_dem::Error;
 use loess_dem::job::{self, JobOptions};
 use loess_dem::scene::{Particles, Scene, SizeBand};
@@ -46,7 +46,7 @@ fn outcome(scene: &Scene) -> String {
 fn corner() -> Scene {
     let mut s = common::small_scene();
     s.protocol.final_strain = 0.004;
-    // The corners probe the test stages; a coarse genesis is enough (tests/genesis.rs holds
+    // The corners probe the test stages; a coarse genesis is enough (tests/physics/genesis.rs holds
     // genesis to its defaults), and keeps dt_safety 0.1 affordable.
     s.generation.porosity_tolerance = 0.01;
     s.generation.equilibrium_ratio = 0.05;

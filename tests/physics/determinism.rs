@@ -1,6 +1,6 @@
 //! Same scene and seed, same bytes: twice, and for any thread count.
 
-mod common;
+use crate::common;
 use loess_dem::job::{self, JobOptions};
 use std::path::Path;
 

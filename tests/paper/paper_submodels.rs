@@ -2,7 +2,7 @@
 //! `--quick` size; docs/reproduction.md, "Beyond the paper: contact sub-models"): the paper's
 //! box halved as well (about 390 discs) at σ3 = 100, 250 and 400 kPa, sheared at 0.05 m/s.
 
-mod common;
+use crate::common;
 
 use loess_dem::paper::{Quantity, figures::QUICK};
 

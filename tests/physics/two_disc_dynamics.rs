@@ -2,7 +2,7 @@
 //! linear-spring collision: half a period `π sqrt(m_eff / kn)` in contact, peak overlap
 //! `v sqrt(m_eff / kn)`, and (undamped) the same speed after as before.
 
-mod common;
+use crate::common;
 use loess_dem::protocol::step_params;
 use loess_dem::step::StepPipeline;
 

@@ -1,7 +1,7 @@
 //! The membrane that carries axial load (SPEC §3, the floors issue): its chains add
 //! `2 k_l d_m ε / W` to σ1 while they hold, and the grains tied to it stay tied.
 
-mod common;
+use crate::common;
 use loess_dem::protocol;
 use loess_dem::records::Record;
 use loess_dem::scene::{Lateral, Scene};

@@ -5,7 +5,7 @@
 //! genesis stopped mid-way (in memory, by SIGINT, by SIGKILL, in a run and in a sweep case)
 //! resumes to the uninterrupted packing.
 
-mod common;
+use crate::common;
 use loess_dem::protocol::genesis::Genesis;
 use loess_dem::protocol::observer::Saved;
 use loess_dem::protocol::{

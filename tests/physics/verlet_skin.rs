@@ -1,7 +1,7 @@
 //! The Verlet skin: the refresh test with growing radii, the lever arms of a bond installed
 //! across a gap, and results that do not depend on the skin.
 
-mod common;
+use crate::common;
 use loess_dem::math::Vec2;
 use loess_dem::params::{ContactLaw, StiffnessModel};
 use loess_dem::step::{geometry, law, neighbours};

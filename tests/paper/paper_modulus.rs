@@ -5,7 +5,7 @@
 //! Reduced specimen: grains 40/19.1 times larger than the paper's (≈ 1,550 discs instead of
 //! 6,811), the paper's box, rate and parameters; unconfined tests stop at half the peak.
 
-mod common;
+use crate::common;
 use loess_dem::analysis::fit_line;
 use loess_dem::paper::Comparison;
 

@@ -2,7 +2,7 @@
 //! law and with every sub-model on. A test binary of its own, so that no other test's pipeline
 //! keeps the pool's threads counted as busy and the step really splits.
 
-mod common;
+use crate::common;
 use loess_dem::job;
 use std::path::Path;
 

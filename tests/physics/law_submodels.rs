@@ -2,7 +2,7 @@
 //! rolling resistance's moment–rotation curve and limit, a Mohr–Coulomb bond's shear limit
 //! at three normal forces, and the scattered strengths' mean and coefficient of variation.
 
-mod common;
+use crate::common;
 
 use loess_dem::math::Vec2;
 use loess_dem::params::{ContactLaw, Rolling, StiffnessModel, StrengthScatter};

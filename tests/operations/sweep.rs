@@ -1,6 +1,6 @@
 //! Sweeps: grid and zip cases, shards merged into the single-machine table, failures kept.
 
-mod common;
+use crate::common;
 use loess_dem::scene::{Sweep, SweepMode, SweepParameter};
 use loess_dem::sweep::{self, Shard, SweepOptions};
 use std::path::Path;

@@ -1,7 +1,7 @@
 //! One contact driven through prescribed displacements (YADE's LawTester style), against the
 //! closed forms of SPEC §2.
 
-mod common;
+use crate::common;
 
 use loess_dem::math::Vec2;
 use loess_dem::params::{ContactLaw, StiffnessModel};

@@ -1,6 +1,6 @@
 //! The flexible membrane and platen servo hold the confining pressure (SPEC §3–4).
 
-mod common;
+use crate::common;
 use loess_dem::protocol::{self, StopReason};
 
 #[test]

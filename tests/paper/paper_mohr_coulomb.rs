@@ -6,7 +6,7 @@
 //! the paper's box halved as well (about 390 discs) at its four pressures, since it runs five
 //! loading rates down to 0.005 m/s.
 
-mod common;
+use crate::common;
 
 use loess_dem::paper::{Comparison, Quantity, figures::QUICK};
 

@@ -1,7 +1,7 @@
 //! The other boundaries and tests: rigid servo walls, the oedometer, particles from a file,
 //! and a snapshot of the state continuing bit for bit.
 
-mod common;
+use crate::common;
 use loess_dem::protocol::{self, step_params};
 use loess_dem::scene::{Lateral, Particles, TestKind};
 use loess_dem::step::StepPipeline;
@@ -18,7 +18,7 @@ fn rigid_servo_walls_hold_the_confining_pressure() {
     let mean = shear.iter().map(|r| r.sigma3_kpa).sum::<f64>() / shear.len() as f64;
     // A proportional servo lags a dilating specimen by about v k Δt / (α A): with the walls
     // moving out at ~0.02 m/s, Σk ~ 1e10 N/m, Δt ~ 2e-7 s, α = 0.5 and A = 0.02 m² that is
-    // ~4 kPa, hence 5 % here; the membrane has no such lag (tests/membrane_servo.rs).
+    // ~4 kPa, hence 5 % here; the membrane has no such lag (tests/physics/membrane_servo.rs).
     assert!(
         (mean - 150.0).abs() < 0.05 * 150.0,
         "mean lateral stress {mean} kPa"

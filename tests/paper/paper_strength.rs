@@ -1,7 +1,7 @@
 //! The paper's strength studies (Table 5 and §3.2.2) on a reduced specimen (as in
 //! `paper_modulus.rs`): the claims, with their tolerances.
 
-mod common;
+use crate::common;
 use loess_dem::analysis::fit_line;
 
 use loess_dem::paper::figures::QUICK as REDUCED;

@@ -1,6 +1,6 @@
 //! `loess-dem plot` draws every figure of a run, and refuses a folder without one.
 
-mod common;
+use crate::common;
 use loess_dem::job::{self, JobOptions};
 use std::path::Path;
 

@@ -1,6 +1,6 @@
 //! Bond installation (SPEC §2, Eq. 6) and the neighbour lists it relies on, against brute force.
 
-mod common;
+use crate::common;
 use loess_dem::params::BondingParams;
 use loess_dem::specimen::bonds;
 use loess_dem::world::World;

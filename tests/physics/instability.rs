@@ -1,6 +1,6 @@
 //! The engine stops with a clear instability error instead of producing garbage.
 
-mod common;
+use crate::common;
 use loess_dem::Error;
 use loess_dem::protocol::step_params;
 use loess_dem::step::StepPipeline;

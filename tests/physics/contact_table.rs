@@ -2,7 +2,7 @@
 //! that refuses a table naming bodies its world does not have (the disc pass reads discs
 //! unchecked on the table's word).
 
-mod common;
+use crate::common;
 
 use loess_dem::Error;
 use loess_dem::protocol::step_params;

@@ -1,7 +1,7 @@
 //! Energy of an undamped bonded lattice vibrating elastically: central differences are
 //! symplectic, so the total energy oscillates but does not drift; with damping it only falls.
 
-mod common;
+use crate::common;
 use loess_dem::math::Vec2;
 use loess_dem::protocol::step_params;
 use loess_dem::step::{StepPipeline, law, law::linear};

@@ -1,6 +1,6 @@
 //! Specimen relations against the paper's Table 1 (`src/tables/paper/table1_specimens.csv`).
 
-mod common;
+use crate::common;
 use loess_dem::specimen::{porosity, psd};
 
 #[test]

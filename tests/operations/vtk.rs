@@ -1,7 +1,7 @@
 //! ParaView output: the frames parse back with `vtkio`, with a point per disc, the grains'
 //! radii, and at the start of the test exactly the installed bonds intact.
 
-mod common;
+use crate::common;
 use loess_dem::job::{self, JobOptions};
 use loess_dem::scene::VtkOutput;
 use std::path::Path;
