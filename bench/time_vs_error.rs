@@ -32,6 +32,7 @@
 use clap::Parser;
 use loess_dem::Result;
 use loess_dem::analysis::curves;
+use loess_dem::output::folders::RunFolder;
 use loess_dem::output::plot::{self, Chart, Series, Style};
 use loess_dem::protocol::Packings;
 use loess_dem::scene::{Scene, overrides, validate};
@@ -338,7 +339,7 @@ type Curves = Vec<(f64, Vec<(f64, f64)>)>;
 
 /// The curves of a run folder.
 fn curves(dir: &Path) -> Result<Curves> {
-    let records = plot::read_curves(&dir.join("curves.csv"))?;
+    let records = plot::read_curves(&RunFolder::new(dir).curves())?;
     Ok(plot::by_test(&records)
         .into_iter()
         .map(|(s3, rs)| {

@@ -10,6 +10,7 @@ use clap::Parser;
 use common::Args;
 use loess_dem::calibrate::wet_dry::WetDry;
 use loess_dem::error::Result;
+use loess_dem::output::folders::SweepFolder;
 use loess_dem::output::plot::{self, Chart, Series, Style};
 use loess_dem::output::write_text;
 use loess_dem::scene::{Sweep, SweepMode, SweepParameter};
@@ -228,7 +229,7 @@ fn draw(
             .filter(|(_, c)| c.0 == d.dry_density_g_cm3)
         {
             let Some(result) = case(k) else { continue };
-            let file = out.join(&result.folder).join("curves.csv");
+            let file = SweepFolder::new(out).case(&result.folder).curves();
             let Ok(records) = plot::read_curves(&file) else {
                 continue;
             };

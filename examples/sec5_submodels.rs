@@ -21,6 +21,7 @@ mod common;
 use clap::Parser;
 use loess_dem::analysis::curves::CurveType;
 use loess_dem::error::{Error, Result};
+use loess_dem::output::folders::SweepFolder;
 use loess_dem::report::Summary;
 use loess_dem::scene::{SweepMode, SweepParameter, overrides};
 use loess_dem::sweep::{CaseResult, SweepReport};
@@ -103,7 +104,7 @@ impl Row {
         let Some(case) = case else {
             return Row::default();
         };
-        let tests = Summary::read(&out.join(&case.folder).join("summary.json"))
+        let tests = Summary::read(&SweepFolder::new(out).case(&case.folder).summary())
             .map(|s| s.tests)
             .unwrap_or_default();
         let curves: String = tests

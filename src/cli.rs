@@ -3,6 +3,7 @@
 use clap::{Parser, Subcommand};
 use loess_dem::error::Result;
 use loess_dem::job::{self, JobOptions};
+use loess_dem::output::folders::{CalibrationFolder, RunFolder, SweepFolder};
 use loess_dem::output::progress::Bars;
 use loess_dem::protocol::Packings;
 use loess_dem::report::Summary;
@@ -295,7 +296,7 @@ impl RunArgs {
         if let Some(seed) = seed {
             s.seed = seed;
         }
-        let out_dir = out.unwrap_or_else(|| Path::new("out").join(&s.name));
+        let out_dir = out.unwrap_or_else(|| RunFolder::default_root(&s.name));
         let options = JobOptions {
             threads,
             checkpoint: job::checkpoint::Every::from_args(&checkpoint_every, &scene)?,
@@ -346,7 +347,7 @@ impl SweepArgs {
             checkpoint: job::checkpoint::Every::from_args(&checkpoint_every, &scene)?,
             packings: Packings::store_at(store.packings.as_deref())?,
         };
-        let out_dir = out.unwrap_or_else(|| Path::new("out").join(&s.name));
+        let out_dir = out.unwrap_or_else(|| RunFolder::default_root(&s.name));
         install_interrupt_handler();
         let bars = Bars::new(quiet);
         let sweep = if resume {
@@ -426,9 +427,8 @@ impl CalibrateArgs {
             );
             return Ok(());
         }
-        let stem = calibration.file_stem().unwrap_or_default();
         let options = loess_dem::calibrate::Options {
-            out: out.unwrap_or_else(|| Path::new("out/calibration").join(stem)),
+            out: out.unwrap_or_else(|| CalibrationFolder::default_root(&calibration)),
             force,
             from_sweeps: from_sweep,
             packings: Packings::store_at(store.packings.as_deref())?,
@@ -441,7 +441,7 @@ impl CalibrateArgs {
         if let Err(loess_dem::Error::Interrupted { .. }) = &result {
             eprintln!(
                 "the evaluations so far are in {}; continue with the same command",
-                options.out.join("evaluations.csv").display()
+                CalibrationFolder::new(&options.out).evaluations().display()
             );
         }
         print_calibration(&result?, &options.out);
@@ -501,7 +501,7 @@ impl PredictArgs {
         for o in &overrides {
             overrides::apply(&mut s, o, &path)?;
         }
-        let out_dir = out.unwrap_or_else(|| Path::new("out").join(&s.name));
+        let out_dir = out.unwrap_or_else(|| RunFolder::default_root(&s.name));
         let options = JobOptions {
             threads,
             force,
@@ -554,11 +554,12 @@ fn report(
     bars.clear();
     if let Err(loess_dem::Error::Interrupted { .. }) = &result {
         let out = options.out_dir.display();
-        if job::checkpoint::specimen_path(&options.out_dir).exists() {
+        let folder = RunFolder::new(&options.out_dir);
+        if folder.specimen_checkpoint().exists() {
             eprintln!(
                 "checkpoints, curves so far and summary.json (status interrupted) are in {out}; continue with:\n  loess-dem resume {out}"
             );
-        } else if job::checkpoint::packing_path(&options.out_dir).exists() {
+        } else if folder.packing_checkpoint().exists() {
             eprintln!(
                 "interrupted in the specimen's genesis; its checkpoint is in {out}/checkpoint; continue with:\n  loess-dem resume {out}"
             );
@@ -699,7 +700,7 @@ fn print_sweep(report: &loess_dem::sweep::SweepReport, out: &Path) -> Result<()>
         report.cases.len(),
         report.total_cases,
         failed.len(),
-        out.join("sweep.csv").display()
+        SweepFolder::new(out).table().display()
     );
     for c in &failed {
         println!(

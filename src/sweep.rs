@@ -8,6 +8,7 @@
 use crate::error::{Error, Result};
 use crate::job;
 use crate::output;
+use crate::output::folders::{RunFolder, SweepFolder};
 use crate::protocol::{Monitor, Packings};
 use crate::report::Summary;
 use crate::scene::{Scene, SweepMode, overrides, validate};
@@ -285,7 +286,8 @@ fn execute(
         // Packings under way go to the shared packings first, so that whichever case makes
         // one continues it (a checkpoint that cannot be read is reported by its case).
         for case in &mine {
-            let _ = job::resume_packing(&out.join(case.folder()), &packings);
+            let _ =
+                job::resume_packing(SweepFolder::new(out).case(&case.folder()).root(), &packings);
         }
     }
     let cases: Vec<CaseResult> = pool.install(|| {
@@ -293,7 +295,7 @@ fn execute(
             .zip(&scenes)
             .map(|(case, s)| {
                 let folder = case.folder();
-                let dir = out.join(&folder);
+                let dir = SweepFolder::new(out).case(&folder).root().to_path_buf();
                 let earlier = if resume {
                     Earlier::of(&dir, s)
                 } else {
@@ -340,7 +342,7 @@ pub fn completed(scene: &Scene, path: &Path, out: &Path) -> Result<SweepReport> 
     for case in all {
         let s = valid_case_scene(scene, &case, path)?;
         let folder = case.folder();
-        if let Some(summary) = job::completed(&out.join(&folder), &s) {
+        if let Some(summary) = job::completed(SweepFolder::new(out).case(&folder).root(), &s) {
             let secs = summary.wall_seconds;
             done.push(CaseResult::from_run(case, folder, Ok(summary), secs));
         }
@@ -367,15 +369,14 @@ enum Earlier {
 
 impl Earlier {
     fn of(dir: &Path, scene: &Scene) -> Earlier {
-        if !dir.join("scene.resolved.ron").exists() {
+        let folder = RunFolder::new(dir);
+        if !folder.scene().exists() {
             Earlier::Nothing
         } else if !job::ran(dir, scene) {
             Earlier::OtherScene
         } else if let Some(done) = job::completed(dir, scene) {
             Earlier::Completed(Box::new(done))
-        } else if job::checkpoint::specimen_path(dir).exists()
-            || job::checkpoint::packing_path(dir).exists()
-        {
+        } else if folder.specimen_checkpoint().exists() || folder.packing_checkpoint().exists() {
             Earlier::Interrupted
         } else {
             Earlier::Nothing
@@ -417,8 +418,9 @@ impl CaseResult {
 
 /// Writes `sweep.json` and `sweep.csv` of a report into `out`.
 pub fn write(report: &SweepReport, out: &Path) -> Result<()> {
-    output::write_json(&out.join("sweep.json"), report)?;
-    output::write_text(&out.join("sweep.csv"), &table(report))
+    let folder = SweepFolder::new(out);
+    output::write_json(&folder.report(), report)?;
+    output::write_text(&folder.table(), &table(report))
 }
 
 /// `sweep.csv`: a row per case, the swept values, strength per σ3, modulus, c, φ, R², time.
@@ -471,7 +473,7 @@ pub fn table(report: &SweepReport) -> String {
 
 /// Reads the `sweep.json` a sweep (or a shard of one) wrote into `dir`.
 pub fn read(dir: &Path) -> Result<SweepReport> {
-    let file = dir.join("sweep.json");
+    let file = SweepFolder::new(dir).report();
     let text = std::fs::read_to_string(&file).map_err(|e| Error::io(&file, e))?;
     serde_json::from_str(&text).map_err(|e| Error::Invalid {
         path: file.clone(),
@@ -485,7 +487,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<SweepReport> {
     let mut merged: Option<SweepReport> = None;
     for dir in dirs {
         let part = read(dir)?;
-        let file = dir.join("sweep.json");
+        let file = SweepFolder::new(dir).report();
         match &mut merged {
             None => merged = Some(part),
             Some(m) => {

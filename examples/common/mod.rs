@@ -4,6 +4,7 @@
 use clap::Parser;
 use loess_dem::error::{Error, Result};
 use loess_dem::job::checkpoint::Every;
+use loess_dem::output::folders::SweepFolder;
 use loess_dem::output::progress::Bars;
 use loess_dem::paper::{self, Study, compare, figures};
 use loess_dem::protocol::Packings;
@@ -97,7 +98,7 @@ impl Args {
     pub fn sweep(&self, scene: &Scene, path: &Path, out: &Path) -> Result<sweep::SweepReport> {
         if self.compare_only {
             // Without a sweep.json (the sweep has not finished), the cases completed so far.
-            return if out.join("sweep.json").exists() {
+            return if SweepFolder::new(out).report().exists() {
                 sweep::read(out)
             } else {
                 sweep::completed(scene, path, out)

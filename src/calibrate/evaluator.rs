@@ -9,6 +9,7 @@ use super::search::{self, Method, Settings, Stop};
 use super::{Estimate, Fitted, Problem, Report, misfit, surrogate};
 use crate::error::{Error, Result};
 use crate::job::{self, Simulation};
+use crate::output::folders::{CalibrationFolder, SweepFolder};
 use crate::output::{CurveWriter, plot};
 use crate::protocol::{Monitor, Packings};
 use crate::records::Record;
@@ -203,7 +204,7 @@ impl<'a> Evaluator<'a> {
         keys.push("seed".into());
         if report.keys != keys {
             return Err(Error::Input {
-                path: dir.join("sweep.json"),
+                path: SweepFolder::new(dir).report(),
                 reason: format!(
                     "sweeps {:?}, not this calibration's {keys:?} (write its start with --write-start)",
                     report.keys
@@ -223,7 +224,8 @@ impl<'a> Evaluator<'a> {
                     Evaluation::failed(values, seed, pressures, secs, error.clone())
                 }
                 None => {
-                    let curves = plot::read_tests(&dir.join(&case.folder).join("curves.csv"))?;
+                    let run = SweepFolder::new(dir).case(&case.folder);
+                    let curves = plot::read_tests(&run.curves())?;
                     let strengths = case.strength_kpa.iter().copied();
                     self.scored(values, seed, &curves, strengths, secs)
                 }
@@ -259,14 +261,15 @@ impl<'a> Evaluator<'a> {
         let values = problem.values(at);
         let c = &problem.calibration;
         let seeds: Vec<u64> = c.seeds.iter().chain(&c.stand_in_seeds).copied().collect();
-        let dir = out.join("replicates");
+        let folder = CalibrationFolder::new(out);
+        let dir = folder.replicates();
         std::fs::create_dir_all(&dir).map_err(|e| Error::io(&dir, e))?;
         let name: Vec<String> = values
             .iter()
             .map(|v| format!("{:016x}", v.to_bits()))
             .collect();
         let found = |seed: u64| -> Result<Option<Vec<Vec<Record>>>> {
-            let file = dir.join(format!("{}_seed{seed}.csv", name.join("_")));
+            let file = folder.replicate(&name.join("_"), seed);
             if file.exists() {
                 return plot::read_tests(&file).map(Some);
             }
@@ -489,7 +492,7 @@ impl<'a> Evaluator<'a> {
         }
         for (k, &seed) in report.seeds.iter().enumerate() {
             // An earlier invocation that reached the same estimate wrote its curves already.
-            let file = out.join(format!("best_curves_seed{seed}.csv"));
+            let file = CalibrationFolder::new(out).best_curves(seed);
             let curves = if written && file.exists() {
                 plot::read_tests(&file)?
             } else {
@@ -521,7 +524,7 @@ impl<'a> Evaluator<'a> {
         }
         let estimate: Vec<f64> = report.parameters.iter().map(|p| p.value).collect();
         plot::stress_strain(
-            &out.join("fit"),
+            &CalibrationFolder::new(out).figure("fit"),
             &format!("lab against the fit: {}", self.problem.describe(&estimate)),
             series,
         )?;
@@ -558,7 +561,7 @@ impl<'a> Evaluator<'a> {
                 },
             ],
         };
-        plot::draw_charts(&out.join("misfit"), &[chart])?;
+        plot::draw_charts(&CalibrationFolder::new(out).figure("misfit"), &[chart])?;
         Ok(())
     }
 }

@@ -23,12 +23,13 @@ pub use problem::{Calibration, MAX_BUDGET, Parameter, Problem};
 
 use crate::error::{Error, Result};
 use crate::output;
+use crate::output::folders::CalibrationFolder;
 use crate::protocol::{Monitor, Packings};
 use evaluations::Log;
 use evaluator::Evaluator;
 use search::{Method, Stop};
 use serde::{Deserialize, Serialize};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::sync::Arc;
 use std::time::Instant;
 
@@ -117,9 +118,10 @@ pub struct Report {
 /// search, then `calibration.json`, the best curves and the figures.
 pub fn run(problem: &Problem, options: &Options, monitor: &dyn Monitor) -> Result<Report> {
     let start = Instant::now();
-    prepare_folder(problem, &options.out, options.force)?;
+    let folder = CalibrationFolder::new(&options.out);
+    prepare_folder(problem, &folder, options.force)?;
     let log = Log::open(
-        &options.out.join("evaluations.csv"),
+        &folder.evaluations(),
         &problem.keys(),
         &problem.confining_kpa(),
     )?;
@@ -141,21 +143,22 @@ pub fn run(problem: &Problem, options: &Options, monitor: &dyn Monitor) -> Resul
     };
     let report = evaluator.report(&settings, found, posterior.as_ref(), start)?;
     // An earlier invocation that reached the same estimate wrote its curves already.
-    let earlier = std::fs::read_to_string(options.out.join("calibration.json"))
+    let earlier = std::fs::read_to_string(folder.report())
         .ok()
         .and_then(|t| serde_json::from_str::<Report>(&t).ok())
         .filter(|r| estimate_of(r) == estimate_of(&report));
-    output::write_json(&options.out.join("calibration.json"), &report)?;
+    output::write_json(&folder.report(), &report)?;
     evaluator.draw(&report, &options.out, earlier.is_some())?;
     if let Some(p) = &posterior {
-        figures::posterior(problem, &report, p, &options.out.join("posterior"))?;
+        figures::posterior(problem, &report, p, &folder.figure("posterior"))?;
     }
     Ok(report)
 }
 
 /// Makes `out` ready: new, or holding this same calibration (it resumes), or cleared by
 /// `force`; writes the resolved inputs that identify it.
-fn prepare_folder(problem: &Problem, out: &Path, force: bool) -> Result<()> {
+fn prepare_folder(problem: &Problem, folder: &CalibrationFolder, force: bool) -> Result<()> {
+    let out = folder.root();
     // The files' paths are left out: scene.resolved.ron and lab.csv hold what they say, so
     // a folder (or the files) moved elsewhere still resumes.
     let pathless = Calibration {
@@ -165,21 +168,21 @@ fn prepare_folder(problem: &Problem, out: &Path, force: bool) -> Result<()> {
     };
     let inputs = [
         (
-            "calibration.resolved.ron",
+            folder.calibration(),
             ron::ser::to_string_pretty(&pathless, Default::default())
                 .expect("a calibration always serialises"),
         ),
-        ("scene.resolved.ron", problem.scene.to_ron()),
-        ("lab.csv", lab::to_csv(&problem.lab)),
+        (folder.scene(), problem.scene.to_ron()),
+        (folder.lab(), lab::to_csv(&problem.lab)),
     ];
     let busy = std::fs::read_dir(out).is_ok_and(|mut d| d.next().is_some());
     if busy {
-        let differs = inputs.iter().find(|(name, text)| {
-            std::fs::read_to_string(out.join(name)).ok().as_ref() != Some(text)
-        });
+        let differs = (inputs.iter())
+            .find(|(file, text)| std::fs::read_to_string(file).ok().as_ref() != Some(text));
         match (differs, force) {
             (None, _) if !force => return Ok(()),
-            (Some((name, _)), false) => {
+            (Some((file, _)), false) => {
+                let name = file.file_name().unwrap_or_default().to_string_lossy();
                 return Err(Error::Input {
                     path: out.to_path_buf(),
                     reason: format!(
@@ -191,8 +194,8 @@ fn prepare_folder(problem: &Problem, out: &Path, force: bool) -> Result<()> {
         }
     }
     std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
-    for (name, text) in &inputs {
-        output::write_text(&out.join(name), text)?;
+    for (file, text) in &inputs {
+        output::write_text(file, text)?;
     }
     Ok(())
 }

@@ -4,10 +4,9 @@
 
 use crate::error::{Error, Result};
 use crate::protocol::SpecimenReport;
-use crate::units::to_kpa;
 use crate::world::World;
 use serde::{Deserialize, Serialize};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::time::{Duration, Instant};
 
 /// The bonded specimen every test of a job starts from.
@@ -17,27 +16,6 @@ pub struct SpecimenCheckpoint {
     pub world: World,
     /// Its genesis and bonding report.
     pub report: SpecimenReport,
-}
-
-/// The checkpoint folder of a job's output folder.
-pub fn dir(out: &Path) -> PathBuf {
-    out.join("checkpoint")
-}
-
-/// The specimen's checkpoint file.
-pub fn specimen_path(out: &Path) -> PathBuf {
-    dir(out).join("specimen.bin")
-}
-
-/// The checkpoint file of the specimen's packing under way (genesis, or an imported packing's
-/// relaxation), until the bonded specimen's is written.
-pub fn packing_path(out: &Path) -> PathBuf {
-    dir(out).join("packing.bin")
-}
-
-/// The checkpoint file of the test at `confining` \[Pa\].
-pub fn test_path(out: &Path, confining: f64) -> PathBuf {
-    dir(out).join(format!("test_{}kpa.bin", to_kpa(confining)))
 }
 
 /// When a test writes a checkpoint: every so many minutes of wall time, every so much

@@ -10,6 +10,7 @@ use std::sync::Arc;
 use crate::analysis::mohr_coulomb;
 use crate::error::{Error, Result};
 use crate::output;
+use crate::output::folders::RunFolder;
 use crate::output::{CurveWriter, vtk};
 use crate::params::Params;
 use crate::protocol::observer::Saved as SavedState;
@@ -33,14 +34,14 @@ use std::time::Instant;
 /// `summary.json` says complete and its `scene.resolved.ron` is `scene`'s, so that a
 /// resumed study runs a changed case again instead of keeping the old one's results.
 pub fn completed(dir: &Path, scene: &Scene) -> Option<Summary> {
-    let summary = Summary::read(&dir.join("summary.json")).ok()?;
+    let summary = Summary::read(&RunFolder::new(dir).summary()).ok()?;
     (summary.status == Status::Complete && ran(dir, scene)).then_some(summary)
 }
 
 /// Whether the run in `dir` was of `scene`: its `scene.resolved.ron` is `scene`'s, every
 /// default filled in.
 pub fn ran(dir: &Path, scene: &Scene) -> bool {
-    std::fs::read_to_string(dir.join("scene.resolved.ron")).is_ok_and(|r| r == scene.to_ron())
+    std::fs::read_to_string(RunFolder::new(dir).scene()).is_ok_and(|r| r == scene.to_ron())
 }
 
 /// Options of a job beyond the scene.
@@ -90,7 +91,7 @@ pub fn run(
 /// finished tests are kept, the others continue from their last checkpoint, or start from
 /// the checkpointed specimen. The result is the one the uninterrupted job gives.
 pub fn resume(options: &JobOptions, monitor: &dyn Monitor) -> Result<Summary> {
-    let scene_path = options.out_dir.join("scene.resolved.ron");
+    let scene_path = RunFolder::new(&options.out_dir).scene();
     let pool = thread_pool(options.threads, &scene_path)?;
     let shared = options.packings.as_deref();
     pool.install(|| resume_here(&options.out_dir, options.checkpoint, monitor, shared))
@@ -117,7 +118,7 @@ pub fn resume_here(
         None => {
             let Some(packing) = saved.packing else {
                 return Err(Error::Input {
-                    path: checkpoint::specimen_path(out),
+                    path: RunFolder::new(out).specimen_checkpoint(),
                     reason: "no checkpoint here: the run was stopped before one was written \
                              (run it again)"
                         .into(),
@@ -136,7 +137,8 @@ pub fn resume_here(
 /// genesis) to `packings`, so that whichever case of a sweep makes that packing continues it;
 /// a folder without one is left alone.
 pub fn resume_packing(out: &Path, packings: &Packings) -> Result<()> {
-    if checkpoint::packing_path(out).exists() && !checkpoint::specimen_path(out).exists() {
+    let folder = RunFolder::new(out);
+    if folder.packing_checkpoint().exists() && !folder.specimen_checkpoint().exists() {
         let saved = Saved::read(out)?;
         if let Some(packing) = saved.packing {
             packings.resume_from(&saved.params, packing);
@@ -160,11 +162,12 @@ struct Saved {
 impl Saved {
     /// Reads `out/scene.resolved.ron` and every checkpoint written for it.
     fn read(out: &Path) -> Result<Self> {
-        let scene_path = out.join("scene.resolved.ron");
+        let folder = RunFolder::new(out);
+        let scene_path = folder.scene();
         let scene = Scene::load(&scene_path)?;
         let params = validate::validate(&scene, &scene_path)?;
         let ron = scene.to_ron();
-        let specimen_file = checkpoint::specimen_path(out);
+        let specimen_file = folder.specimen_checkpoint();
         // A world that names bodies it does not have is refused here, naming its file.
         let consistent = |path: &Path, world: &crate::world::World| {
             world.check_tables().map_err(|reason| Error::Input {
@@ -180,14 +183,14 @@ impl Saved {
             }
             false => None,
         };
-        let packing_file = checkpoint::packing_path(out);
+        let packing_file = folder.packing_checkpoint();
         let packing = match specimen.is_none() && packing_file.exists() {
             true => Some(SpecimenState::read(&packing_file, &ron, &params)?),
             false => None,
         };
         let mut tests = Vec::new();
         for &s3 in &params.protocol.confining {
-            let path = checkpoint::test_path(out, s3);
+            let path = folder.test_checkpoint(s3);
             if path.exists() {
                 let test: TestCheckpoint = store::read(&path, &ron)?;
                 if let TestCheckpoint::Running(state) = &test {
@@ -211,15 +214,16 @@ impl Saved {
 /// returns each file with what it holds.
 pub fn snapshot(out: &Path) -> Result<Vec<(PathBuf, String)>> {
     let saved = Saved::read(out)?;
+    let folder = RunFolder::new(out);
     let mut written = Vec::new();
     if let Some(specimen) = &saved.specimen {
-        let file = out.join("snapshot_specimen.csv");
+        let file = folder.specimen_snapshot();
         output::write_particles(&file, specimen.world.discs.grains())?;
         written.push((file, "the bonded specimen".to_string()));
     }
     for (s3, test) in &saved.tests {
         if let TestCheckpoint::Running(state) = test {
-            let file = out.join(format!("snapshot_{}kpa.csv", to_kpa(*s3)));
+            let file = folder.test_snapshot(*s3);
             output::write_particles(&file, state.world.discs.grains())?;
             let at = match &state.stage {
                 protocol::test::Stage::Consolidation(c) => {
@@ -235,7 +239,7 @@ pub fn snapshot(out: &Path) -> Result<Vec<(PathBuf, String)>> {
     }
     if written.is_empty() {
         return Err(Error::Input {
-            path: checkpoint::dir(out),
+            path: folder.checkpoints(),
             reason: "no checkpoint to take a snapshot of: run with --checkpoint-every".into(),
         });
     }
@@ -262,7 +266,7 @@ fn prepare_folder(out: &Path, force: bool) -> Result<()> {
 /// Writes `scene.resolved.ron` into `out`; returns its text.
 fn write_scene(scene: &Scene, out: &Path) -> Result<String> {
     let ron = scene.to_ron();
-    output::write_text(&out.join("scene.resolved.ron"), &ron)?;
+    output::write_text(&RunFolder::new(out).scene(), &ron)?;
     Ok(ron)
 }
 
@@ -338,17 +342,12 @@ fn run_in(
     job.run(world, specimen, HashMap::new(), monitor, start)
 }
 
-fn part_path(out: &Path, confining: f64) -> PathBuf {
-    out.join("parts")
-        .join(format!("curves_{}kpa.csv", to_kpa(confining)))
-}
-
 /// One job's settings and files, shared by its tests.
 struct Job<'a> {
     params: &'a Params,
     /// The resolved scene, which names the job in its checkpoints.
     scene: &'a str,
-    out: &'a Path,
+    folder: RunFolder,
     every: checkpoint::Every,
 }
 
@@ -357,7 +356,7 @@ impl<'a> Job<'a> {
         Job {
             params,
             scene,
-            out,
+            folder: RunFolder::new(out),
             every,
         }
     }
@@ -389,7 +388,7 @@ impl<'a> Job<'a> {
     ) -> Result<Summary> {
         let params = self.params;
         if params.output.specimen {
-            output::write_particles(&self.out.join("specimen.csv"), world.discs.grains())?;
+            output::write_particles(&self.folder.specimen(), world.discs.grains())?;
         }
         let confining = &params.protocol.confining;
         let starts: Vec<Option<TestCheckpoint>> = confining
@@ -442,24 +441,24 @@ impl<'a> Job<'a> {
         interrupted: bool,
         start: Instant,
     ) -> Result<Summary> {
-        let (params, out) = (self.params, self.out);
+        let params = self.params;
         if params.output.curves {
             let parts: Vec<PathBuf> = params
                 .protocol
                 .confining
                 .iter()
-                .map(|&s| part_path(out, s))
+                .map(|&s| self.folder.part(s))
                 .collect();
-            output::join_curves(&parts, &out.join("curves.csv"))?;
+            output::join_curves(&parts, &self.folder.curves())?;
         }
         let runs = runs
             .into_iter()
             .map(|(r, secs)| r.map(|r| (r, secs)))
             .collect();
         let (summary, _, first_error) = analyse(params, runs, specimen, interrupted, start);
-        output::write_json(&out.join("summary.json"), &summary)?;
+        output::write_json(&self.folder.summary(), &summary)?;
         if summary.status == Status::Complete {
-            let dir = checkpoint::dir(out);
+            let dir = self.folder.checkpoints();
             if dir.exists() {
                 std::fs::remove_dir_all(&dir).map_err(|e| Error::io(&dir, e))?;
             }
@@ -620,7 +619,7 @@ impl Observer for PackingObserver<'_> {
     }
 
     fn checkpoint(&self, _: Task, saved: &SavedState) -> Result<()> {
-        let path = checkpoint::packing_path(self.job.out);
+        let path = self.job.folder.packing_checkpoint();
         store::write_encoded(&path, self.job.scene, &saved.state.encode())?;
         *self.last.lock().unwrap_or_else(|e| e.into_inner()) = Instant::now();
         Ok(())
@@ -659,10 +658,10 @@ impl<'a> JobObserver<'a> {
         let mut writers = HashMap::new();
         let confining = &job.params.protocol.confining;
         if job.params.output.curves {
-            let parts_dir = job.out.join("parts");
+            let parts_dir = job.folder.parts();
             std::fs::create_dir_all(&parts_dir).map_err(|e| Error::io(&parts_dir, e))?;
             for (&s3, from) in confining.iter().zip(starts) {
-                let mut writer = CurveWriter::create(&part_path(job.out, s3))?;
+                let mut writer = CurveWriter::create(&job.folder.part(s3))?;
                 for r in from.as_ref().map_or(&[][..], recorded) {
                     writer.write(r)?;
                 }
@@ -706,11 +705,11 @@ impl<'a> JobObserver<'a> {
             .lock()
             .unwrap_or_else(|e| e.into_inner());
         if !*saved {
-            let path = checkpoint::specimen_path(self.job.out);
+            let path = self.job.folder.specimen_checkpoint();
             store::write(&path, self.job.scene, specimen)?;
             *saved = true;
             // The packing under way is done: its checkpoint would only take room.
-            let packing = checkpoint::packing_path(self.job.out);
+            let packing = self.job.folder.packing_checkpoint();
             if packing.exists() {
                 std::fs::remove_file(&packing).map_err(|e| Error::io(&packing, e))?;
             }
@@ -720,15 +719,9 @@ impl<'a> JobObserver<'a> {
 
     /// Writes a test's checkpoint.
     fn save(&self, state: &TestCheckpoint) -> Result<()> {
-        let path = checkpoint::test_path(self.job.out, state.confining());
+        let path = self.job.folder.test_checkpoint(state.confining());
         store::write(&path, self.job.scene, state)
     }
-}
-
-/// The folder of the ParaView series of the test at `confining` [Pa].
-fn series_dir(out: &Path, confining: f64) -> PathBuf {
-    out.join("vtk")
-        .join(format!("test_{}kpa", to_kpa(confining)))
 }
 
 /// The ParaView series of the tests that resume mid-run, each with the strain of its last
@@ -750,7 +743,7 @@ fn resumed_series(
             protocol::test::Stage::Consolidation(_) => f64::INFINITY,
             protocol::test::Stage::Shearing(s) => s.meter.axial_strain(&state.world),
         };
-        let kept = vtk::Series::new(&series_dir(job.out, s3), reference.to_vec(), at)?;
+        let kept = vtk::Series::new(&job.folder.series(s3), reference.to_vec(), at)?;
         let last = kept.last_strain().unwrap_or(0.0);
         series.insert(s3.to_bits(), (kept, last));
     }
@@ -800,7 +793,7 @@ impl Observer for JobObserver<'_> {
         if saved.finished && !self.job.every.any() {
             return Ok(());
         }
-        let path = checkpoint::test_path(self.job.out, confining);
+        let path = self.job.folder.test_checkpoint(confining);
         store::write_encoded(&path, self.job.scene, &saved.state.encode())?;
         self.last
             .lock()
@@ -829,7 +822,7 @@ impl Observer for JobObserver<'_> {
             std::collections::hash_map::Entry::Vacant(e) => {
                 // A test that starts now keeps nothing of an earlier attempt's frames (a
                 // resumed one has its series already).
-                let dir = series_dir(self.job.out, confining);
+                let dir = self.job.folder.series(confining);
                 let fresh = vtk::Series::new(&dir, self.reference.clone(), f64::NEG_INFINITY)?;
                 e.insert((fresh, strain))
             }

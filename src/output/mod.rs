@@ -1,6 +1,7 @@
 //! Files: curve CSVs written as the run goes, the summary, the resolved scene, the figures.
 //! Computes nothing.
 
+pub mod folders;
 pub mod plot;
 pub mod progress;
 pub mod vtk;

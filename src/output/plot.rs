@@ -2,6 +2,7 @@
 //! axial strain for every σ3, and the Mohr circles at failure with the fitted envelope.
 
 use crate::error::{Error, Result};
+use crate::output::folders::RunFolder;
 use crate::records::Record;
 use crate::tables;
 use plotters::coord::Shift;
@@ -53,13 +54,13 @@ fn register_font() -> Result<()> {
 /// files written.
 pub fn plot(dir: &Path) -> Result<Vec<PathBuf>> {
     register_font()?;
-    if dir.join("curves.csv").exists() {
+    if RunFolder::new(dir).curves().exists() {
         return plot_run(dir);
     }
     let mut cases: Vec<PathBuf> = std::fs::read_dir(dir)
         .map_err(|e| Error::io(dir, e))?
         .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.join("curves.csv").exists())
+        .filter(|p| RunFolder::new(p).curves().exists())
         .collect();
     cases.sort();
     if cases.is_empty() {
@@ -79,7 +80,8 @@ pub fn plot(dir: &Path) -> Result<Vec<PathBuf>> {
 
 /// The figures of one run folder.
 fn plot_run(dir: &Path) -> Result<Vec<PathBuf>> {
-    let records = read_curves(&dir.join("curves.csv"))?;
+    let run = RunFolder::new(dir);
+    let records = read_curves(&run.curves())?;
     let tests = by_test(&records);
     let curves = |pick: fn(&Record) -> f64| -> Vec<Series> {
         tests
@@ -97,12 +99,12 @@ fn plot_run(dir: &Path) -> Result<Vec<PathBuf>> {
             .collect()
     };
     let mut files = stress_strain(
-        &dir.join("stress_strain"),
+        &run.figure("stress_strain"),
         "Deviatoric stress",
         curves(|r| r.deviatoric_kpa),
     )?;
     files.extend(draw_charts(
-        &dir.join("volumetric"),
+        &run.figure("volumetric"),
         &[Chart {
             title: "Volumetric strain (compression +)".into(),
             x_label: STRAIN.into(),
@@ -110,9 +112,9 @@ fn plot_run(dir: &Path) -> Result<Vec<PathBuf>> {
             series: curves(|r| 100.0 * r.volumetric_strain),
         }],
     )?);
-    if let Some(env) = read_envelope(&dir.join("summary.json"))? {
+    if let Some(env) = read_envelope(&run.summary())? {
         for ext in ["svg", "png"] {
-            let file = dir.join(format!("mohr.{ext}"));
+            let file = run.figure("mohr").with_extension(ext);
             draw(&file, SIZE, &env)?;
             files.push(file);
         }

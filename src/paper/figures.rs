@@ -4,6 +4,7 @@
 
 use super::{Comparison, Study};
 use crate::error::Result;
+use crate::output::folders::SweepFolder;
 use crate::output::plot::{Series, Style};
 use crate::output::{self, plot};
 use crate::sweep::SweepReport;
@@ -44,18 +45,19 @@ pub fn preset_path(id: &str, preset: Preset) -> PathBuf {
 /// case folders without curves (a merged sweep keeps them in the shards' folders), which get
 /// no figures.
 pub fn write(comparison: &Comparison, report: &SweepReport, out: &Path) -> Result<Vec<PathBuf>> {
-    output::write_text(&out.join("paper_table.csv"), &comparison.csv())?;
-    plot::draw_charts(&out.join("paper_figure"), &comparison.charts())?;
+    let folder = SweepFolder::new(out);
+    output::write_text(&folder.paper_table(), &comparison.csv())?;
+    plot::draw_charts(&folder.figure("paper_figure"), &comparison.charts())?;
     let mut curves = Vec::new();
     let mut missing = Vec::new();
     for c in report.cases.iter().filter(|c| c.error.is_none()) {
-        let dir = out.join(&c.folder);
-        if !dir.join("curves.csv").exists() {
-            missing.push(dir);
+        let run = folder.case(&c.folder);
+        if !run.curves().exists() {
+            missing.push(run.root().to_path_buf());
             continue;
         }
-        plot::plot(&dir)?;
-        let records = plot::read_curves(&dir.join("curves.csv"))?;
+        plot::plot(run.root())?;
+        let records = plot::read_curves(&run.curves())?;
         if c.confining_kpa.len() == 1 {
             let name = report
                 .keys
@@ -78,7 +80,7 @@ pub fn write(comparison: &Comparison, report: &SweepReport, out: &Path) -> Resul
     }
     if !curves.is_empty() {
         plot::stress_strain(
-            &out.join("stress_strain_cases"),
+            &folder.figure("stress_strain_cases"),
             comparison.study.title,
             curves,
         )?;
