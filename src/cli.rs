@@ -56,9 +56,8 @@ pub struct RunArgs {
     /// Output folder [default: out/<scene name>/].
     #[arg(long)]
     pub out: Option<PathBuf>,
-    /// Worker threads, 1 to 256 (0 or none: one per core); results do not depend on it.
-    #[arg(long, value_parser = job::parse_threads)]
-    pub threads: Option<usize>,
+    #[command(flatten)]
+    pub runner: Runner,
     /// Seed of the random stream, replacing the scene's.
     #[arg(long)]
     pub seed: Option<u64>,
@@ -66,9 +65,6 @@ pub struct RunArgs {
     /// `--set protocol.confining_kpa=[100,300]` (repeatable; see docs/scene.md).
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub overrides: Vec<String>,
-    /// No progress bars.
-    #[arg(long, short)]
-    pub quiet: bool,
     /// Write checkpoints of the genesis and of each test this often: `15m` (wall-clock
     /// minutes) or `0.5%` (a test's axial strain); repeatable, the first due wins. Ctrl-C
     /// writes one anyway.
@@ -86,12 +82,8 @@ pub struct RunArgs {
 pub struct ResumeArgs {
     /// Output folder of the interrupted run.
     pub dir: PathBuf,
-    /// Worker threads, 1 to 256 (0 or none: one per core); results do not depend on it.
-    #[arg(long, value_parser = job::parse_threads)]
-    pub threads: Option<usize>,
-    /// No progress bars.
-    #[arg(long, short)]
-    pub quiet: bool,
+    #[command(flatten)]
+    pub runner: Runner,
     /// Write checkpoints this often, as for `run`.
     #[arg(long, value_name = "EVERY")]
     pub checkpoint_every: Vec<String>,
@@ -105,18 +97,14 @@ pub struct SweepArgs {
     /// Output folder [default: out/<scene name>/].
     #[arg(long)]
     pub out: Option<PathBuf>,
-    /// Worker threads, 1 to 256 (0 or none: one per core); results do not depend on it.
-    #[arg(long, value_parser = job::parse_threads)]
-    pub threads: Option<usize>,
+    #[command(flatten)]
+    pub runner: Runner,
     /// Override a scene field in every case (repeatable).
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub overrides: Vec<String>,
     /// Run only the cases whose index is K modulo N (K from 0), e.g. one task of a Slurm array.
     #[arg(long, value_name = "K/N")]
     pub shard: Option<loess_dem::sweep::Shard>,
-    /// No progress bars.
-    #[arg(long, short)]
-    pub quiet: bool,
     /// Continue an unfinished sweep in the output folder: completed cases are kept,
     /// interrupted ones continue from their checkpoints, the others run again (and a
     /// case whose scene changed since runs again from the start).
@@ -163,12 +151,8 @@ pub struct CalibrateArgs {
     /// Output folder [default: out/calibration/<file name>/].
     #[arg(long)]
     pub out: Option<PathBuf>,
-    /// Worker threads, 1 to 256 (0 or none: one per core); results do not depend on it.
-    #[arg(long, value_parser = job::parse_threads)]
-    pub threads: Option<usize>,
-    /// No progress bar.
-    #[arg(long, short)]
-    pub quiet: bool,
+    #[command(flatten)]
+    pub runner: Runner,
     /// Clear an output folder that holds another calibration.
     #[arg(long)]
     pub force: bool,
@@ -207,12 +191,8 @@ pub struct PredictArgs {
     /// Output folder [default: out/predict_rho<ρd>_n<N>/].
     #[arg(long)]
     pub out: Option<PathBuf>,
-    /// Worker threads, 1 to 256 (0 or none: one per core); results do not depend on it.
-    #[arg(long, value_parser = job::parse_threads)]
-    pub threads: Option<usize>,
-    /// No progress bars.
-    #[arg(long, short)]
-    pub quiet: bool,
+    #[command(flatten)]
+    pub runner: Runner,
     /// Clear a non-empty output folder first.
     #[arg(long)]
     pub force: bool,
@@ -228,6 +208,17 @@ pub struct CheckArgs {
     /// Override a scene field first, as for `run` (repeatable).
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub overrides: Vec<String>,
+}
+
+/// How a command runs: its worker threads and its progress bars.
+#[derive(Debug, clap::Args)]
+pub struct Runner {
+    /// Worker threads, 1 to 256 (0 or none: one per core); results do not depend on it.
+    #[arg(long, value_parser = job::parse_threads)]
+    pub threads: Option<usize>,
+    /// No progress bars.
+    #[arg(long, short)]
+    pub quiet: bool,
 }
 
 /// `--packings DIR`: where generated packings are kept across runs.
@@ -284,10 +275,9 @@ impl RunArgs {
         let RunArgs {
             scene,
             out,
-            threads,
+            runner: Runner { threads, quiet },
             seed,
             overrides,
-            quiet,
             checkpoint_every,
             force,
             store,
@@ -313,8 +303,7 @@ impl ResumeArgs {
     fn run(self) -> Result<()> {
         let ResumeArgs {
             dir,
-            threads,
-            quiet,
+            runner: Runner { threads, quiet },
             checkpoint_every,
         } = self;
         let options = JobOptions {
@@ -332,10 +321,9 @@ impl SweepArgs {
         let SweepArgs {
             scene,
             out,
-            threads,
+            runner: Runner { threads, quiet },
             overrides,
             shard,
-            quiet,
             resume,
             checkpoint_every,
             store,
@@ -407,8 +395,7 @@ impl CalibrateArgs {
         let CalibrateArgs {
             calibration,
             out,
-            threads,
-            quiet,
+            runner: Runner { threads, quiet },
             force,
             write_start,
             from_sweep,
@@ -459,8 +446,7 @@ impl PredictArgs {
             bond_rate_only,
             overrides,
             out,
-            threads,
-            quiet,
+            runner: Runner { threads, quiet },
             force,
             store,
         } = self;

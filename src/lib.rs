@@ -16,6 +16,28 @@
 //!
 //! Around it: [`sweep`] runs a study's cases, [`job::simulate`] a scene in memory, and
 //! [`calibrate`] fits a scene's parameters to lab curves with it.
+//!
+//! The modules stand on floors, top to bottom; each imports only from the floors below it,
+//! and no two import each other:
+//!
+//! ```text
+//! paper, calibrate   the paper's studies beside its tables; fits to lab curves
+//! sweep              a study's cases, sharded, resumed, merged
+//! job                one scene: specimen, tests in parallel, summary; checkpoints, resume
+//! scene              the RON scene, its validation into params, overrides, estimates
+//! output             output folders and their file names, CSV and JSON, figures, ParaView
+//! report             what a job reports: summary.json
+//! protocol           the stages and their one executor: packing, bonding, boundaries,
+//!                    consolidation, shearing
+//! analysis           curves, strength and modulus, Mohr–Coulomb, degradation laws
+//! records            stress and strain records of a test
+//! specimen           size distribution, placement, porosity, bond installation
+//! step               one time step: neighbours, contact law, servos, integration
+//! world              bodies and contacts, in plain sets
+//! params             checked parameters in SI units
+//! store, tables      header-checked state files; the CSV reader and the paper's tables
+//! error, math, units
+//! ```
 #![warn(missing_docs)]
 
 pub mod analysis;

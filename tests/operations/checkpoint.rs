@@ -251,15 +251,14 @@ fn sigint_writes_a_checkpoint_and_resume_gives_the_uninterrupted_files() {
     );
 }
 
-#[test]
-fn a_sweep_with_checkpoints_killed_outright_resumes_to_the_uninterrupted_cases() {
-    let dir = tempfile::tempdir().unwrap();
-    let d = dir.path();
+/// Writes a sweep of the small specimen at two bond rates into `d` and runs it uninterrupted
+/// into `clean`; returns the command of that sweep with more arguments.
+fn two_case_sweep(d: &Path) -> impl Fn(&[&str]) -> Command + '_ {
     let scene = format!(
         "Scene({SMALL}, sweep: Some((parameters: [(key: \"bond_rate\", values: [1.0, 0.5])])))"
     );
     std::fs::write(d.join("s.ron"), scene).unwrap();
-    let sweep = |args: &[&str]| {
+    let sweep = move |args: &[&str]| {
         let mut all = vec!["sweep", "s.ron", "--quiet", "--threads", "2"];
         all.extend(args);
         loess_dem(d, &all)
@@ -270,6 +269,35 @@ fn a_sweep_with_checkpoints_killed_outright_resumes_to_the_uninterrupted_cases()
         "{}",
         String::from_utf8_lossy(&clean.stderr)
     );
+    sweep
+}
+
+/// Resumes the sweep stopped in `d/cut` and checks that each case gives the uninterrupted
+/// sweep's curves and summary.
+fn resume_as_clean(d: &Path, sweep: &impl Fn(&[&str]) -> Command) {
+    let resumed = sweep(&["--out", "cut", "--resume"]).output().unwrap();
+    assert!(
+        resumed.status.success(),
+        "{}",
+        String::from_utf8_lossy(&resumed.stderr)
+    );
+    for case in ["case_000", "case_001"] {
+        let curves = |run: &str| std::fs::read_to_string(d.join(run).join(case).join("curves.csv"));
+        assert_eq!(curves("cut").unwrap(), curves("clean").unwrap(), "{case}");
+        let summary = summary_without_times(&d.join("cut").join(case));
+        assert_eq!(
+            summary,
+            summary_without_times(&d.join("clean").join(case)),
+            "{case}"
+        );
+    }
+}
+
+#[test]
+fn a_sweep_with_checkpoints_killed_outright_resumes_to_the_uninterrupted_cases() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let sweep = two_case_sweep(d);
     // Killed outright (no handler runs) once both cases have a test checkpoint.
     let mut child = sweep(&["--out", "cut", "--checkpoint-every", "0.02%"])
         .spawn()
@@ -280,21 +308,7 @@ fn a_sweep_with_checkpoints_killed_outright_resumes_to_the_uninterrupted_cases()
     });
     child.kill().unwrap();
     child.wait().unwrap();
-    let resumed = sweep(&["--out", "cut", "--resume"]).output().unwrap();
-    assert!(
-        resumed.status.success(),
-        "{}",
-        String::from_utf8_lossy(&resumed.stderr)
-    );
-    for case in ["case_000", "case_001"] {
-        let curves = |run: &str| std::fs::read_to_string(d.join(run).join(case).join("curves.csv"));
-        assert_eq!(curves("cut").unwrap(), curves("clean").unwrap(), "{case}");
-        assert_eq!(
-            summary_without_times(&d.join("cut").join(case)),
-            summary_without_times(&d.join("clean").join(case)),
-            "{case}"
-        );
-    }
+    resume_as_clean(d, &sweep);
 }
 
 #[test]
@@ -492,21 +506,7 @@ fn a_run_stopped_in_its_genesis_resumes_to_the_uninterrupted_files() {
 fn a_sweep_killed_in_its_genesis_resumes_to_the_uninterrupted_cases() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
-    let scene = format!(
-        "Scene({SMALL}, sweep: Some((parameters: [(key: \"bond_rate\", values: [1.0, 0.5])])))"
-    );
-    std::fs::write(d.join("s.ron"), scene).unwrap();
-    let sweep = |args: &[&str]| {
-        let mut all = vec!["sweep", "s.ron", "--quiet", "--threads", "2"];
-        all.extend(args);
-        loess_dem(d, &all)
-    };
-    let clean = sweep(&["--out", "clean"]).output().unwrap();
-    assert!(
-        clean.status.success(),
-        "{}",
-        String::from_utf8_lossy(&clean.stderr)
-    );
+    let sweep = two_case_sweep(d);
     // The cases share one genesis: whichever makes it checkpoints it in its folder.
     let mut child = sweep(&["--out", "cut", "--checkpoint-every", "0.01m"])
         .spawn()
@@ -517,22 +517,7 @@ fn a_sweep_killed_in_its_genesis_resumes_to_the_uninterrupted_cases() {
     });
     child.kill().unwrap();
     child.wait().unwrap();
-    let resumed = sweep(&["--out", "cut", "--resume"]).output().unwrap();
-    assert!(
-        resumed.status.success(),
-        "{}",
-        String::from_utf8_lossy(&resumed.stderr)
-    );
-    for case in ["case_000", "case_001"] {
-        let curves = |run: &str| std::fs::read_to_string(d.join(run).join(case).join("curves.csv"));
-        assert_eq!(curves("cut").unwrap(), curves("clean").unwrap(), "{case}");
-        let summary = summary_without_times(&d.join("cut").join(case));
-        assert_eq!(
-            summary,
-            summary_without_times(&d.join("clean").join(case)),
-            "{case}"
-        );
-    }
+    resume_as_clean(d, &sweep);
 }
 
 /// A writer killed between its write and its rename leaves a temporary file; a packing store
