@@ -13,7 +13,7 @@ use serde::Serialize;
 /// checkpoints, and the interrupt.
 pub const CHECK_EVERY: u64 = 100;
 
-/// Stress scale [Pa] that floors the mean contact force in the unbalanced-force ratio, so that
+/// Stress scale \[Pa\] that floors the mean contact force in the unbalanced-force ratio, so that
 /// a loose, force-free packing reads as balanced (SPEC §1 note).
 pub const REFERENCE_STRESS: f64 = crate::units::KPA;
 

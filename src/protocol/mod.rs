@@ -1,7 +1,7 @@
 //! The test stages (SPEC §4): generate → bond → membrane → consolidate → shear. Each is a
 //! [`Stage`] that [`executor::run`] steps, checks every [`CHECK_EVERY`] steps and can
 //! checkpoint between any two steps: genesis (or an imported packing's relaxation) in
-//! [`packing`], a test's consolidation and shearing in [`test`]. Each stage ends with a
+//! [`packing`], a test's consolidation and shearing in [`test`](mod@test). Each stage ends with a
 //! [`StopReason`].
 
 pub mod boundaries;
