@@ -1,10 +1,10 @@
 //! Consolidation (SPEC §4 step 3): platen servo and lateral boundary at σ3 until the
 //! stresses and the unbalanced-force ratio are within tolerance.
 
-use super::executor::{CHECK_EVERY, REFERENCE_STRESS};
+use super::executor::{CHECK_EVERY, REFERENCE_STRESS, force_floor};
 use super::stop::StopReason;
 use crate::error::Result;
-use crate::params::{Params, THICKNESS};
+use crate::params::Params;
 use crate::step::{StepParams, StepPipeline};
 use crate::world::{LateralDrive, PlatenDrive, World};
 use serde::{Deserialize, Serialize};
@@ -38,7 +38,7 @@ impl Consolidation {
         self.steps += 1;
         if self.steps.is_multiple_of(CHECK_EVERY) {
             let floor_stress = confining.max(REFERENCE_STRESS);
-            let floor = REFERENCE_STRESS * 2.0 * world.discs.mean_grain_radius() * THICKNESS;
+            let floor = force_floor(world);
             let err_a = (world.axial_stress() - confining).abs() / floor_stress;
             let err_l = (world.lateral_stress() - confining).abs() / floor_stress;
             let ratio = world.unbalanced_ratio(floor);

@@ -5,6 +5,7 @@
 
 use super::observer::{Observer, Saved, Task};
 use crate::error::{Error, Result};
+use crate::params::THICKNESS;
 use crate::step::StepPipeline;
 use crate::world::World;
 use serde::Serialize;
@@ -16,6 +17,12 @@ pub const CHECK_EVERY: u64 = 100;
 /// Stress scale \[Pa\] that floors the mean contact force in the unbalanced-force ratio, so that
 /// a loose, force-free packing reads as balanced (SPEC §1 note).
 pub const REFERENCE_STRESS: f64 = crate::units::KPA;
+
+/// The force that floors the mean contact force of `world`'s unbalanced-force ratio
+/// \[N\]: [`REFERENCE_STRESS`] on a mean grain diameter of the slice.
+pub fn force_floor(world: &World) -> f64 {
+    REFERENCE_STRESS * 2.0 * world.discs.mean_grain_radius() * THICKNESS
+}
 
 /// What a stage's step leads to.
 #[derive(Debug)]

@@ -7,7 +7,7 @@
 //! stress: the friction that reaches the target porosity is found by lowering it in steps
 //! (Chareyre's REFD method), from a saved state whenever a step overshoots.
 
-use super::executor::{CHECK_EVERY, Flow, Progress, REFERENCE_STRESS, Stage};
+use super::executor::{CHECK_EVERY, Flow, Progress, Stage, force_floor};
 use super::observer::Observer;
 use super::settings;
 use super::stop::StopReason;
@@ -363,7 +363,7 @@ impl Genesis {
     /// Starts an equilibrium at the current friction, radii and masses.
     fn begin_equilibrium(&mut self) {
         self.equilibrium_steps = 0;
-        self.floor = REFERENCE_STRESS * 2.0 * self.world.discs.mean_grain_radius() * THICKNESS;
+        self.floor = force_floor(&self.world);
     }
 
     /// The state to go back to if the next step overshoots.

@@ -2,13 +2,13 @@
 //! imported particle list, each a stage that can be checkpointed and continued; and the
 //! packed specimen it leaves, before bonding.
 
-use super::executor::{self, CHECK_EVERY, Flow, Progress, REFERENCE_STRESS, Stage};
+use super::executor::{self, CHECK_EVERY, Flow, Progress, Stage, force_floor};
 use super::genesis::{self, Genesis, Packer};
 use super::observer::{Observer, Task};
 use super::settings::step_params;
 use super::stop::StopReason;
 use crate::error::Result;
-use crate::params::{Params, THICKNESS};
+use crate::params::Params;
 use crate::specimen;
 use crate::step::law::pairing;
 use crate::step::{StepParams, StepPipeline};
@@ -55,7 +55,7 @@ impl SpecimenState {
             Some(_) => {
                 let sp = relaxation_step_params(params, &world);
                 pairing::set_friction(&mut world, &sp.kinds);
-                let floor = REFERENCE_STRESS * 2.0 * world.discs.mean_grain_radius() * THICKNESS;
+                let floor = force_floor(&world);
                 SpecimenState::Relaxation(Box::new(Relaxation {
                     world,
                     floor,
