@@ -80,6 +80,18 @@ pub enum Error {
     /// A calibration's search could not go on.
     #[error("calibration: {0}")]
     Calibration(String),
+    /// Slurm refused or lost a job: a command failed, or its answer was not understood.
+    #[error("slurm: {0}")]
+    Cluster(String),
+    /// Some cases of a sweep have no result yet (a cluster's tasks stopped, or have not run
+    /// them); the table of the others was written.
+    #[error("{left} of {total} sweep cases have no result; submit again to continue them")]
+    CasesUnfinished {
+        /// Cases without a result, or failed.
+        left: usize,
+        /// Cases of the sweep.
+        total: usize,
+    },
     /// Some cases of a sweep failed; the others and the table were written.
     #[error("{failed} of {total} sweep cases failed (see sweep.csv)")]
     CasesFailed {
@@ -110,6 +122,9 @@ pub const EXIT_SIMULATION: u8 = 3;
 pub const EXIT_PARTIAL: u8 = 4;
 /// Exit status for a file that could not be read or written (missing, permissions, disk).
 pub const EXIT_IO: u8 = 5;
+/// Exit status when Slurm refused or lost a job (`sbatch` missing or failing, a queue that
+/// cannot be read).
+pub const EXIT_CLUSTER: u8 = 6;
 /// Exit status of a job stopped by SIGINT or SIGTERM (128 + SIGINT, the shell's convention).
 pub const EXIT_INTERRUPTED: u8 = 130;
 
@@ -125,8 +140,9 @@ impl Error {
             | Error::Instability { .. }
             | Error::State(_)
             | Error::Calibration(_) => EXIT_SIMULATION,
-            Error::CasesFailed { .. } => EXIT_PARTIAL,
+            Error::CasesFailed { .. } | Error::CasesUnfinished { .. } => EXIT_PARTIAL,
             Error::Io { .. } => EXIT_IO,
+            Error::Cluster(_) => EXIT_CLUSTER,
             Error::Interrupted { .. } => EXIT_INTERRUPTED,
         }
     }

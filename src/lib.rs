@@ -22,6 +22,7 @@
 //!
 //! ```text
 //! paper, calibrate   the paper's studies beside its tables; fits to lab curves
+//! cluster            a study's cases as a Slurm job array, followed to the table
 //! sweep              a study's cases, sharded, resumed, merged
 //! job                one scene: specimen, tests in parallel, summary; checkpoints, resume
 //! scene              the RON scene, its validation into params, overrides, estimates
@@ -42,6 +43,7 @@
 
 pub mod analysis;
 pub mod calibrate;
+pub mod cluster;
 pub mod error;
 pub mod job;
 pub mod math;

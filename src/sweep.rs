@@ -10,7 +10,7 @@ use crate::job;
 use crate::output;
 use crate::output::folders::{RunFolder, SweepFolder};
 use crate::protocol::{Monitor, Packings};
-use crate::report::Summary;
+use crate::report::{Status, Summary};
 use crate::scene::{Scene, SweepMode, overrides, validate};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -223,6 +223,10 @@ pub struct SweepOptions {
     pub threads: Option<usize>,
     /// Only this shard's cases [default: all].
     pub shard: Option<Shard>,
+    /// Only the cases of these indices [default: all]. The table is then not written: the
+    /// folder is shared with the processes that run the other cases (a cluster's tasks), and
+    /// [`collect`] reads it when they are done.
+    pub cases: Option<Vec<usize>>,
     /// How often each case writes its tests' checkpoints, so that [`resume`] continues an
     /// interrupted case where it was [default: only on SIGINT or SIGTERM].
     pub checkpoint: job::checkpoint::Every,
@@ -272,7 +276,17 @@ fn execute(
     let mine: Vec<Case> = all
         .into_iter()
         .filter(|c| options.shard.is_none_or(|s| c.index % s.n == s.k))
+        .filter(|c| options.cases.as_ref().is_none_or(|l| l.contains(&c.index)))
         .collect();
+    if let Some(unknown) = (options.cases.iter().flatten()).find(|&&k| k >= total_cases) {
+        return Err(Error::Input {
+            path: path.to_path_buf(),
+            reason: format!(
+                "--cases names case {unknown}, but the sweep has {total_cases} (0 to {})",
+                total_cases - 1
+            ),
+        });
+    }
     // Check every case before running any.
     let scenes: Vec<Scene> = mine
         .iter()
@@ -327,32 +341,63 @@ fn execute(
         total_cases,
         cases,
     };
-    write(&report, out)?;
+    if options.cases.is_none() {
+        write(&report, out)?;
+    }
     Ok(report)
 }
 
-/// The cases of the sweep of `scene` (read from `path`) that have completed in `out`, read
-/// without running anything: the table so far of a sweep still running or stopped, whose
-/// `sweep.json` is only written at its end. Cases not completed, or completed for another
-/// scene than theirs now, are left out.
-pub fn completed(scene: &Scene, path: &Path, out: &Path) -> Result<SweepReport> {
+/// What the case folders of a sweep hold, read without running anything.
+#[derive(Debug, Clone)]
+pub struct Collected {
+    /// The completed and the failed cases, as the sweep's table has them.
+    pub report: SweepReport,
+    /// The cases with no result yet: never run, under way, stopped, or run for another scene
+    /// than theirs now.
+    pub unfinished: Vec<Case>,
+}
+
+/// The cases of the sweep of `scene` (read from `path`) that have a result in `out`, read
+/// without running anything: the table so far of a sweep still running or stopped (its
+/// `sweep.json` is only written at its end), or of cases run by separate processes into
+/// one folder, as a cluster's tasks do. A case whose tests failed is a row with its error;
+/// cases not finished, or finished for another scene than theirs now, are `unfinished`.
+pub fn collect(scene: &Scene, path: &Path, out: &Path) -> Result<Collected> {
     let all = cases(scene, path)?;
     let total_cases = all.len();
-    let mut done = Vec::new();
+    let (mut rows, mut unfinished) = (Vec::new(), Vec::new());
     for case in all {
         let s = valid_case_scene(scene, &case, path)?;
         let folder = case.folder();
-        if let Some(summary) = job::completed(SweepFolder::new(out).case(&folder).root(), &s) {
-            let secs = summary.wall_seconds;
-            done.push(CaseResult::from_run(case, folder, Ok(summary), secs));
+        let dir = SweepFolder::new(out).case(&folder).root().to_path_buf();
+        let summary = Summary::read(&RunFolder::new(&dir).summary())
+            .ok()
+            .filter(|_| job::ran(&dir, &s));
+        match summary {
+            Some(summary) if summary.status == Status::Complete => {
+                let secs = summary.wall_seconds;
+                rows.push(CaseResult::from_run(case, folder, Ok(summary), secs));
+            }
+            // The job's error is its failed tests' last one (`job::run`).
+            Some(Summary {
+                status: Status::Failed,
+                failed,
+                wall_seconds,
+                ..
+            }) if !failed.is_empty() => {
+                let error = failed.last().map(|f| f.error.clone()).unwrap_or_default();
+                rows.push(CaseResult::failed(case, folder, error, wall_seconds));
+            }
+            _ => unfinished.push(case),
         }
     }
-    Ok(SweepReport {
+    let report = SweepReport {
         scene: scene.name.clone(),
         keys: keys(scene),
         total_cases,
-        cases: done,
-    })
+        cases: rows,
+    };
+    Ok(Collected { report, unfinished })
 }
 
 /// What a resumed sweep finds in a case's folder.
@@ -400,18 +445,23 @@ impl CaseResult {
                 wall_seconds: secs,
                 error: None,
             },
-            Err(e) => CaseResult {
-                case,
-                folder,
-                confining_kpa: Vec::new(),
-                strength_kpa: Vec::new(),
-                modulus_kpa: None,
-                cohesion_kpa: None,
-                friction_angle_deg: None,
-                r2: None,
-                wall_seconds: secs,
-                error: Some(e.to_string()),
-            },
+            Err(e) => CaseResult::failed(case, folder, e.to_string(), secs),
+        }
+    }
+
+    /// The row of `case`, which stopped with `error` after `secs` in `folder`.
+    pub fn failed(case: Case, folder: String, error: String, secs: f64) -> Self {
+        CaseResult {
+            case,
+            folder,
+            confining_kpa: Vec::new(),
+            strength_kpa: Vec::new(),
+            modulus_kpa: None,
+            cohesion_kpa: None,
+            friction_angle_deg: None,
+            r2: None,
+            wall_seconds: secs,
+            error: Some(error),
         }
     }
 }
@@ -423,7 +473,9 @@ pub fn write(report: &SweepReport, out: &Path) -> Result<()> {
     output::write_text(&folder.table(), &table(report))
 }
 
-/// `sweep.csv`: a row per case, the swept values, strength per σ3, modulus, c, φ, R², time.
+/// `sweep.csv`: a row per case, the swept values, strength per σ3, modulus, c, φ, R² and
+/// the error. Every byte is the scene's: the wall times are in `sweep.json`, so that a
+/// sweep run again, on other machines or a cluster, gives the same file.
 pub fn table(report: &SweepReport) -> String {
     let mut pressures: Vec<f64> = report
         .cases
@@ -441,7 +493,6 @@ pub fn table(report: &SweepReport) -> String {
             "cohesion_kpa",
             "friction_angle_deg",
             "r2",
-            "wall_seconds",
             "error",
         ]
         .map(String::from),
@@ -463,7 +514,6 @@ pub fn table(report: &SweepReport) -> String {
             opt(c.cohesion_kpa),
             opt(c.friction_angle_deg),
             opt(c.r2),
-            c.wall_seconds.to_string(),
             c.error.as_deref().unwrap_or("").replace([',', '\n'], ";"),
         ]);
         text += &(cells.join(",") + "\n");

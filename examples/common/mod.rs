@@ -101,7 +101,7 @@ impl Args {
             return if SweepFolder::new(out).report().exists() {
                 sweep::read(out)
             } else {
-                sweep::completed(scene, path, out)
+                sweep::collect(scene, path, out).map(|c| c.report)
             };
         }
         let bars = Bars::new(self.quiet);
@@ -113,6 +113,7 @@ impl Args {
         let options = sweep::SweepOptions {
             threads: self.threads,
             shard: None,
+            cases: None,
             checkpoint: Every::from_args(&self.checkpoint_every, path)?,
             packings: Packings::store_at(self.packings.as_deref())?,
         };

@@ -140,6 +140,36 @@ impl SweepFolder {
     pub fn figure(&self, stem: &str) -> PathBuf {
         self.0.join(stem)
     }
+
+    /// `slurm/`: the scripts, logs and record of the sweep's submissions to Slurm.
+    pub fn slurm(&self) -> PathBuf {
+        self.0.join("slurm")
+    }
+
+    /// `slurm/array.sh`: the job array of the unfinished cases.
+    pub fn array_script(&self) -> PathBuf {
+        self.slurm().join("array.sh")
+    }
+
+    /// `slurm/merge.sh`: the job that writes the table once the array is done.
+    pub fn merge_script(&self) -> PathBuf {
+        self.slurm().join("merge.sh")
+    }
+
+    /// `slurm/submission.json`: the last submission's jobs and each task's cases.
+    pub fn submission(&self) -> PathBuf {
+        self.slurm().join("submission.json")
+    }
+
+    /// The log of the array's task `task` of submission `round` (`slurm/r1_task_3.log`),
+    /// or, with `None`, of its merge job (`slurm/r1_merge.log`).
+    pub fn slurm_log(&self, round: usize, task: Option<usize>) -> PathBuf {
+        let name = match task {
+            Some(k) => format!("r{round}_task_{k}.log"),
+            None => format!("r{round}_merge.log"),
+        };
+        self.slurm().join(name)
+    }
 }
 
 /// A calibration's output folder.

@@ -33,18 +33,9 @@ fn threads(n: usize) -> SweepOptions {
     }
 }
 
-/// `sweep.csv` without its wall-time column, which no two runs share.
-fn table_without_time(dir: &Path) -> Vec<String> {
-    let text = std::fs::read_to_string(dir.join("sweep.csv")).unwrap();
-    let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
-    let time = header.iter().position(|h| *h == "wall_seconds").unwrap();
-    text.lines()
-        .map(|l| {
-            let mut cells: Vec<&str> = l.split(',').collect();
-            cells.remove(time);
-            cells.join(",")
-        })
-        .collect()
+/// `sweep.csv`, whose every byte is the scene's.
+fn table(dir: &Path) -> String {
+    std::fs::read_to_string(dir.join("sweep.csv")).unwrap()
 }
 
 #[test]
@@ -118,28 +109,31 @@ fn shards_merge_into_the_single_machine_table_and_failures_are_kept() {
     );
     assert_eq!(whole.cases[0].strength_kpa.len(), 1);
     // The table so far, read from the case folders (no sweep.json yet): the completed
-    // cases with the run's values; the failed ones, and one whose summary is gone, left out.
+    // cases with the run's values, the failed ones with their errors; the one whose summary
+    // is gone is unfinished.
     let folder = tmp.path().join("whole");
     std::fs::rename(folder.join("sweep.json"), tmp.path().join("sweep.json")).unwrap();
     let summary = folder.join("case_000/summary.json");
     std::fs::rename(&summary, tmp.path().join("summary.json")).unwrap();
-    let so_far = sweep::completed(&s, p, &folder).unwrap();
-    assert_eq!(so_far.total_cases, 4);
+    let so_far = sweep::collect(&s, p, &folder).unwrap();
+    assert_eq!(so_far.report.total_cases, 4);
     let timeless = |c: &sweep::CaseResult| sweep::CaseResult {
         wall_seconds: 0.0,
         ..c.clone()
     };
-    let so_far: Vec<_> = so_far.cases.iter().map(timeless).collect();
-    assert_eq!(so_far, vec![timeless(&whole.cases[2])]);
-    // Case 2 at another bond rate is another scene: its folder's run is not its result.
+    let so_far_rows: Vec<_> = so_far.report.cases.iter().map(timeless).collect();
+    let expected: Vec<_> = whole.cases[1..].iter().map(timeless).collect();
+    assert_eq!(so_far_rows, expected);
+    let unfinished: Vec<usize> = so_far.unfinished.iter().map(|c| c.index).collect();
+    assert_eq!(unfinished, vec![0]);
+    // Cases 2 and 3 at another bond rate are other scenes: their folders' runs are not
+    // their results.
     let mut other = s.clone();
     other.sweep.as_mut().unwrap().parameters[0].values = vec![1.0, 0.5];
-    assert!(
-        sweep::completed(&other, p, &folder)
-            .unwrap()
-            .cases
-            .is_empty()
-    );
+    let other = sweep::collect(&other, p, &folder).unwrap();
+    let rows: Vec<usize> = other.report.cases.iter().map(|c| c.case.index).collect();
+    let unfinished: Vec<usize> = other.unfinished.iter().map(|c| c.index).collect();
+    assert_eq!((rows, unfinished), (vec![1], vec![0, 2, 3]));
     std::fs::rename(tmp.path().join("summary.json"), &summary).unwrap();
     std::fs::rename(tmp.path().join("sweep.json"), folder.join("sweep.json")).unwrap();
     for k in 0..2 {
@@ -159,14 +153,14 @@ fn shards_merge_into_the_single_machine_table_and_failures_are_kept() {
     let shards = [tmp.path().join("shard0"), tmp.path().join("shard1")];
     sweep::merge(&shards, &tmp.path().join("merged")).unwrap();
     assert_eq!(
-        table_without_time(&tmp.path().join("whole")),
-        table_without_time(&tmp.path().join("merged"))
+        table(&tmp.path().join("whole")),
+        table(&tmp.path().join("merged"))
     );
 
     // Resume: a completed case is read back, not rerun (its time is kept); a case that
     // never finished (no summary) runs again; the table is the same.
     let whole = tmp.path().join("whole");
-    let table = table_without_time(&whole);
+    let before = table(&whole);
     let summary = whole.join("case_002/summary.json");
     let mut kept: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&summary).unwrap()).unwrap();
@@ -182,7 +176,7 @@ fn shards_merge_into_the_single_machine_table_and_failures_are_kept() {
         whole.join("case_000/summary.json").exists(),
         "case 0 ran again"
     );
-    assert_eq!(table_without_time(&whole), table);
+    assert_eq!(table(&whole), before);
 
     // Resume after the scene changed: bond rate 0.0 is now 0.5, so cases 2 and 3 are other
     // scenes and run again; cases 0 and 1 are the same and kept.

@@ -1,5 +1,7 @@
 //! The command line: one options struct per subcommand, each carried out by its `run`.
 
+mod cluster;
+
 use clap::{Parser, Subcommand};
 use loess_dem::error::Result;
 use loess_dem::job::{self, JobOptions};
@@ -102,9 +104,18 @@ pub struct SweepArgs {
     /// Override a scene field in every case (repeatable).
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub overrides: Vec<String>,
-    /// Run only the cases whose index is K modulo N (K from 0), e.g. one task of a Slurm array.
-    #[arg(long, value_name = "K/N")]
+    /// Run only the cases whose index is K modulo N (K from 0), each shard into a folder of
+    /// its own (joined with `merge`).
+    #[arg(long, value_name = "K/N", conflicts_with = "cases")]
     pub shard: Option<loess_dem::sweep::Shard>,
+    /// Run only these cases (comma-separated indices) into the sweep's folder, which other
+    /// processes share (a Slurm task's share); the table is then written by --collect.
+    #[arg(long, value_name = "LIST", value_delimiter = ',')]
+    pub cases: Option<Vec<usize>>,
+    /// Run nothing: write the table of the cases that have results in the output folder,
+    /// and name those that have none (exit status 4 when a case failed or has no result).
+    #[arg(long, conflicts_with_all = ["resume", "cases", "shard", "slurm"])]
+    pub collect: bool,
     /// Continue an unfinished sweep in the output folder: completed cases are kept,
     /// interrupted ones continue from their checkpoints, the others run again (and a
     /// case whose scene changed since runs again from the start).
@@ -116,6 +127,8 @@ pub struct SweepArgs {
     pub checkpoint_every: Vec<String>,
     #[command(flatten)]
     pub store: PackingStore,
+    #[command(flatten)]
+    pub cluster: cluster::ClusterArgs,
 }
 
 /// The options of `merge`.
@@ -324,18 +337,36 @@ impl SweepArgs {
             runner: Runner { threads, quiet },
             overrides,
             shard,
+            cases,
+            collect,
             resume,
             checkpoint_every,
             store,
+            cluster,
         } = self;
         let s = load(&scene, &overrides)?;
+        let out_dir = out.unwrap_or_else(|| RunFolder::default_root(&s.name));
+        if collect {
+            return collect_sweep(&s, &scene, &out_dir);
+        }
+        if let Some(slurm) = cluster.settings(&checkpoint_every)? {
+            let sweep = cluster::Sweep {
+                scene: &s,
+                path: &scene,
+                overrides: &overrides,
+                out: &out_dir,
+                packings: store.packings.as_deref(),
+                quiet,
+            };
+            return cluster::sweep(&cluster, &slurm, sweep);
+        }
         let options = loess_dem::sweep::SweepOptions {
             threads,
             shard,
+            cases: cases.clone(),
             checkpoint: job::checkpoint::Every::from_args(&checkpoint_every, &scene)?,
             packings: Packings::store_at(store.packings.as_deref())?,
         };
-        let out_dir = out.unwrap_or_else(|| RunFolder::default_root(&s.name));
         install_interrupt_handler();
         let bars = Bars::new(quiet);
         let sweep = if resume {
@@ -346,8 +377,13 @@ impl SweepArgs {
         let result = sweep(&s, &scene, &out_dir, &options, &bars);
         bars.clear();
         let report = result?;
+        // With --cases the folder's table is --collect's, once every share has run.
+        let print = |report| match &cases {
+            Some(_) => print_cases(report),
+            None => print_sweep(report, &out_dir),
+        };
         if loess_dem::protocol::observer::interrupt_requested() {
-            print_sweep(&report, &out_dir).ok();
+            print(&report).ok();
             eprintln!(
                 "interrupted; continue with:\n  loess-dem sweep {} --out {} --resume",
                 scene.display(),
@@ -355,7 +391,7 @@ impl SweepArgs {
             );
             return Err(loess_dem::Error::Interrupted { step: 0 });
         }
-        print_sweep(&report, &out_dir)
+        print(&report)
     }
 }
 
@@ -677,16 +713,39 @@ fn load(path: &Path, assignments: &[String]) -> Result<Scene> {
     Ok(scene)
 }
 
+/// `sweep --collect`: writes the table of the cases with results in `out`, and names the
+/// others; a case that failed or has no result makes an error.
+fn collect_sweep(scene: &Scene, path: &Path, out: &Path) -> Result<()> {
+    let collected = loess_dem::sweep::collect(scene, path, out)?;
+    loess_dem::sweep::write(&collected.report, out)?;
+    let printed = print_sweep(&collected.report, out);
+    if collected.unfinished.is_empty() {
+        return printed;
+    }
+    let left: Vec<usize> = collected.unfinished.iter().map(|c| c.index).collect();
+    println!("  no result yet: cases {left:?}");
+    let failed = collected.report.cases.iter().filter(|c| c.error.is_some());
+    Err(loess_dem::Error::CasesUnfinished {
+        left: left.len() + failed.count(),
+        total: collected.report.total_cases,
+    })
+}
+
 /// Prints a sweep's table location and its failed cases; failed cases make an error.
 fn print_sweep(report: &loess_dem::sweep::SweepReport, out: &Path) -> Result<()> {
+    print!("table in {}; ", SweepFolder::new(out).table().display());
+    print_cases(report)
+}
+
+/// Prints how many of a sweep's cases ran and which failed; failed cases make an error.
+fn print_cases(report: &loess_dem::sweep::SweepReport) -> Result<()> {
     let failed: Vec<_> = report.cases.iter().filter(|c| c.error.is_some()).collect();
     println!(
-        "{}: {} of {} cases, {} failed; table in {}",
+        "{}: {} of {} cases, {} failed",
         report.scene,
         report.cases.len(),
         report.total_cases,
         failed.len(),
-        SweepFolder::new(out).table().display()
     );
     for c in &failed {
         println!(

@@ -1,0 +1,232 @@
+//! A sweep on Slurm: its unfinished cases as one job array, a job that writes the table
+//! after it, the jobs followed to their end, and the tasks that failed reported by case.
+
+use super::{Slurm, script, slurm};
+use crate::error::{Error, Result};
+use crate::output::{self, folders::SweepFolder};
+use crate::protocol::Monitor;
+use crate::scene::Scene;
+use crate::sweep::{self, SweepReport};
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+use std::time::Duration;
+
+/// A sweep to run on the cluster: what its tasks need to run their cases.
+#[derive(Debug, Clone)]
+pub struct SweepJob<'a> {
+    /// The scene, loaded with `overrides`.
+    pub scene: &'a Scene,
+    /// Its file (absolute: the tasks may start elsewhere).
+    pub scene_path: &'a Path,
+    /// The `--set` overrides, passed on to every task.
+    pub overrides: &'a [String],
+    /// The sweep's folder (absolute).
+    pub out: &'a Path,
+    /// A packing store shared by the tasks (`--packings`).
+    pub packings: Option<&'a Path>,
+    /// The `loess-dem` program the tasks run.
+    pub program: PathBuf,
+}
+
+/// `slurm/submission.json`: what one submission sent.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Submission {
+    /// Its number in this folder, from 1; its logs are `slurm/r<round>_*.log`.
+    pub round: usize,
+    /// The job array's id.
+    pub array: String,
+    /// The id of the job that writes the table after the array.
+    pub merge: String,
+    /// The cases of each of the array's tasks.
+    pub tasks: Vec<Vec<usize>>,
+}
+
+/// A task that did not finish its cases.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TaskFailure {
+    /// Its index in the array.
+    pub task: usize,
+    /// Its cases that have no result, or failed.
+    pub cases: Vec<usize>,
+    /// Its Slurm state (`FAILED`, `TIMEOUT`, `CANCELLED`, ...; `UNKNOWN` when Slurm has
+    /// forgotten it).
+    pub state: String,
+    /// The last lines of its log.
+    pub log_tail: String,
+}
+
+/// What a followed submission ended with.
+#[derive(Debug, Clone)]
+pub struct Outcome {
+    /// The table of the cases with results, as written to `sweep.csv`.
+    pub report: SweepReport,
+    /// The tasks that left cases without a result, or with an error.
+    pub failures: Vec<TaskFailure>,
+}
+
+/// Lines of a failed task's log in its report.
+const LOG_TAIL: usize = 12;
+
+/// Submits the cases of the sweep that have no complete result in its folder (all of them
+/// the first time; the unfinished and failed ones when submitted again, which continue from
+/// their checkpoints) as one job array, and the job that writes the table after it; `None`
+/// when every case has completed. An earlier submission still in the queue is refused.
+pub fn submit(job: &SweepJob, slurm: &Slurm) -> Result<Option<Submission>> {
+    let folder = SweepFolder::new(job.out);
+    let earlier = read_submission(job.out);
+    if let Some(e) = &earlier {
+        let queued = slurm::queued(&[&e.array, &e.merge])?;
+        if !queued.is_empty() {
+            return Err(Error::Input {
+                path: folder.submission(),
+                reason: format!(
+                    "jobs {} and {} of the last submission are still queued; follow them with --wait, or cancel them with scancel first",
+                    e.array, e.merge
+                ),
+            });
+        }
+    }
+    let collected = sweep::collect(job.scene, job.scene_path, job.out)?;
+    let failed = collected.report.cases.iter().filter(|c| c.error.is_some());
+    let mut todo: Vec<usize> = (failed.map(|c| c.case.index))
+        .chain(collected.unfinished.iter().map(|c| c.index))
+        .collect();
+    todo.sort_unstable();
+    if todo.is_empty() {
+        return Ok(None);
+    }
+    let tasks = share(&todo, slurm.max_tasks);
+    let round = earlier.map_or(1, |e| e.round + 1);
+    std::fs::create_dir_all(folder.slurm()).map_err(|e| Error::io(folder.slurm(), e))?;
+    output::write_text(
+        &folder.array_script(),
+        &script::array(job, slurm, round, &tasks),
+    )?;
+    output::write_text(&folder.merge_script(), &script::merge(job, slurm, round))?;
+    let array = slurm::sbatch(&folder.array_script(), &[])?;
+    let after = [
+        format!("--dependency=afterok:{array}"),
+        "--kill-on-invalid-dep=yes".into(),
+    ];
+    let merge = match slurm::sbatch(&folder.merge_script(), &after) {
+        Ok(id) => id,
+        Err(e) => {
+            slurm::cancel(&array).ok();
+            return Err(e);
+        }
+    };
+    let submission = Submission {
+        round,
+        array,
+        merge,
+        tasks,
+    };
+    output::write_json(&folder.submission(), &submission)?;
+    Ok(Some(submission))
+}
+
+/// `cases` shared among at most `most` tasks, in order, the first tasks taking one more
+/// where they do not divide evenly.
+fn share(cases: &[usize], most: usize) -> Vec<Vec<usize>> {
+    let n = cases.len().min(most).max(1);
+    let (each, extra) = (cases.len() / n, cases.len() % n);
+    let mut rest = cases;
+    (0..n)
+        .map(|k| {
+            let (mine, others) = rest.split_at(each + usize::from(k < extra));
+            rest = others;
+            mine.to_vec()
+        })
+        .collect()
+}
+
+/// The last submission recorded in the sweep folder `out`.
+pub fn read_submission(out: &Path) -> Option<Submission> {
+    let text = std::fs::read_to_string(SweepFolder::new(out).submission()).ok()?;
+    serde_json::from_str(&text).ok()
+}
+
+/// Follows `submission` until its jobs have left the queue (progress through `monitor`),
+/// then writes the table of the folder's results and reports each task that left a case
+/// unfinished or failed.
+pub fn follow(
+    job: &SweepJob,
+    slurm: &Slurm,
+    submission: &Submission,
+    monitor: &dyn Monitor,
+) -> Result<Outcome> {
+    let tasks = submission.tasks.len();
+    loop {
+        let queued = slurm::queued(&[&submission.array, &submission.merge])?;
+        let array = format!("{}_", submission.array);
+        let mine = queued.iter().filter(|(id, _)| id.starts_with(&array));
+        let running = mine.clone().filter(|(_, s)| s == "RUNNING").count();
+        let waiting = mine.count();
+        let stage = format!("{running} running, {} queued", waiting - running);
+        let done = (tasks - waiting.min(tasks)) as f64 / tasks as f64;
+        monitor.progress("slurm tasks", &stage, done);
+        if queued.is_empty() {
+            break;
+        }
+        std::thread::sleep(Duration::from_secs_f64(slurm.poll_s));
+    }
+    let collected = sweep::collect(job.scene, job.scene_path, job.out)?;
+    sweep::write(&collected.report, job.out)?;
+    let states = slurm::final_states(&submission.array);
+    let folder = SweepFolder::new(job.out);
+    let missing: Vec<usize> = (collected.report.cases.iter())
+        .filter(|c| c.error.is_some())
+        .map(|c| c.case.index)
+        .chain(collected.unfinished.iter().map(|c| c.index))
+        .collect();
+    let failures = (submission.tasks.iter().enumerate())
+        .filter_map(|(task, cases)| {
+            let cases: Vec<usize> = cases
+                .iter()
+                .copied()
+                .filter(|c| missing.contains(c))
+                .collect();
+            let state = states
+                .get(&task)
+                .cloned()
+                .unwrap_or_else(|| "UNKNOWN".into());
+            (!cases.is_empty() || state != "COMPLETED").then(|| TaskFailure {
+                task,
+                cases,
+                state,
+                log_tail: tail(&folder.slurm_log(submission.round, Some(task)), LOG_TAIL),
+            })
+        })
+        .collect();
+    Ok(Outcome {
+        report: collected.report,
+        failures,
+    })
+}
+
+/// The last `n` lines of the file at `path`, or what kept it from being read.
+fn tail(path: &Path, n: usize) -> String {
+    match std::fs::read_to_string(path) {
+        Ok(text) => {
+            let lines: Vec<&str> = text.lines().collect();
+            lines[lines.len().saturating_sub(n)..].join("\n")
+        }
+        Err(e) => format!("({}: {e})", path.display()),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::share;
+
+    #[test]
+    fn cases_are_shared_in_order_the_first_tasks_taking_the_rest() {
+        let cases: Vec<usize> = (0..7).collect();
+        assert_eq!(
+            share(&cases, 3),
+            vec![vec![0, 1, 2], vec![3, 4], vec![5, 6]]
+        );
+        assert_eq!(share(&cases, 10).len(), 7);
+        assert_eq!(share(&[4], 1000), vec![vec![4]]);
+    }
+}
