@@ -7,14 +7,18 @@ use super::noise::Noise;
 use super::posterior::{self, Grid, Posterior};
 use super::search::{self, Method, Settings, Stop};
 use super::{Estimate, Fitted, Problem, Report, misfit, surrogate};
+use crate::cluster::Cluster;
+use crate::cluster::sweep::SweepJob;
 use crate::error::{Error, Result};
 use crate::job::{self, Simulation};
+use crate::output;
 use crate::output::folders::{CalibrationFolder, SweepFolder};
 use crate::output::{CurveWriter, plot};
 use crate::protocol::{Monitor, Packings};
 use crate::records::Record;
 use rayon::prelude::*;
 use std::collections::HashMap;
+use std::hash::Hasher;
 use std::path::Path;
 use std::sync::{Arc, Mutex};
 use std::time::Instant;
@@ -46,25 +50,21 @@ pub(super) struct Evaluator<'a> {
     /// The curves of the points simulated in this invocation, by point and seed.
     curves: Mutex<HashMap<evaluations::Key, Vec<Vec<Record>>>>,
     monitor: &'a dyn Monitor,
+    /// Where the points are simulated: here, or on this cluster.
+    cluster: Option<&'a Cluster>,
+    /// The calibration's folder.
+    out: &'a Path,
 }
 
 impl search::Objective for Evaluator<'_> {
     fn misfits(&self, points: &[Vec<f64>]) -> Result<Vec<f64>> {
         let values: Vec<Vec<f64>> = points.iter().map(|u| self.problem.values(u)).collect();
         let seeds = &self.problem.calibration.seeds;
-        let todo: Vec<(&Vec<f64>, u64)> = values
+        let todo: Vec<(Vec<f64>, u64)> = values
             .iter()
-            .flat_map(|v| seeds.iter().map(move |&s| (v, s)))
-            .filter(|(v, s)| self.log.get(&evaluations::key(v, *s)).is_none())
+            .flat_map(|v| seeds.iter().map(move |&s| (v.clone(), s)))
             .collect();
-        // The first point's seeds make the specimens; the rest then share them.
-        let first = todo.len().min(seeds.len());
-        for batch in [&todo[..first], &todo[first..]] {
-            batch
-                .par_iter()
-                .map(|&(v, s)| self.evaluate(v, s))
-                .collect::<Result<Vec<()>>>()?;
-        }
+        self.simulate(&todo)?;
         let misfits = values.iter().map(|v| self.mean_misfit(v)).collect();
         self.progress();
         Ok(misfits)
@@ -79,6 +79,7 @@ impl<'a> Evaluator<'a> {
         log: &'a Log,
         packings: Arc<Packings>,
         monitor: &'a dyn Monitor,
+        options: &'a super::Options,
     ) -> Self {
         Evaluator {
             problem,
@@ -86,7 +87,85 @@ impl<'a> Evaluator<'a> {
             packings,
             curves: Mutex::default(),
             monitor,
+            cluster: options.cluster.as_ref(),
+            out: &options.out,
         }
+    }
+
+    /// Simulates the points (values, seed) of `batch` that the log does not have, here or
+    /// on the cluster, and logs them.
+    fn simulate(&self, batch: &[(Vec<f64>, u64)]) -> Result<()> {
+        let todo: Vec<&(Vec<f64>, u64)> = (batch.iter())
+            .filter(|(v, s)| self.log.get(&evaluations::key(v, *s)).is_none())
+            .collect();
+        let Some(first) = todo.first() else {
+            return Ok(());
+        };
+        if let Some(cluster) = self.cluster {
+            return self.on_cluster(cluster, &todo);
+        }
+        // The first point's seeds make the specimens; the rest then share them.
+        let shared = todo.iter().take_while(|p| p.0 == first.0).count();
+        for part in [&todo[..shared], &todo[shared..]] {
+            part.par_iter()
+                .map(|(v, s)| self.evaluate(v, *s))
+                .collect::<Result<Vec<()>>>()?;
+        }
+        Ok(())
+    }
+
+    /// Simulates `todo` on the cluster, as one sweep (its folder named by the points, so
+    /// that a calibration stopped while the sweep ran follows it again), and reads its
+    /// cases into the log. Cases that failed are logged as failed; cases the cluster left
+    /// without a result stop the calibration, to be continued by running it again.
+    fn on_cluster(&self, cluster: &Cluster, todo: &[&(Vec<f64>, u64)]) -> Result<()> {
+        let points: Vec<(Vec<f64>, u64)> = todo.iter().map(|&p| p.clone()).collect();
+        let mut hash = std::hash::DefaultHasher::new();
+        for (v, s) in &points {
+            v.iter().for_each(|x| hash.write_u64(x.to_bits()));
+            hash.write_u64(*s);
+        }
+        // Absolute, for the tasks may start in another folder.
+        let out = std::path::absolute(self.out).map_err(|e| Error::io(self.out, e))?;
+        let (file, folder) =
+            CalibrationFolder::new(&out).batch(&format!("batch_{:016x}", hash.finish()));
+        let scene = self.problem.sweep_of(&points, "calibration_batch");
+        std::fs::create_dir_all(folder.root()).map_err(|e| Error::io(folder.root(), e))?;
+        output::write_text(&file, &scene.to_ron())?;
+        let store = CalibrationFolder::new(&out).cluster_packings();
+        let job = SweepJob {
+            scene: &scene,
+            scene_path: &file,
+            overrides: &[],
+            out: folder.root(),
+            packings: Some(cluster.packings.as_deref().unwrap_or(&store)),
+            program: cluster.program.clone(),
+        };
+        let outcome = crate::cluster::sweep::run(&job, &cluster.slurm, self.monitor)?;
+        let failed: Vec<usize> = (outcome.report.cases.iter())
+            .filter(|c| c.error.is_some())
+            .map(|c| c.case.index)
+            .collect();
+        let left: usize = (outcome.failures.iter())
+            .map(|f| f.cases.iter().filter(|c| !failed.contains(c)).count())
+            .sum();
+        if left > 0 {
+            for f in &outcome.failures {
+                log::warn!(
+                    "task {} of {} ({}): cases {:?}; the end of its log:\n{}",
+                    f.task,
+                    folder.root().display(),
+                    f.state,
+                    f.cases,
+                    f.log_tail
+                );
+            }
+            return Err(Error::CasesUnfinished {
+                left,
+                total: points.len(),
+            });
+        }
+        self.import(folder.root())
     }
 
     /// Simulates `values` at `seed` and logs it; an interrupt is not logged.
@@ -227,7 +306,10 @@ impl<'a> Evaluator<'a> {
                     let run = SweepFolder::new(dir).case(&case.folder);
                     let curves = plot::read_tests(&run.curves())?;
                     let strengths = case.strength_kpa.iter().copied();
-                    self.scored(values, seed, &curves, strengths, secs)
+                    let e = self.scored(values, seed, &curves, strengths, secs);
+                    let mut kept = self.curves.lock().unwrap_or_else(|e| e.into_inner());
+                    kept.insert(e.key(), curves);
+                    e
                 }
             };
             self.log.push(evaluation)?;
@@ -274,9 +356,6 @@ impl<'a> Evaluator<'a> {
                 return plot::read_tests(&file).map(Some);
             }
             let key = evaluations::key(&values, seed);
-            if self.log.get(&key).is_none() {
-                self.evaluate(&values, seed)?;
-            }
             let failed = self.log.get(&key).is_some_and(|e| e.error.is_some());
             if failed {
                 return Ok(None);
@@ -288,6 +367,11 @@ impl<'a> Evaluator<'a> {
             }
             Ok(Some(curves))
         };
+        let missing: Vec<(Vec<f64>, u64)> = (seeds.iter())
+            .filter(|&&s| !folder.replicate(&name.join("_"), s).exists())
+            .map(|&s| (values.clone(), s))
+            .collect();
+        self.simulate(&missing)?;
         let curves: Vec<Option<Vec<Vec<Record>>>> =
             seeds.par_iter().map(|&s| found(s)).collect::<Result<_>>()?;
         Ok(seeds

@@ -45,6 +45,9 @@ pub struct Options {
     /// Packings shared with other runs: a store on disk ([`Packings::stored`]) or those of
     /// other simulations in this process [default: the calibration's own].
     pub packings: Option<Arc<Packings>>,
+    /// Simulate each batch of points on this cluster, as a job array, instead of here; the
+    /// answer is the same [default: here].
+    pub cluster: Option<crate::cluster::Cluster>,
 }
 
 /// The best value of one parameter.
@@ -126,7 +129,7 @@ pub fn run(problem: &Problem, options: &Options, monitor: &dyn Monitor) -> Resul
         &problem.confining_kpa(),
     )?;
     let packings = options.packings.clone().unwrap_or_default();
-    let evaluator = Evaluator::new(problem, &log, packings, monitor);
+    let evaluator = Evaluator::new(problem, &log, packings, monitor, options);
     for dir in &options.from_sweeps {
         evaluator.import(dir)?;
     }

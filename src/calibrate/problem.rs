@@ -7,7 +7,7 @@ use super::posterior::Evidence;
 use super::search::{Method, Settings};
 use crate::error::{Error, Result};
 use crate::records::Record;
-use crate::scene::{self, Scene, Sweep, SweepMode, SweepParameter, overrides};
+use crate::scene::{self, Particles, Scene, Sweep, SweepMode, SweepParameter, overrides};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
@@ -383,20 +383,21 @@ impl Problem {
     /// The sweep scene of the start (every start point at every seed), for a cluster: run it
     /// with `loess-dem sweep --shard K/N`, then `calibrate --from-sweep` reads it back.
     pub fn start_sweep(&self) -> Scene {
-        let settings = self.settings();
         let seeds = &self.calibration.seeds;
-        let points: Vec<(Vec<f64>, u64)> = settings
-            .start()
-            .iter()
+        let points: Vec<(Vec<f64>, u64)> = (self.settings().start().iter())
             .flat_map(|u| {
                 let values = self.values(u);
                 seeds.iter().map(move |&s| (values.clone(), s))
             })
             .collect();
-        let mut parameters: Vec<SweepParameter> = self
-            .keys()
-            .into_iter()
-            .enumerate()
+        self.sweep_of(&points, "calibration_start")
+    }
+
+    /// The sweep scene whose cases are `points` (values, seed), named after the base scene
+    /// and `what`. A particle file is named by its absolute path, so that the sweep's file
+    /// can be written anywhere.
+    pub fn sweep_of(&self, points: &[(Vec<f64>, u64)], what: &str) -> Scene {
+        let mut parameters: Vec<SweepParameter> = (self.keys().into_iter().enumerate())
             .map(|(k, key)| SweepParameter {
                 key,
                 values: points.iter().map(|p| p.0[k]).collect(),
@@ -407,7 +408,11 @@ impl Problem {
             values: points.iter().map(|p| p.1 as f64).collect(),
         });
         let mut s = self.scene.clone();
-        s.name = format!("{}_calibration_start", s.name);
+        s.name = format!("{}_{what}", s.name);
+        if let Particles::FromCsv(file) = &mut s.specimen.particles {
+            let dir = self.scene_path.parent().unwrap_or(Path::new("."));
+            *file = std::path::absolute(dir.join(&*file)).unwrap_or_else(|_| dir.join(&*file));
+        }
         s.sweep = Some(Sweep {
             mode: SweepMode::Zip,
             parameters,

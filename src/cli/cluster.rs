@@ -1,7 +1,8 @@
 //! `--slurm`: a sweep's cases as a Slurm job array instead of here.
 
 use super::print_sweep;
-use loess_dem::cluster::{Slurm, sweep as on_slurm};
+use loess_dem::cluster::sweep::{self as on_slurm, Submitted};
+use loess_dem::cluster::{Cluster, Slurm};
 use loess_dem::error::{Error, Result};
 use loess_dem::output::folders::SweepFolder;
 use loess_dem::output::progress::Bars;
@@ -79,6 +80,28 @@ impl ClusterArgs {
         s.validate(&source)?;
         Ok(Some(s))
     }
+
+    /// The cluster these flags ask for, its tasks running this program and sharing the
+    /// packing store `packings`; `None` without `--slurm`.
+    pub fn cluster(
+        &self,
+        checkpoint_every: &[String],
+        packings: Option<&Path>,
+    ) -> Result<Option<Cluster>> {
+        let Some(slurm) = self.settings(checkpoint_every)? else {
+            return Ok(None);
+        };
+        Ok(Some(Cluster {
+            slurm,
+            program: std::env::current_exe().map_err(|e| Error::io("loess-dem", e))?,
+            packings: packings.map(absolute).transpose()?,
+        }))
+    }
+}
+
+/// `path`, absolute: a cluster's tasks may start in another folder.
+fn absolute(path: &Path) -> Result<PathBuf> {
+    std::path::absolute(path).map_err(|e| Error::io(path, e))
 }
 
 /// The sweep's inputs as its Slurm tasks need them.
@@ -87,41 +110,50 @@ pub struct Sweep<'a> {
     pub path: &'a Path,
     pub overrides: &'a [String],
     pub out: &'a Path,
-    pub packings: Option<&'a Path>,
     pub quiet: bool,
 }
 
-/// Submits the unfinished cases of a sweep; with `--wait`, follows them and prints the table.
-pub fn sweep(args: &ClusterArgs, slurm: &Slurm, sweep: Sweep) -> Result<()> {
-    let absolute = |p: &Path| std::path::absolute(p).map_err(|e| Error::io(p, e));
+/// Submits the unfinished cases of a sweep; with `wait`, follows them and prints the table.
+pub fn sweep(wait: bool, cluster: &Cluster, sweep: Sweep) -> Result<()> {
     let (scene_path, out) = (absolute(sweep.path)?, absolute(sweep.out)?);
-    let packings = sweep.packings.map(absolute).transpose()?;
-    let program = std::env::current_exe().map_err(|e| Error::io("loess-dem", e))?;
+    let slurm = &cluster.slurm;
     let job = on_slurm::SweepJob {
         scene: sweep.scene,
         scene_path: &scene_path,
         overrides: sweep.overrides,
         out: &out,
-        packings: packings.as_deref(),
-        program,
-    };
-    let Some(submission) = on_slurm::submit(&job, slurm)? else {
-        println!("every case has completed: nothing to submit");
-        let collected = loess_dem::sweep::collect(sweep.scene, &scene_path, &out)?;
-        loess_dem::sweep::write(&collected.report, &out)?;
-        return print_sweep(&collected.report, &out);
+        packings: cluster.packings.as_deref(),
+        program: cluster.program.clone(),
     };
     let folder = SweepFolder::new(&out);
-    let cases: usize = submission.tasks.iter().map(Vec::len).sum();
-    println!(
-        "submitted job array {} ({} tasks, {cases} cases) and job {}, which writes {} after it; scripts and logs in {}",
-        submission.array,
-        submission.tasks.len(),
-        submission.merge,
-        folder.table().display(),
-        folder.slurm().display()
-    );
-    if !args.wait {
+    let submission = match on_slurm::submit(&job, slurm)? {
+        Submitted::Nothing => {
+            println!("every case has completed: nothing to submit");
+            let collected = loess_dem::sweep::collect(sweep.scene, &scene_path, &out)?;
+            loess_dem::sweep::write(&collected.report, &out)?;
+            return print_sweep(&collected.report, &out);
+        }
+        Submitted::Queued(s) => {
+            println!(
+                "jobs {} and {} of submission {} here are still queued: nothing sent",
+                s.array, s.merge, s.round
+            );
+            s
+        }
+        Submitted::New(s) => {
+            let cases: usize = s.tasks.iter().map(Vec::len).sum();
+            println!(
+                "submitted job array {} ({} tasks, {cases} cases) and job {}, which writes {} after it; scripts and logs in {}",
+                s.array,
+                s.tasks.len(),
+                s.merge,
+                folder.table().display(),
+                folder.slurm().display()
+            );
+            s
+        }
+    };
+    if !wait {
         println!(
             "follow them with `squeue -j {},{}`; the same command again sends only the cases left unfinished",
             submission.array, submission.merge

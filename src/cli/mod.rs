@@ -180,6 +180,10 @@ pub struct CalibrateArgs {
     pub from_sweep: Vec<PathBuf>,
     #[command(flatten)]
     pub store: PackingStore,
+    /// With --slurm, each batch of points the search asks for (the start, then the simplex's
+    /// or Brent's points) goes out as a job array, followed to its end (--wait is implied).
+    #[command(flatten)]
+    pub cluster: cluster::ClusterArgs,
 }
 
 /// The options of `predict`.
@@ -349,16 +353,15 @@ impl SweepArgs {
         if collect {
             return collect_sweep(&s, &scene, &out_dir);
         }
-        if let Some(slurm) = cluster.settings(&checkpoint_every)? {
+        if let Some(on) = cluster.cluster(&checkpoint_every, store.packings.as_deref())? {
             let sweep = cluster::Sweep {
                 scene: &s,
                 path: &scene,
                 overrides: &overrides,
                 out: &out_dir,
-                packings: store.packings.as_deref(),
                 quiet,
             };
-            return cluster::sweep(&cluster, &slurm, sweep);
+            return cluster::sweep(cluster.wait, &on, sweep);
         }
         let options = loess_dem::sweep::SweepOptions {
             threads,
@@ -436,6 +439,7 @@ impl CalibrateArgs {
             write_start,
             from_sweep,
             store,
+            cluster,
         } = self;
         let problem = loess_dem::calibrate::Problem::load(&calibration)?;
         if let Some(file) = write_start {
@@ -455,6 +459,7 @@ impl CalibrateArgs {
             force,
             from_sweeps: from_sweep,
             packings: Packings::store_at(store.packings.as_deref())?,
+            cluster: cluster.cluster(&[], store.packings.as_deref())?,
         };
         install_interrupt_handler();
         let pool = job::thread_pool(threads, &calibration)?;

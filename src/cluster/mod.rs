@@ -8,3 +8,17 @@ pub mod slurm;
 pub mod sweep;
 
 pub use settings::Slurm;
+
+use std::path::PathBuf;
+
+/// A cluster to send simulations to: its settings, the `loess-dem` program its tasks run,
+/// and the packing store they share.
+#[derive(Debug, Clone)]
+pub struct Cluster {
+    /// How the jobs are asked for.
+    pub slurm: Slurm,
+    /// The `loess-dem` program (absolute).
+    pub program: PathBuf,
+    /// A packing store shared by the tasks (absolute) [default: none].
+    pub packings: Option<PathBuf>,
+}

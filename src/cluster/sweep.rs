@@ -67,24 +67,29 @@ pub struct Outcome {
 /// Lines of a failed task's log in its report.
 const LOG_TAIL: usize = 12;
 
+/// What [`submit`] did.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Submitted {
+    /// Every case has completed: nothing was sent.
+    Nothing,
+    /// The jobs of the folder's last submission are still queued: nothing was sent, and
+    /// they are the ones to follow.
+    Queued(Submission),
+    /// A new job array and its merge job.
+    New(Submission),
+}
+
 /// Submits the cases of the sweep that have no complete result in its folder (all of them
 /// the first time; the unfinished and failed ones when submitted again, which continue from
-/// their checkpoints) as one job array, and the job that writes the table after it; `None`
-/// when every case has completed. An earlier submission still in the queue is refused.
-pub fn submit(job: &SweepJob, slurm: &Slurm) -> Result<Option<Submission>> {
+/// their checkpoints) as one job array, and the job that writes the table after it. While
+/// the folder's last submission is still queued, nothing is sent.
+pub fn submit(job: &SweepJob, slurm: &Slurm) -> Result<Submitted> {
     let folder = SweepFolder::new(job.out);
     let earlier = read_submission(job.out);
-    if let Some(e) = &earlier {
-        let queued = slurm::queued(&[&e.array, &e.merge])?;
-        if !queued.is_empty() {
-            return Err(Error::Input {
-                path: folder.submission(),
-                reason: format!(
-                    "jobs {} and {} of the last submission are still queued; follow them with --wait, or cancel them with scancel first",
-                    e.array, e.merge
-                ),
-            });
-        }
+    if let Some(e) = &earlier
+        && !slurm::queued(&[&e.array, &e.merge])?.is_empty()
+    {
+        return Ok(Submitted::Queued(e.clone()));
     }
     let collected = sweep::collect(job.scene, job.scene_path, job.out)?;
     let failed = collected.report.cases.iter().filter(|c| c.error.is_some());
@@ -93,7 +98,7 @@ pub fn submit(job: &SweepJob, slurm: &Slurm) -> Result<Option<Submission>> {
         .collect();
     todo.sort_unstable();
     if todo.is_empty() {
-        return Ok(None);
+        return Ok(Submitted::Nothing);
     }
     let tasks = share(&todo, slurm.max_tasks);
     let round = earlier.map_or(1, |e| e.round + 1);
@@ -122,7 +127,7 @@ pub fn submit(job: &SweepJob, slurm: &Slurm) -> Result<Option<Submission>> {
         tasks,
     };
     output::write_json(&folder.submission(), &submission)?;
-    Ok(Some(submission))
+    Ok(Submitted::New(submission))
 }
 
 /// `cases` shared among at most `most` tasks, in order, the first tasks taking one more
@@ -138,6 +143,22 @@ fn share(cases: &[usize], most: usize) -> Vec<Vec<usize>> {
             mine.to_vec()
         })
         .collect()
+}
+
+/// Runs the sweep's unfinished cases on the cluster to their end: [`submit`], then
+/// [`follow`] (the submission still queued, if there is one).
+pub fn run(job: &SweepJob, slurm: &Slurm, monitor: &dyn Monitor) -> Result<Outcome> {
+    match submit(job, slurm)? {
+        Submitted::Nothing => {
+            let collected = sweep::collect(job.scene, job.scene_path, job.out)?;
+            sweep::write(&collected.report, job.out)?;
+            Ok(Outcome {
+                report: collected.report,
+                failures: Vec::new(),
+            })
+        }
+        Submitted::Queued(s) | Submitted::New(s) => follow(job, slurm, &s, monitor),
+    }
 }
 
 /// The last submission recorded in the sweep folder `out`.

@@ -236,4 +236,20 @@ impl CalibrationFolder {
     pub fn figure(&self, stem: &str) -> PathBuf {
         self.0.join(stem)
     }
+
+    /// `cluster/packings/`: the packing store of the batches sent to a cluster, when the
+    /// calibration names none (their points share the fit's specimens).
+    pub fn cluster_packings(&self) -> PathBuf {
+        self.0.join("cluster").join("packings")
+    }
+
+    /// The scene file and the sweep folder of a batch of points sent to a cluster, named
+    /// `name` (by what it holds): `cluster/<name>.ron` and `cluster/<name>/`.
+    pub fn batch(&self, name: &str) -> (PathBuf, SweepFolder) {
+        let dir = self.0.join("cluster");
+        (
+            dir.join(format!("{name}.ron")),
+            SweepFolder::new(dir.join(name)),
+        )
+    }
 }

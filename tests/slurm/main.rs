@@ -12,4 +12,5 @@
 #[path = "../common/mod.rs"]
 mod common;
 
+mod calibrate;
 mod sweep;
