@@ -2,6 +2,7 @@
 //! (full size, or reduced with `--quick`) with our values printed beside the paper's.
 
 use clap::Parser;
+use loess_dem::cluster::{self, Cluster, Slurm, sweep::SweepJob};
 use loess_dem::error::{Error, Result};
 use loess_dem::job::checkpoint::Every;
 use loess_dem::output::folders::SweepFolder;
@@ -52,6 +53,15 @@ pub struct Args {
     /// "Where the paper's floors come from"), instead of the physical one of `scenes/paper/`.
     #[arg(long)]
     pub pfc: bool,
+    /// Run the cases on Slurm as a job array and follow it to its end (docs/cluster.md);
+    /// run again, it sends only the cases left. The tasks run `loess-dem`, built beside
+    /// this program (`cargo build --release`).
+    #[arg(long, conflicts_with = "compare_only")]
+    pub slurm: bool,
+    /// Slurm settings (RON, docs/cluster.md) [default: 2 CPUs per task, the cluster's
+    /// partition and time limit].
+    #[arg(long, value_name = "FILE", requires = "slurm")]
+    pub slurm_file: Option<PathBuf>,
 }
 
 impl Args {
@@ -105,6 +115,11 @@ impl Args {
             };
         }
         let bars = Bars::new(self.quiet);
+        if self.slurm {
+            let result = self.on_slurm(scene, path, out, &bars);
+            bars.clear();
+            return result;
+        }
         let run = if self.resume {
             sweep::resume
         } else {
@@ -120,6 +135,53 @@ impl Args {
         let result = run(scene, path, out, &options, &bars);
         bars.clear();
         result
+    }
+}
+
+impl Args {
+    /// Runs the sweep's unfinished cases on Slurm to their end; names each task that left
+    /// cases without a result.
+    fn on_slurm(
+        &self,
+        scene: &Scene,
+        path: &Path,
+        out: &Path,
+        bars: &Bars,
+    ) -> Result<sweep::SweepReport> {
+        let slurm = match &self.slurm_file {
+            Some(f) => Slurm::load(f)?,
+            None => Slurm::default(),
+        };
+        let mut slurm = slurm;
+        if !self.checkpoint_every.is_empty() {
+            slurm.checkpoint_every = self.checkpoint_every.clone();
+        }
+        // Examples live in target/<profile>/examples/, the program in target/<profile>/.
+        let exe = std::env::current_exe().map_err(|e| Error::io("the example", e))?;
+        let program = (exe.parent().and_then(Path::parent))
+            .map(|d| d.join("loess-dem"))
+            .filter(|p| p.exists())
+            .ok_or_else(|| Error::Input {
+                path: exe.clone(),
+                reason: "no loess-dem beside this example for the Slurm tasks to run: build it with `cargo build --release`".into(),
+            })?;
+        let packings = (self.packings.as_deref())
+            .map(|p| std::path::absolute(p).map_err(|e| Error::io(p, e)))
+            .transpose()?;
+        let cluster = Cluster {
+            slurm,
+            program,
+            packings,
+        };
+        let job = SweepJob::new(scene, path, out, &cluster)?;
+        let outcome = cluster::sweep::run(&job, &cluster.slurm, bars)?;
+        for f in &outcome.failures {
+            eprintln!(
+                "task {} ({}): cases {:?} left without a result; its log ends:\n{}",
+                f.task, f.state, f.cases, f.log_tail
+            );
+        }
+        Ok(outcome.report)
     }
 }
 
@@ -155,13 +217,19 @@ fn run(study: &'static Study, args: &Args) -> Result<()> {
     failures(&report)
 }
 
-/// The sweep's outcome: an error when some cases failed.
+/// The sweep's outcome: an error when some cases failed, or (on a cluster) have no result.
 pub fn failures(report: &sweep::SweepReport) -> Result<()> {
-    match report.cases.iter().filter(|c| c.error.is_some()).count() {
-        0 => Ok(()),
-        failed => Err(Error::CasesFailed {
+    let failed = report.cases.iter().filter(|c| c.error.is_some()).count();
+    let left = report.total_cases - report.cases.len();
+    match (failed, left) {
+        (0, 0) => Ok(()),
+        (failed, 0) => Err(Error::CasesFailed {
             failed,
             total: report.cases.len(),
+        }),
+        (failed, left) => Err(Error::CasesUnfinished {
+            left: left + failed,
+            total: report.total_cases,
         }),
     }
 }

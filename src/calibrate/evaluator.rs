@@ -11,7 +11,6 @@ use crate::cluster::Cluster;
 use crate::cluster::sweep::SweepJob;
 use crate::error::{Error, Result};
 use crate::job::{self, Simulation};
-use crate::output;
 use crate::output::folders::{CalibrationFolder, SweepFolder};
 use crate::output::{CurveWriter, plot};
 use crate::protocol::{Monitor, Packings};
@@ -125,22 +124,16 @@ impl<'a> Evaluator<'a> {
             v.iter().for_each(|x| hash.write_u64(x.to_bits()));
             hash.write_u64(*s);
         }
-        // Absolute, for the tasks may start in another folder.
-        let out = std::path::absolute(self.out).map_err(|e| Error::io(self.out, e))?;
-        let (file, folder) =
-            CalibrationFolder::new(&out).batch(&format!("batch_{:016x}", hash.finish()));
+        let calibration = CalibrationFolder::new(self.out);
+        let folder = calibration.batch(&format!("batch_{:016x}", hash.finish()));
         let scene = self.problem.sweep_of(&points, "calibration_batch");
-        std::fs::create_dir_all(folder.root()).map_err(|e| Error::io(folder.root(), e))?;
-        output::write_text(&file, &scene.to_ron())?;
-        let store = CalibrationFolder::new(&out).cluster_packings();
-        let job = SweepJob {
-            scene: &scene,
-            scene_path: &file,
-            overrides: &[],
-            out: folder.root(),
-            packings: Some(cluster.packings.as_deref().unwrap_or(&store)),
-            program: cluster.program.clone(),
+        let store = std::path::absolute(calibration.cluster_packings())
+            .map_err(|e| Error::io(calibration.cluster_packings(), e))?;
+        let cluster = Cluster {
+            packings: Some(cluster.packings.clone().unwrap_or(store)),
+            ..cluster.clone()
         };
+        let job = SweepJob::new(&scene, &self.problem.scene_path, folder.root(), &cluster)?;
         let outcome = crate::cluster::sweep::run(&job, &cluster.slurm, self.monitor)?;
         let failed: Vec<usize> = (outcome.report.cases.iter())
             .filter(|c| c.error.is_some())

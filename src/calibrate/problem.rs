@@ -7,7 +7,7 @@ use super::posterior::Evidence;
 use super::search::{Method, Settings};
 use crate::error::{Error, Result};
 use crate::records::Record;
-use crate::scene::{self, Particles, Scene, Sweep, SweepMode, SweepParameter, overrides};
+use crate::scene::{self, Scene, Sweep, SweepMode, SweepParameter, overrides};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
@@ -394,8 +394,7 @@ impl Problem {
     }
 
     /// The sweep scene whose cases are `points` (values, seed), named after the base scene
-    /// and `what`. A particle file is named by its absolute path, so that the sweep's file
-    /// can be written anywhere.
+    /// and `what`.
     pub fn sweep_of(&self, points: &[(Vec<f64>, u64)], what: &str) -> Scene {
         let mut parameters: Vec<SweepParameter> = (self.keys().into_iter().enumerate())
             .map(|(k, key)| SweepParameter {
@@ -409,10 +408,6 @@ impl Problem {
         });
         let mut s = self.scene.clone();
         s.name = format!("{}_{what}", s.name);
-        if let Particles::FromCsv(file) = &mut s.specimen.particles {
-            let dir = self.scene_path.parent().unwrap_or(Path::new("."));
-            *file = std::path::absolute(dir.join(&*file)).unwrap_or_else(|_| dir.join(&*file));
-        }
         s.sweep = Some(Sweep {
             mode: SweepMode::Zip,
             parameters,

@@ -104,32 +104,24 @@ fn absolute(path: &Path) -> Result<PathBuf> {
     std::path::absolute(path).map_err(|e| Error::io(path, e))
 }
 
-/// The sweep's inputs as its Slurm tasks need them.
-pub struct Sweep<'a> {
-    pub scene: &'a Scene,
-    pub path: &'a Path,
-    pub overrides: &'a [String],
-    pub out: &'a Path,
-    pub quiet: bool,
-}
-
-/// Submits the unfinished cases of a sweep; with `wait`, follows them and prints the table.
-pub fn sweep(wait: bool, cluster: &Cluster, sweep: Sweep) -> Result<()> {
-    let (scene_path, out) = (absolute(sweep.path)?, absolute(sweep.out)?);
+/// Submits the unfinished cases of the sweep of `scene` (read from `path`) into `out`;
+/// with `wait`, follows them and prints the table.
+pub fn sweep(
+    wait: bool,
+    quiet: bool,
+    cluster: &Cluster,
+    scene: &Scene,
+    path: &Path,
+    out: &Path,
+) -> Result<()> {
     let slurm = &cluster.slurm;
-    let job = on_slurm::SweepJob {
-        scene: sweep.scene,
-        scene_path: &scene_path,
-        overrides: sweep.overrides,
-        out: &out,
-        packings: cluster.packings.as_deref(),
-        program: cluster.program.clone(),
-    };
+    let job = on_slurm::SweepJob::new(scene, path, out, cluster)?;
+    let out = job.out.clone();
     let folder = SweepFolder::new(&out);
     let submission = match on_slurm::submit(&job, slurm)? {
         Submitted::Nothing => {
             println!("every case has completed: nothing to submit");
-            let collected = loess_dem::sweep::collect(sweep.scene, &scene_path, &out)?;
+            let collected = loess_dem::sweep::collect(&job.scene, &job.scene_path, &out)?;
             loess_dem::sweep::write(&collected.report, &out)?;
             return print_sweep(&collected.report, &out);
         }
@@ -160,7 +152,7 @@ pub fn sweep(wait: bool, cluster: &Cluster, sweep: Sweep) -> Result<()> {
         );
         return Ok(());
     }
-    let bars = Bars::new(sweep.quiet);
+    let bars = Bars::new(quiet);
     let outcome = on_slurm::follow(&job, slurm, &submission, &bars);
     bars.clear();
     let outcome = outcome?;

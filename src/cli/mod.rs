@@ -354,14 +354,7 @@ impl SweepArgs {
             return collect_sweep(&s, &scene, &out_dir);
         }
         if let Some(on) = cluster.cluster(&checkpoint_every, store.packings.as_deref())? {
-            let sweep = cluster::Sweep {
-                scene: &s,
-                path: &scene,
-                overrides: &overrides,
-                out: &out_dir,
-                quiet,
-            };
-            return cluster::sweep(cluster.wait, &on, sweep);
+            return cluster::sweep(cluster.wait, quiet, &on, &s, &scene, &out_dir);
         }
         let options = loess_dem::sweep::SweepOptions {
             threads,

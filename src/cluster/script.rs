@@ -23,7 +23,7 @@ fn common_options(slurm: &Slurm) -> Vec<String> {
     lines
 }
 
-/// `loess-dem sweep SCENE --out OUT [--set ...]`, quoted, and then `extra`.
+/// `loess-dem sweep SCENE --out OUT`, quoted, and then `extra`.
 fn sweep_command(job: &SweepJob, extra: &[String]) -> String {
     let mut words = vec![
         quote(&job.program.display().to_string()),
@@ -32,10 +32,6 @@ fn sweep_command(job: &SweepJob, extra: &[String]) -> String {
         "--out".into(),
         quote(&job.out.display().to_string()),
     ];
-    for o in job.overrides {
-        words.push("--set".into());
-        words.push(quote(o));
-    }
     words.extend(extra.iter().cloned());
     words.join(" ")
 }
@@ -45,7 +41,7 @@ fn sweep_command(job: &SweepJob, extra: &[String]) -> String {
 /// `requeue_before_s` before the time limit, the task interrupts its cases (they write
 /// their checkpoints) and requeues itself, to continue from them.
 pub fn array(job: &SweepJob, slurm: &Slurm, round: usize, tasks: &[Vec<usize>]) -> String {
-    let folder = SweepFolder::new(job.out);
+    let folder = SweepFolder::new(&job.out);
     let log = folder.slurm_log(round, None);
     let log = log.with_file_name(format!("r{round}_task_%a.log"));
     let mut options = vec![
@@ -81,7 +77,7 @@ pub fn array(job: &SweepJob, slurm: &Slurm, round: usize, tasks: &[Vec<usize>]) 
     for every in &slurm.checkpoint_every {
         extra.extend(["--checkpoint-every".into(), quote(every)]);
     }
-    if let Some(p) = job.packings {
+    if let Some(p) = &job.packings {
         extra.extend(["--packings".into(), quote(&p.display().to_string())]);
     }
     let command = sweep_command(job, &extra);
@@ -104,9 +100,7 @@ if [ "$requeue" = 1 ]; then
     # the queue and continues from them.
     wait "$child"
     echo "== task $SLURM_ARRAY_TASK_ID: time limit near, checkpointed; requeued"
-    me="${{SLURM_ARRAY_JOB_ID}}_${{SLURM_ARRAY_TASK_ID}}"
-    # A requeued job waits a while before it may start again; it may start at once.
-    scontrol requeue "$me" && scontrol update JobId="$me" StartTime=now
+    scontrol requeue "${{SLURM_ARRAY_JOB_ID}}_${{SLURM_ARRAY_TASK_ID}}"
     exit 0
 fi
 exit "$status"
@@ -120,7 +114,7 @@ exit "$status"
 /// The job of submission `round` that writes `sweep.csv` from the case folders once the
 /// array has finished (`sbatch --dependency=afterok`).
 pub fn merge(job: &SweepJob, slurm: &Slurm, round: usize) -> String {
-    let folder = SweepFolder::new(job.out);
+    let folder = SweepFolder::new(&job.out);
     let mut options = vec![
         format!("--job-name=loess-dem:{}:merge", job.scene.name),
         "--cpus-per-task=1".into(),

@@ -44,22 +44,38 @@ pub fn sbatch(script: &Path, options: &[String]) -> Result<String> {
     Ok(id.to_string())
 }
 
-/// The jobs of `ids` (array tasks one by one, `123_4`) still in the queue, with their
-/// states (`PENDING`, `RUNNING`, ...).
-pub fn queued(ids: &[&str]) -> Result<Vec<(String, String)>> {
+/// A job in the queue.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Queued {
+    /// Its id; an array task's is `123_4`.
+    pub id: String,
+    /// `PENDING`, `RUNNING`, ...
+    pub state: String,
+    /// Why it waits (`Dependency`, `BeginTime`, `Resources`, ...), or `None` when running.
+    pub reason: String,
+}
+
+/// The jobs of `ids` (array tasks one by one) still in the queue.
+pub fn queued(ids: &[&str]) -> Result<Vec<Queued>> {
     let args = [
         "-h".to_string(),
         "-r".to_string(),
         "-j".to_string(),
         ids.join(","),
         "-o".to_string(),
-        "%i|%T".to_string(),
+        "%i|%T|%r".to_string(),
     ];
     match run("squeue", &args) {
         Ok(out) => Ok(out
             .lines()
-            .filter_map(|l| l.trim().split_once('|'))
-            .map(|(id, state)| (id.to_string(), state.to_string()))
+            .filter_map(|l| {
+                let mut cells = l.trim().split('|').map(String::from);
+                Some(Queued {
+                    id: cells.next()?,
+                    state: cells.next()?,
+                    reason: cells.next().unwrap_or_default(),
+                })
+            })
             .collect()),
         // Jobs that have left the controller's memory are not an error: they are done.
         Err(Error::Cluster(m)) if m.contains("Invalid job id") => Ok(Vec::new()),
@@ -105,6 +121,13 @@ pub fn final_states(id: &str) -> BTreeMap<usize, String> {
 /// The task index of `job` (`123_4`) in the array `id`.
 fn task_of(job: &str, id: &str) -> Option<usize> {
     job.strip_prefix(id)?.strip_prefix('_')?.parse().ok()
+}
+
+/// Lets the pending job `id` start as soon as it can: a requeued job otherwise waits a
+/// while (its `BeginTime`) before it may start again.
+pub fn release(id: &str) -> Result<()> {
+    let args = ["update", &format!("JobId={id}"), "StartTime=now"].map(String::from);
+    run("scontrol", &args).map(|_| ())
 }
 
 /// Cancels the job `id` (an array: all its tasks); a job already gone is not an error.

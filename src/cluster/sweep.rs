@@ -1,11 +1,11 @@
 //! A sweep on Slurm: its unfinished cases as one job array, a job that writes the table
 //! after it, the jobs followed to their end, and the tasks that failed reported by case.
 
-use super::{Slurm, script, slurm};
+use super::{Cluster, Slurm, script, slurm};
 use crate::error::{Error, Result};
 use crate::output::{self, folders::SweepFolder};
 use crate::protocol::Monitor;
-use crate::scene::Scene;
+use crate::scene::{Particles, Scene};
 use crate::sweep::{self, SweepReport};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -13,19 +13,43 @@ use std::time::Duration;
 
 /// A sweep to run on the cluster: what its tasks need to run their cases.
 #[derive(Debug, Clone)]
-pub struct SweepJob<'a> {
-    /// The scene, loaded with `overrides`.
-    pub scene: &'a Scene,
-    /// Its file (absolute: the tasks may start elsewhere).
-    pub scene_path: &'a Path,
-    /// The `--set` overrides, passed on to every task.
-    pub overrides: &'a [String],
+pub struct SweepJob {
+    /// The scene, its sweep included, as the tasks read it.
+    pub scene: Scene,
+    /// Its file, `slurm/scene.ron` in the sweep's folder: the tasks read it, so that a
+    /// scene made or changed in code runs there as it is here.
+    pub scene_path: PathBuf,
     /// The sweep's folder (absolute).
-    pub out: &'a Path,
-    /// A packing store shared by the tasks (`--packings`).
-    pub packings: Option<&'a Path>,
+    pub out: PathBuf,
+    /// A packing store shared by the tasks.
+    pub packings: Option<PathBuf>,
     /// The `loess-dem` program the tasks run.
     pub program: PathBuf,
+}
+
+impl SweepJob {
+    /// The sweep of `scene` (read from `path`) into `out` on `cluster`: writes the scene,
+    /// its particle file named by an absolute path, into `out/slurm/scene.ron`.
+    pub fn new(scene: &Scene, path: &Path, out: &Path, cluster: &Cluster) -> Result<SweepJob> {
+        let out = std::path::absolute(out).map_err(|e| Error::io(out, e))?;
+        let mut scene = scene.clone();
+        if let Particles::FromCsv(file) = &mut scene.specimen.particles {
+            let dir = path.parent().unwrap_or(Path::new("."));
+            let joined = dir.join(&*file);
+            *file = std::path::absolute(&joined).map_err(|e| Error::io(&joined, e))?;
+        }
+        let folder = SweepFolder::new(&out);
+        std::fs::create_dir_all(folder.slurm()).map_err(|e| Error::io(folder.slurm(), e))?;
+        let scene_path = folder.slurm_scene();
+        output::write_text(&scene_path, &scene.to_ron())?;
+        Ok(SweepJob {
+            scene,
+            scene_path,
+            out,
+            packings: cluster.packings.clone(),
+            program: cluster.program.clone(),
+        })
+    }
 }
 
 /// `slurm/submission.json`: what one submission sent.
@@ -84,14 +108,14 @@ pub enum Submitted {
 /// their checkpoints) as one job array, and the job that writes the table after it. While
 /// the folder's last submission is still queued, nothing is sent.
 pub fn submit(job: &SweepJob, slurm: &Slurm) -> Result<Submitted> {
-    let folder = SweepFolder::new(job.out);
-    let earlier = read_submission(job.out);
+    let folder = SweepFolder::new(&job.out);
+    let earlier = read_submission(&job.out);
     if let Some(e) = &earlier
         && !slurm::queued(&[&e.array, &e.merge])?.is_empty()
     {
         return Ok(Submitted::Queued(e.clone()));
     }
-    let collected = sweep::collect(job.scene, job.scene_path, job.out)?;
+    let collected = sweep::collect(&job.scene, &job.scene_path, &job.out)?;
     let failed = collected.report.cases.iter().filter(|c| c.error.is_some());
     let mut todo: Vec<usize> = (failed.map(|c| c.case.index))
         .chain(collected.unfinished.iter().map(|c| c.index))
@@ -150,8 +174,8 @@ fn share(cases: &[usize], most: usize) -> Vec<Vec<usize>> {
 pub fn run(job: &SweepJob, slurm: &Slurm, monitor: &dyn Monitor) -> Result<Outcome> {
     match submit(job, slurm)? {
         Submitted::Nothing => {
-            let collected = sweep::collect(job.scene, job.scene_path, job.out)?;
-            sweep::write(&collected.report, job.out)?;
+            let collected = sweep::collect(&job.scene, &job.scene_path, &job.out)?;
+            sweep::write(&collected.report, &job.out)?;
             Ok(Outcome {
                 report: collected.report,
                 failures: Vec::new(),
@@ -180,9 +204,15 @@ pub fn follow(
     loop {
         let queued = slurm::queued(&[&submission.array, &submission.merge])?;
         let array = format!("{}_", submission.array);
-        let mine = queued.iter().filter(|(id, _)| id.starts_with(&array));
-        let running = mine.clone().filter(|(_, s)| s == "RUNNING").count();
-        let waiting = mine.count();
+        let mine: Vec<&slurm::Queued> = (queued.iter())
+            .filter(|q| q.id.starts_with(&array))
+            .collect();
+        // A task that requeued itself at its time limit may start again at once.
+        for q in mine.iter().filter(|q| q.reason == "BeginTime") {
+            slurm::release(&q.id)?;
+        }
+        let running = mine.iter().filter(|q| q.state == "RUNNING").count();
+        let waiting = mine.len();
         let stage = format!("{running} running, {} queued", waiting - running);
         let done = (tasks - waiting.min(tasks)) as f64 / tasks as f64;
         monitor.progress("slurm tasks", &stage, done);
@@ -191,10 +221,10 @@ pub fn follow(
         }
         std::thread::sleep(Duration::from_secs_f64(slurm.poll_s));
     }
-    let collected = sweep::collect(job.scene, job.scene_path, job.out)?;
-    sweep::write(&collected.report, job.out)?;
+    let collected = sweep::collect(&job.scene, &job.scene_path, &job.out)?;
+    sweep::write(&collected.report, &job.out)?;
     let states = slurm::final_states(&submission.array);
-    let folder = SweepFolder::new(job.out);
+    let folder = SweepFolder::new(&job.out);
     let missing: Vec<usize> = (collected.report.cases.iter())
         .filter(|c| c.error.is_some())
         .map(|c| c.case.index)

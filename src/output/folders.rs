@@ -146,6 +146,11 @@ impl SweepFolder {
         self.0.join("slurm")
     }
 
+    /// `slurm/scene.ron`: the scene, its sweep included, that the tasks run.
+    pub fn slurm_scene(&self) -> PathBuf {
+        self.slurm().join("scene.ron")
+    }
+
     /// `slurm/array.sh`: the job array of the unfinished cases.
     pub fn array_script(&self) -> PathBuf {
         self.slurm().join("array.sh")
@@ -243,13 +248,9 @@ impl CalibrationFolder {
         self.0.join("cluster").join("packings")
     }
 
-    /// The scene file and the sweep folder of a batch of points sent to a cluster, named
-    /// `name` (by what it holds): `cluster/<name>.ron` and `cluster/<name>/`.
-    pub fn batch(&self, name: &str) -> (PathBuf, SweepFolder) {
-        let dir = self.0.join("cluster");
-        (
-            dir.join(format!("{name}.ron")),
-            SweepFolder::new(dir.join(name)),
-        )
+    /// The sweep folder of a batch of points sent to a cluster, named `name` (by what it
+    /// holds): `cluster/<name>/`.
+    pub fn batch(&self, name: &str) -> SweepFolder {
+        SweepFolder::new(self.0.join("cluster").join(name))
     }
 }
