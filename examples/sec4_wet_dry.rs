@@ -13,7 +13,6 @@ use loess_dem::error::Result;
 use loess_dem::output::folders::SweepFolder;
 use loess_dem::output::plot::{self, Chart, Series, Style};
 use loess_dem::output::write_text;
-use loess_dem::scene::{Sweep, SweepMode, SweepParameter};
 use loess_dem::sweep::CaseResult;
 use std::path::Path;
 
@@ -47,25 +46,8 @@ fn run(args: &Args) -> Result<()> {
     let path = args.paper_scene("sec4_wet_dry");
     let mut scene = args.scene(&path)?;
     // One case per cell of Table 10, at the table's (calibrated) bond rate.
-    let cells: Vec<(f64, f64, f64)> = laws
-        .densities
-        .iter()
-        .flat_map(|d| d.points.iter().map(|&(n, br)| (d.dry_density_g_cm3, n, br)))
-        .collect();
-    let list = |f: fn(&(f64, f64, f64)) -> f64| cells.iter().map(f).collect::<Vec<f64>>();
-    scene.sweep = Some(Sweep {
-        mode: SweepMode::Zip,
-        parameters: vec![
-            SweepParameter {
-                key: "dry_density_g_cm3".into(),
-                values: list(|c| c.0),
-            },
-            SweepParameter {
-                key: "bond_rate".into(),
-                values: list(|c| c.2),
-            },
-        ],
-    });
+    let cells = laws.cells();
+    scene.sweep = Some(laws.series());
     let out = args.out("sec4_wet_dry");
     let report = args.sweep(&scene, &path, &out)?;
     let by_cell = |&(rho, n, _): &(f64, f64, f64)| -> Option<&CaseResult> {

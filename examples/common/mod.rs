@@ -148,11 +148,25 @@ impl Args {
         out: &Path,
         bars: &Bars,
     ) -> Result<sweep::SweepReport> {
-        let slurm = match &self.slurm_file {
+        let cluster = self.cluster()?;
+        let job = SweepJob::new(scene, path, out, &cluster)?;
+        let outcome = cluster::sweep::run(&job, &cluster.slurm, bars)?;
+        for f in &outcome.failures {
+            eprintln!(
+                "task {} ({}): cases {:?} left without a result; its log ends:\n{}",
+                f.task, f.state, f.cases, f.log_tail
+            );
+        }
+        Ok(outcome.report)
+    }
+
+    /// The cluster of `--slurm-file` (or Slurm's defaults), its tasks running the
+    /// `loess-dem` built beside this example.
+    pub fn cluster(&self) -> Result<Cluster> {
+        let mut slurm = match &self.slurm_file {
             Some(f) => Slurm::load(f)?,
             None => Slurm::default(),
         };
-        let mut slurm = slurm;
         if !self.checkpoint_every.is_empty() {
             slurm.checkpoint_every = self.checkpoint_every.clone();
         }
@@ -168,20 +182,11 @@ impl Args {
         let packings = (self.packings.as_deref())
             .map(|p| std::path::absolute(p).map_err(|e| Error::io(p, e)))
             .transpose()?;
-        let cluster = Cluster {
+        Ok(Cluster {
             slurm,
             program,
             packings,
-        };
-        let job = SweepJob::new(scene, path, out, &cluster)?;
-        let outcome = cluster::sweep::run(&job, &cluster.slurm, bars)?;
-        for f in &outcome.failures {
-            eprintln!(
-                "task {} ({}): cases {:?} left without a result; its log ends:\n{}",
-                f.task, f.state, f.cases, f.log_tail
-            );
-        }
-        Ok(outcome.report)
+        })
     }
 }
 

@@ -6,7 +6,7 @@
 use crate::analysis::curves;
 use crate::analysis::degradation::{self, Degradation};
 use crate::error::{Error, Result};
-use crate::scene::{Porosity2d, Scene, overrides};
+use crate::scene::{Porosity2d, Scene, Sweep, SweepMode, SweepParameter, overrides};
 use crate::specimen::porosity::{self, table1_porosity_2d};
 use crate::tables::Table;
 use std::path::Path;
@@ -51,6 +51,33 @@ pub struct WetDry {
 }
 
 impl WetDry {
+    /// Every cell of the table, density by density: (ρd [g/cm³], cycles, calibrated BR).
+    pub fn cells(&self) -> Vec<(f64, f64, f64)> {
+        (self.densities.iter())
+            .flat_map(|d| d.points.iter().map(|&(n, br)| (d.dry_density_g_cm3, n, br)))
+            .collect()
+    }
+
+    /// The biaxial series of §4: one case per cell of [`WetDry::cells`], at its density and
+    /// its table's bond rate (`Zip`ped).
+    pub fn series(&self) -> Sweep {
+        let cells = self.cells();
+        let list = |f: fn(&(f64, f64, f64)) -> f64| cells.iter().map(f).collect::<Vec<f64>>();
+        Sweep {
+            mode: SweepMode::Zip,
+            parameters: vec![
+                SweepParameter {
+                    key: "dry_density_g_cm3".into(),
+                    values: list(|c| c.0),
+                },
+                SweepParameter {
+                    key: "bond_rate".into(),
+                    values: list(|c| c.2),
+                },
+            ],
+        }
+    }
+
     /// The laws of the paper's Table 10.
     pub fn paper() -> WetDry {
         (Table::paper(TABLE10))

@@ -137,6 +137,26 @@ impl Comparison {
             .collect()
     }
 
+    /// The table in Markdown, as `docs/reproduction.md` shows it: the swept values, then
+    /// ours and the paper's for each quantity.
+    pub fn markdown(&self) -> String {
+        let mut head = self.keys.clone();
+        for q in self.study.quantities {
+            head.extend([format!("{} ours", q.name()), format!("{} paper", q.name())]);
+        }
+        let rule = vec!["---"; head.len()].join(" | ");
+        let mut out = format!("| {} |\n| {rule} |\n", head.join(" | "));
+        let opt = |v: &Option<f64>| v.map_or("–".to_string(), |v| format!("{v:.4}"));
+        for r in &self.rows {
+            let mut cells: Vec<String> = r.values.iter().map(|v| v.to_string()).collect();
+            for (o, p) in r.ours.iter().zip(&r.paper) {
+                cells.extend([opt(o), opt(p)]);
+            }
+            out += &format!("| {} |\n", cells.join(" | "));
+        }
+        out
+    }
+
     /// The same table aligned for a terminal, with the fitted lines under it.
     pub fn text(&self) -> String {
         let rows: Vec<Vec<String>> = std::iter::once(self.header()).chain(self.cells()).collect();
