@@ -88,15 +88,27 @@ fn main() -> Result<()> {
             Some(s) => text += &compare::compare(s, report)?.markdown(),
             None => text += &wet_dry_table(report),
         }
-        let secs: Vec<f64> = report.cases.iter().map(|c| c.wall_seconds).collect();
+        let secs: Vec<f64> = (report.cases.iter())
+            .filter(|c| c.error.is_none())
+            .map(|c| c.wall_seconds)
+            .collect();
+        let (shortest, longest) =
+            (secs.iter()).fold((f64::INFINITY, 0.0_f64), |(a, b), &t| (a.min(t), b.max(t)));
         text += &format!(
-            "\n{} of {} cases; case times {:.1}–{:.1} min, {:.1} min in all\n",
+            "\n{} of {} cases with a result, {} of them failed",
             report.cases.len(),
             report.total_cases,
-            secs.iter().copied().fold(f64::INFINITY, f64::min) / 60.0,
-            secs.iter().copied().fold(0.0, f64::max) / 60.0,
-            secs.iter().sum::<f64>() / 60.0
+            report.cases.len() - secs.len()
         );
+        if !secs.is_empty() {
+            text += &format!(
+                "; case times {:.1}–{:.1} min, {:.1} min in all",
+                shortest / 60.0,
+                longest / 60.0,
+                secs.iter().sum::<f64>() / 60.0
+            );
+        }
+        text += "\n";
         times.extend(secs);
     }
     let cpus = match &a.slurm_file {

@@ -331,7 +331,14 @@ fn execute(
                         job::run_here(s, path, &dir, every, monitor, Some(&packings))
                     }
                 };
-                CaseResult::from_run(case.clone(), folder, result, start.elapsed().as_secs_f64())
+                let secs = start.elapsed().as_secs_f64();
+                // An interrupt is not a failure: the case continues.
+                let interrupted = matches!(result, Err(Error::Interrupted { .. }));
+                let row = CaseResult::from_run(case.clone(), folder, result, secs);
+                if options.cases.is_some() {
+                    keep_error(&dir, row.error.as_deref().filter(|_| !interrupted));
+                }
+                row
             })
             .collect()
     });
@@ -388,7 +395,13 @@ pub fn collect(scene: &Scene, path: &Path, out: &Path) -> Result<Collected> {
                 let error = failed.last().map(|f| f.error.clone()).unwrap_or_default();
                 rows.push(CaseResult::failed(case, folder, error, wall_seconds));
             }
-            _ => unfinished.push(case),
+            // A case that stopped before its summary, as its task recorded it.
+            _ => match std::fs::read_to_string(RunFolder::new(&dir).error()) {
+                Ok(error) if job::ran(&dir, &s) => {
+                    rows.push(CaseResult::failed(case, folder, error, 0.0));
+                }
+                _ => unfinished.push(case),
+            },
         }
     }
     let report = SweepReport {
@@ -398,6 +411,16 @@ pub fn collect(scene: &Scene, path: &Path, out: &Path) -> Result<Collected> {
         cases: rows,
     };
     Ok(Collected { report, unfinished })
+}
+
+/// Records in the case's folder `dir` why its run failed, for [`collect`]; the record of
+/// an earlier failure goes once the case has run again. Best effort: the row is the result.
+fn keep_error(dir: &Path, error: Option<&str>) {
+    let file = RunFolder::new(dir).error();
+    let _ = match error {
+        Some(e) => output::write_text(&file, e),
+        None => std::fs::remove_file(&file).map_err(|e| Error::io(&file, e)),
+    };
 }
 
 /// What a resumed sweep finds in a case's folder.

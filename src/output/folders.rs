@@ -30,6 +30,12 @@ impl RunFolder {
         self.0.join("scene.resolved.ron")
     }
 
+    /// `error.txt`: why a case run by a cluster's task stopped before its summary (a
+    /// genesis that could not reach its porosity, say), for the table that gathers it.
+    pub fn error(&self) -> PathBuf {
+        self.0.join("error.txt")
+    }
+
     /// `summary.json`.
     pub fn summary(&self) -> PathBuf {
         self.0.join("summary.json")

@@ -91,7 +91,11 @@ fn grid_and_zip_enumerate_cases_in_order() {
 fn shards_merge_into_the_single_machine_table_and_failures_are_kept() {
     let tmp = tempfile::tempdir().unwrap();
     let (s, p) = (scene(), Path::new("<test>"));
-    let whole = sweep::run(&s, p, &tmp.path().join("whole"), &threads(2), &()).unwrap();
+    let all = SweepOptions {
+        packings: Some(common::packings().clone()),
+        ..threads(2)
+    };
+    let whole = sweep::run(&s, p, &tmp.path().join("whole"), &all, &()).unwrap();
     // dt_s = 1e-5 s blows up: those cases fail, the others run.
     let failed: Vec<usize> = whole
         .cases
@@ -220,4 +224,46 @@ fn shard_syntax_is_checked() {
     assert_eq!("1/4".parse::<Shard>(), Ok(Shard { k: 1, n: 4 }));
     assert!("4/4".parse::<Shard>().is_err());
     assert!("x".parse::<Shard>().is_err());
+}
+
+#[test]
+fn cases_run_into_a_shared_folder_are_collected_with_the_errors_of_those_that_failed() {
+    // Two cases, the second with grains 2.1 times larger, too few across this box to pack
+    // as densely as the porosity asks: its genesis fails before there is a summary, and
+    // its task's record of the error is what the table gathers.
+    let tmp = tempfile::tempdir().unwrap();
+    let mut s = common::small_scene();
+    s.protocol.final_strain = 0.002;
+    s.sweep = Some(Sweep {
+        mode: SweepMode::Zip,
+        parameters: vec![SweepParameter {
+            key: "size_factor".into(),
+            values: vec![19.1, 40.0],
+        }],
+    });
+    let (p, out) = (Path::new("<test>"), tmp.path().join("shared"));
+    for k in 0..2 {
+        let only = SweepOptions {
+            cases: Some(vec![k]),
+            packings: Some(common::packings().clone()),
+            ..threads(1)
+        };
+        let part = sweep::run(&s, p, &out, &only, &()).unwrap();
+        assert_eq!(part.cases.len(), 1);
+    }
+    assert!(!out.join("sweep.csv").exists(), "a share writes no table");
+    let collected = sweep::collect(&s, p, &out).unwrap();
+    assert!(collected.unfinished.is_empty());
+    let rows = &collected.report.cases;
+    assert!(rows[0].error.is_none(), "{:?}", rows[0].error);
+    let error = rows[1].error.as_deref().unwrap();
+    assert!(error.contains("porosity"), "{error}");
+    // The same cases run in one process give the same table.
+    let all = SweepOptions {
+        packings: Some(common::packings().clone()),
+        ..threads(2)
+    };
+    let whole = sweep::run(&s, p, &tmp.path().join("whole"), &all, &()).unwrap();
+    assert_eq!(whole.cases[1].error.as_deref(), Some(error));
+    assert_eq!(whole.cases[0].strength_kpa, rows[0].strength_kpa);
 }
