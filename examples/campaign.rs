@@ -190,7 +190,7 @@ fn estimate(times: &[f64], cpus: usize, cores: usize) -> String {
     sorted.sort_by(|a, b| b.total_cmp(a));
     let per_node = (cores / cpus.max(1)).max(1);
     let mut out = format!(
-        "\n## Wall time on a cluster\n\n{} cases, {:.1} h of case time at {cpus} CPUs per case; the longest {:.1} min. Nodes of {cores} cores, {per_node} cases at a time each, cases placed longest first:\n\n| nodes | wall time [h] |\n| --- | --- |\n",
+        "\n## Wall time on a cluster\n\n{} cases, {:.1} h of case time at {cpus} CPUs per case; the longest {:.1} min. Nodes of {cores} cores, {per_node} cases at a time each, cases placed longest first:\n\n| nodes | wall time [min] |\n| --- | --- |\n",
         times.len(),
         times.iter().sum::<f64>() / 3600.0,
         sorted.first().copied().unwrap_or(0.0) / 60.0
@@ -204,7 +204,7 @@ fn estimate(times: &[f64], cpus: usize, cores: usize) -> String {
             *first += t;
         }
         let wall = slots.iter().copied().fold(0.0, f64::max);
-        out += &format!("| {nodes} | {:.2} |\n", wall / 3600.0);
+        out += &format!("| {nodes} | {:.1} |\n", wall / 60.0);
     }
     out
 }
