@@ -335,9 +335,7 @@ fn execute(
                 // An interrupt is not a failure: the case continues.
                 let interrupted = matches!(result, Err(Error::Interrupted { .. }));
                 let row = CaseResult::from_run(case.clone(), folder, result, secs);
-                if options.cases.is_some() {
-                    keep_error(&dir, row.error.as_deref().filter(|_| !interrupted));
-                }
+                keep_error(&dir, row.error.as_deref().filter(|_| !interrupted));
                 row
             })
             .collect()

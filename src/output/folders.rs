@@ -30,8 +30,8 @@ impl RunFolder {
         self.0.join("scene.resolved.ron")
     }
 
-    /// `error.txt`: why a case run by a cluster's task stopped before its summary (a
-    /// genesis that could not reach its porosity, say), for the table that gathers it.
+    /// `error.txt`: why a sweep's case failed (before its summary, too: a genesis that
+    /// could not reach its porosity, say), for the table that gathers the case folders.
     pub fn error(&self) -> PathBuf {
         self.0.join("error.txt")
     }
