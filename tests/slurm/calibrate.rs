@@ -104,7 +104,9 @@ fn a_calibration_on_the_cluster_gives_the_local_answer() {
     };
     assert_eq!(sorted(log(&here)), sorted(log(&there)));
     // Run again on this machine, it continues from the cluster's log: nothing is simulated.
+    let before = log(&there);
     let again = calibrate(&file, &there, &[]);
     assert!(again.status.success());
+    assert_eq!(log(&there), before, "no point simulated again");
     assert_eq!(answer(&there), answer(&here));
 }
