@@ -10,6 +10,9 @@
 //! - c falling monotonically with BR (1 → 0.6 → 0.2 → 0);
 //! - strain-hardening curves at BR ≤ 0.6 (the paper's lab curves).
 //!
+//! A variant of a bond sub-model alone (Mohr–Coulomb bonds, scatter) takes the paper's law's
+//! unbonded row: at BR 0 it has no bond to act on, and is not run again.
+//!
 //! Prints c, φ, the curve types and the mean strain at peak for every BR beside the paper's
 //! Table 7, and which targets each variant meets; writes `submodels.csv`.
 //!
@@ -165,9 +168,18 @@ impl Outcome {
     }
 }
 
+/// The slots of the bond's sub-models: at BR 0 there is no bond for them to act on, so a
+/// variant of one of them alone has the paper's law's unbonded row, not run again.
+const BOND_SLOTS: [&str; 2] = ["shear_strength", "strength_scatter"];
+
 /// The Table 7 scene with the reduced size, the variant and the --set overrides, swept
-/// over [`BOND_RATES`].
-fn run(args: &Args, v: &Variant, out: &Path) -> Result<Outcome> {
+/// over [`BOND_RATES`]; BR 0 is `unbonded` (the paper's law's row), where given, for a
+/// variant of a bond sub-model.
+fn run(args: &Args, v: &Variant, out: &Path, unbonded: Option<&Row>) -> Result<Outcome> {
+    let unbonded = unbonded.filter(|_| BOND_SLOTS.contains(&v.slot));
+    let rates: Vec<f64> = (BOND_RATES.iter().copied())
+        .filter(|&br| br > 0.0 || unbonded.is_none())
+        .collect();
     let path = args.common.paper_scene("sec3_4_bond_rate");
     let mut scene = args.common.scene(&path)?;
     for s in &v.set {
@@ -177,7 +189,7 @@ fn run(args: &Args, v: &Variant, out: &Path) -> Result<Outcome> {
     sweep.mode = SweepMode::Grid;
     sweep.parameters = vec![SweepParameter {
         key: "bond_rate".into(),
-        values: BOND_RATES.to_vec(),
+        values: rates,
     }];
     let dir = out.join(&v.id);
     let report: SweepReport = args.common.sweep(&scene, &path, &dir)?;
@@ -190,7 +202,10 @@ fn run(args: &Args, v: &Variant, out: &Path) -> Result<Outcome> {
     Ok(Outcome {
         rows: BOND_RATES
             .iter()
-            .map(|&br| Row::of(case(br), &dir))
+            .map(|&br| match unbonded {
+                Some(row) if br == 0.0 => row.clone(),
+                _ => Row::of(case(br), &dir),
+            })
             .collect(),
     })
 }
@@ -298,14 +313,18 @@ fn main() -> Result<()> {
     let mut ran = Vec::new();
     for v in variants().into_iter().filter(|v| wanted(&v.id)) {
         println!("{}: {}", v.id, v.set.join(", "));
-        let outcome = run(&args, &v, &out)?;
+        let paper = ran
+            .iter()
+            .find(|(p, _): &&(Variant, Outcome)| p.slot == "none");
+        let unbonded = paper.map(|(_, o)| o.at(0.0).clone());
+        let outcome = run(&args, &v, &out, unbonded.as_ref())?;
         ran.push((v, outcome));
     }
     if wanted("combination") {
         match combination(&args, &ran) {
             Some(v) => {
                 println!("combination: {}", v.set.join(", "));
-                let outcome = run(&args, &v, &out)?;
+                let outcome = run(&args, &v, &out, None)?;
                 ran.push((v, outcome));
             }
             None => println!("combination: no sub-model met more targets than the paper's law"),
