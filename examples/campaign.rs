@@ -111,10 +111,7 @@ fn main() -> Result<()> {
         text += "\n";
         times.extend(secs);
     }
-    let cpus = match &a.slurm_file {
-        Some(f) => Slurm::load(f)?.cpus_per_task,
-        None => Slurm::default().cpus_per_task,
-    };
+    let cpus = Slurm::load_or_default(a.slurm_file.as_deref())?.cpus_per_task;
     text += &estimate(&times, cpus, args.cores_per_node);
     let file = out("campaign").with_extension("md");
     if let Some(dir) = file.parent() {
@@ -159,7 +156,7 @@ fn on_slurm(a: &common::Args, studies: &[Study]) -> Result<Vec<SweepReport>> {
     let bars = Bars::new(a.quiet);
     let reports = jobs
         .iter()
-        .map(|job| cluster::sweep::run(job, &cluster.slurm, &bars).map(|o| o.report))
+        .map(|job| cluster::sweep::run(job, &cluster.slurm, &bars).map(|o| o.collected.report))
         .collect();
     bars.clear();
     reports

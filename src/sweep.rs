@@ -362,6 +362,19 @@ pub struct Collected {
     pub unfinished: Vec<Case>,
 }
 
+impl Collected {
+    /// The indices of the cases without a complete result (failed or unfinished), in order:
+    /// those a resumed sweep runs again.
+    pub fn not_complete(&self) -> Vec<usize> {
+        let failed = self.report.cases.iter().filter(|c| c.error.is_some());
+        let mut left: Vec<usize> = (failed.map(|c| c.case.index))
+            .chain(self.unfinished.iter().map(|c| c.index))
+            .collect();
+        left.sort_unstable();
+        left
+    }
+}
+
 /// The cases of the sweep of `scene` (read from `path`) that have a result in `out`, read
 /// without running anything: the table so far of a sweep still running or stopped (its
 /// `sweep.json` is only written at its end), or of cases run by separate processes into
@@ -374,32 +387,20 @@ pub fn collect(scene: &Scene, path: &Path, out: &Path) -> Result<Collected> {
     for case in all {
         let s = valid_case_scene(scene, &case, path)?;
         let folder = case.folder();
-        let dir = SweepFolder::new(out).case(&folder).root().to_path_buf();
-        let summary = Summary::read(&RunFolder::new(&dir).summary())
-            .ok()
-            .filter(|_| job::ran(&dir, &s));
-        match summary {
-            Some(summary) if summary.status == Status::Complete => {
-                let secs = summary.wall_seconds;
+        let run = SweepFolder::new(out).case(&folder);
+        if !job::ran(run.root(), &s) {
+            unfinished.push(case);
+            continue;
+        }
+        let summary = Summary::read(&run.summary()).ok();
+        let secs = summary.as_ref().map_or(0.0, |s| s.wall_seconds);
+        match (summary, std::fs::read_to_string(run.error())) {
+            (Some(summary), _) if summary.status == Status::Complete => {
                 rows.push(CaseResult::from_run(case, folder, Ok(summary), secs));
             }
-            // The job's error is its failed tests' last one (`job::run`).
-            Some(Summary {
-                status: Status::Failed,
-                failed,
-                wall_seconds,
-                ..
-            }) if !failed.is_empty() => {
-                let error = failed.last().map(|f| f.error.clone()).unwrap_or_default();
-                rows.push(CaseResult::failed(case, folder, error, wall_seconds));
-            }
-            // A case that stopped before its summary, as its task recorded it.
-            _ => match std::fs::read_to_string(RunFolder::new(&dir).error()) {
-                Ok(error) if job::ran(&dir, &s) => {
-                    rows.push(CaseResult::failed(case, folder, error, 0.0));
-                }
-                _ => unfinished.push(case),
-            },
+            // The error its run stopped with (`keep_error`), before its summary or after.
+            (_, Ok(error)) => rows.push(CaseResult::failed(case, folder, error, secs)),
+            _ => unfinished.push(case),
         }
     }
     let report = SweepReport {

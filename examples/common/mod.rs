@@ -157,16 +157,13 @@ impl Args {
                 f.task, f.state, f.cases, f.log_tail
             );
         }
-        Ok(outcome.report)
+        Ok(outcome.collected.report)
     }
 
     /// The cluster of `--slurm-file` (or Slurm's defaults), its tasks running the
     /// `loess-dem` built beside this example.
     pub fn cluster(&self) -> Result<Cluster> {
-        let mut slurm = match &self.slurm_file {
-            Some(f) => Slurm::load(f)?,
-            None => Slurm::default(),
-        };
+        let mut slurm = Slurm::load_or_default(self.slurm_file.as_deref())?;
         if !self.checkpoint_every.is_empty() {
             slurm.checkpoint_every = self.checkpoint_every.clone();
         }
@@ -180,7 +177,7 @@ impl Args {
                 reason: "no loess-dem beside this example for the Slurm tasks to run: build it with `cargo build --release`".into(),
             })?;
         let packings = (self.packings.as_deref())
-            .map(|p| std::path::absolute(p).map_err(|e| Error::io(p, e)))
+            .map(cluster::absolute)
             .transpose()?;
         Ok(Cluster {
             slurm,

@@ -127,21 +127,15 @@ impl<'a> Evaluator<'a> {
         let calibration = CalibrationFolder::new(self.out);
         let folder = calibration.batch(&format!("batch_{:016x}", hash.finish()));
         let scene = self.problem.sweep_of(&points, "calibration_batch");
-        let store = std::path::absolute(calibration.cluster_packings())
-            .map_err(|e| Error::io(calibration.cluster_packings(), e))?;
+        let store = crate::cluster::absolute(&calibration.cluster_packings())?;
         let cluster = Cluster {
             packings: Some(cluster.packings.clone().unwrap_or(store)),
             ..cluster.clone()
         };
         let job = SweepJob::new(&scene, &self.problem.scene_path, folder.root(), &cluster)?;
         let outcome = crate::cluster::sweep::run(&job, &cluster.slurm, self.monitor)?;
-        let failed: Vec<usize> = (outcome.report.cases.iter())
-            .filter(|c| c.error.is_some())
-            .map(|c| c.case.index)
-            .collect();
-        let left: usize = (outcome.failures.iter())
-            .map(|f| f.cases.iter().filter(|c| !failed.contains(c)).count())
-            .sum();
+        // Failed cases are failed evaluations; cases without a result stop the search.
+        let left = outcome.collected.unfinished.len();
         if left > 0 {
             for f in &outcome.failures {
                 log::warn!(

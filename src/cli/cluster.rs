@@ -2,7 +2,7 @@
 
 use super::print_sweep;
 use loess_dem::cluster::sweep::{self as on_slurm, Submitted};
-use loess_dem::cluster::{Cluster, Slurm};
+use loess_dem::cluster::{self, Cluster, Slurm};
 use loess_dem::error::{Error, Result};
 use loess_dem::output::folders::SweepFolder;
 use loess_dem::output::progress::Bars;
@@ -55,10 +55,7 @@ impl ClusterArgs {
         if !self.slurm {
             return Ok(None);
         }
-        let mut s = match &self.slurm_file {
-            Some(f) => Slurm::load(f)?,
-            None => Slurm::default(),
-        };
+        let mut s = Slurm::load_or_default(self.slurm_file.as_deref())?;
         let replace = |field: &mut Option<String>, flag: &Option<String>| {
             if flag.is_some() {
                 field.clone_from(flag);
@@ -94,14 +91,9 @@ impl ClusterArgs {
         Ok(Some(Cluster {
             slurm,
             program: std::env::current_exe().map_err(|e| Error::io("loess-dem", e))?,
-            packings: packings.map(absolute).transpose()?,
+            packings: packings.map(cluster::absolute).transpose()?,
         }))
     }
-}
-
-/// `path`, absolute: a cluster's tasks may start in another folder.
-fn absolute(path: &Path) -> Result<PathBuf> {
-    std::path::absolute(path).map_err(|e| Error::io(path, e))
 }
 
 /// Submits the unfinished cases of the sweep of `scene` (read from `path`) into `out`;
@@ -121,9 +113,7 @@ pub fn sweep(
     let submission = match on_slurm::submit(&job, slurm)? {
         Submitted::Nothing => {
             println!("every case has completed: nothing to submit");
-            let collected = loess_dem::sweep::collect(&job.scene, &job.scene_path, &out)?;
-            loess_dem::sweep::write(&collected.report, &out)?;
-            return print_sweep(&collected.report, &out);
+            return print_sweep(&on_slurm::table(&job)?.report, &out);
         }
         Submitted::Queued(s) => {
             println!(
@@ -166,12 +156,13 @@ pub fn sweep(
             f.log_tail
         );
     }
-    let printed = print_sweep(&outcome.report, &out);
+    let report = &outcome.collected.report;
+    let printed = print_sweep(report, &out);
     let left: usize = outcome.failures.iter().map(|f| f.cases.len()).sum();
     if left > 0 {
         return Err(Error::CasesUnfinished {
             left,
-            total: outcome.report.total_cases,
+            total: report.total_cases,
         });
     }
     printed

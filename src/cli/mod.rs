@@ -722,9 +722,8 @@ fn collect_sweep(scene: &Scene, path: &Path, out: &Path) -> Result<()> {
     }
     let left: Vec<usize> = collected.unfinished.iter().map(|c| c.index).collect();
     println!("  no result yet: cases {left:?}");
-    let failed = collected.report.cases.iter().filter(|c| c.error.is_some());
     Err(loess_dem::Error::CasesUnfinished {
-        left: left.len() + failed.count(),
+        left: collected.not_complete().len(),
         total: collected.report.total_cases,
     })
 }

@@ -9,7 +9,13 @@ pub mod sweep;
 
 pub use settings::Slurm;
 
-use std::path::PathBuf;
+use crate::error::{Error, Result};
+use std::path::{Path, PathBuf};
+
+/// `path`, absolute: a cluster's tasks may start in another folder than this process.
+pub fn absolute(path: &Path) -> Result<PathBuf> {
+    std::path::absolute(path).map_err(|e| Error::io(path, e))
+}
 
 /// A cluster to send simulations to: its settings, the `loess-dem` program its tasks run,
 /// and the packing store they share.

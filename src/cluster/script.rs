@@ -42,8 +42,7 @@ fn sweep_command(job: &SweepJob, extra: &[String]) -> String {
 /// their checkpoints) and requeues itself, to continue from them.
 pub fn array(job: &SweepJob, slurm: &Slurm, round: usize, tasks: &[Vec<usize>]) -> String {
     let folder = SweepFolder::new(&job.out);
-    let log = folder.slurm_log(round, None);
-    let log = log.with_file_name(format!("r{round}_task_%a.log"));
+    let log = folder.task_logs(round);
     let mut options = vec![
         format!("--job-name=loess-dem:{}", job.scene.name),
         format!("--array=0-{}", tasks.len() - 1),

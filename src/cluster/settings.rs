@@ -62,6 +62,11 @@ impl Slurm {
         Ok(slurm)
     }
 
+    /// The settings of `file`, or the defaults without one.
+    pub fn load_or_default(file: Option<&Path>) -> Result<Slurm> {
+        file.map_or_else(|| Ok(Slurm::default()), Slurm::load)
+    }
+
     /// Checks every field; `path` names the file (or the command line) in the errors.
     pub fn validate(&self, path: &Path) -> Result<()> {
         let invalid = |field: &str, reason: String| {

@@ -6,7 +6,7 @@ use crate::error::{Error, Result};
 use crate::output::{self, folders::SweepFolder};
 use crate::protocol::Monitor;
 use crate::scene::{Particles, Scene};
-use crate::sweep::{self, SweepReport};
+use crate::sweep::{self, Collected};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 use std::time::Duration;
@@ -31,12 +31,10 @@ impl SweepJob {
     /// The sweep of `scene` (read from `path`) into `out` on `cluster`: writes the scene,
     /// its particle file named by an absolute path, into `out/slurm/scene.ron`.
     pub fn new(scene: &Scene, path: &Path, out: &Path, cluster: &Cluster) -> Result<SweepJob> {
-        let out = std::path::absolute(out).map_err(|e| Error::io(out, e))?;
+        let out = super::absolute(out)?;
         let mut scene = scene.clone();
         if let Particles::FromCsv(file) = &mut scene.specimen.particles {
-            let dir = path.parent().unwrap_or(Path::new("."));
-            let joined = dir.join(&*file);
-            *file = std::path::absolute(&joined).map_err(|e| Error::io(&joined, e))?;
+            *file = super::absolute(&path.parent().unwrap_or(Path::new(".")).join(&*file))?;
         }
         let folder = SweepFolder::new(&out);
         std::fs::create_dir_all(folder.slurm()).map_err(|e| Error::io(folder.slurm(), e))?;
@@ -82,8 +80,9 @@ pub struct TaskFailure {
 /// What a followed submission ended with.
 #[derive(Debug, Clone)]
 pub struct Outcome {
-    /// The table of the cases with results, as written to `sweep.csv`.
-    pub report: SweepReport,
+    /// The folder's cases: the table of those with results, as written to `sweep.csv`, and
+    /// those without one.
+    pub collected: Collected,
     /// The tasks that left cases without a result, or with an error.
     pub failures: Vec<TaskFailure>,
 }
@@ -115,18 +114,13 @@ pub fn submit(job: &SweepJob, slurm: &Slurm) -> Result<Submitted> {
     {
         return Ok(Submitted::Queued(e.clone()));
     }
-    let collected = sweep::collect(&job.scene, &job.scene_path, &job.out)?;
-    let failed = collected.report.cases.iter().filter(|c| c.error.is_some());
-    let mut todo: Vec<usize> = (failed.map(|c| c.case.index))
-        .chain(collected.unfinished.iter().map(|c| c.index))
-        .collect();
-    todo.sort_unstable();
+    let todo = sweep::collect(&job.scene, &job.scene_path, &job.out)?.not_complete();
     if todo.is_empty() {
         return Ok(Submitted::Nothing);
     }
     let tasks = share(&todo, slurm.max_tasks);
     let round = earlier.map_or(1, |e| e.round + 1);
-    std::fs::create_dir_all(folder.slurm()).map_err(|e| Error::io(folder.slurm(), e))?;
+    // The folder `slurm/` is the job's own (`SweepJob::new`).
     output::write_text(
         &folder.array_script(),
         &script::array(job, slurm, round, &tasks),
@@ -173,16 +167,20 @@ fn share(cases: &[usize], most: usize) -> Vec<Vec<usize>> {
 /// [`follow`] (the submission still queued, if there is one).
 pub fn run(job: &SweepJob, slurm: &Slurm, monitor: &dyn Monitor) -> Result<Outcome> {
     match submit(job, slurm)? {
-        Submitted::Nothing => {
-            let collected = sweep::collect(&job.scene, &job.scene_path, &job.out)?;
-            sweep::write(&collected.report, &job.out)?;
-            Ok(Outcome {
-                report: collected.report,
-                failures: Vec::new(),
-            })
-        }
+        Submitted::Nothing => Ok(Outcome {
+            collected: table(job)?,
+            failures: Vec::new(),
+        }),
         Submitted::Queued(s) | Submitted::New(s) => follow(job, slurm, &s, monitor),
     }
+}
+
+/// Writes the table of the cases with results in the sweep's folder; returns what the
+/// folder holds.
+pub fn table(job: &SweepJob) -> Result<Collected> {
+    let collected = sweep::collect(&job.scene, &job.scene_path, &job.out)?;
+    sweep::write(&collected.report, &job.out)?;
+    Ok(collected)
 }
 
 /// The last submission recorded in the sweep folder `out`.
@@ -201,9 +199,9 @@ pub fn follow(
     monitor: &dyn Monitor,
 ) -> Result<Outcome> {
     let tasks = submission.tasks.len();
+    let array = format!("{}_", submission.array);
     loop {
         let queued = slurm::queued(&[&submission.array, &submission.merge])?;
-        let array = format!("{}_", submission.array);
         let mine: Vec<&slurm::Queued> = (queued.iter())
             .filter(|q| q.id.starts_with(&array))
             .collect();
@@ -221,15 +219,10 @@ pub fn follow(
         }
         std::thread::sleep(Duration::from_secs_f64(slurm.poll_s));
     }
-    let collected = sweep::collect(&job.scene, &job.scene_path, &job.out)?;
-    sweep::write(&collected.report, &job.out)?;
+    let collected = table(job)?;
     let states = slurm::final_states(&submission.array);
     let folder = SweepFolder::new(&job.out);
-    let missing: Vec<usize> = (collected.report.cases.iter())
-        .filter(|c| c.error.is_some())
-        .map(|c| c.case.index)
-        .chain(collected.unfinished.iter().map(|c| c.index))
-        .collect();
+    let missing = collected.not_complete();
     let failures = (submission.tasks.iter().enumerate())
         .filter_map(|(task, cases)| {
             let cases: Vec<usize> = cases
@@ -250,7 +243,7 @@ pub fn follow(
         })
         .collect();
     Ok(Outcome {
-        report: collected.report,
+        collected,
         failures,
     })
 }

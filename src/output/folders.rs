@@ -175,11 +175,21 @@ impl SweepFolder {
     /// The log of the array's task `task` of submission `round` (`slurm/r1_task_3.log`),
     /// or, with `None`, of its merge job (`slurm/r1_merge.log`).
     pub fn slurm_log(&self, round: usize, task: Option<usize>) -> PathBuf {
-        let name = match task {
-            Some(k) => format!("r{round}_task_{k}.log"),
-            None => format!("r{round}_merge.log"),
-        };
-        self.slurm().join(name)
+        match task {
+            Some(k) => self.task_log(round, &k.to_string()),
+            None => self.slurm().join(format!("r{round}_merge.log")),
+        }
+    }
+
+    /// The logs of every task of submission `round`, as `sbatch --output` names them
+    /// (`slurm/r1_task_%a.log`, `%a` the task's index).
+    pub fn task_logs(&self, round: usize) -> PathBuf {
+        self.task_log(round, "%a")
+    }
+
+    /// `slurm/r<round>_task_<task>.log`.
+    fn task_log(&self, round: usize, task: &str) -> PathBuf {
+        self.slurm().join(format!("r{round}_task_{task}.log"))
     }
 }
 
