@@ -219,6 +219,21 @@ fn sigint_writes_a_checkpoint_and_resume_gives_the_uninterrupted_files() {
         part.ends_with('\n') && part.lines().all(|l| l.split(',').count() == columns),
         "a killed run leaves whole lines"
     );
+    resume_run_as_clean(d);
+    // The ParaView series too: the same frames at the same strains, no extra one at a resume.
+    let series = |run: &str| {
+        std::fs::read_to_string(d.join(run).join("vtk/test_100kpa/series.pvd")).unwrap()
+    };
+    assert_eq!(
+        series("cut"),
+        series("clean"),
+        "series.pvd of the resumed run"
+    );
+}
+
+/// Resumes the run stopped in `d/cut` and checks that it gives the uninterrupted run's
+/// (`d/clean`) curves and summary, and keeps no checkpoint.
+fn resume_run_as_clean(d: &Path) {
     let resumed = loess_dem(d, &["resume", "cut", "--quiet"])
         .output()
         .unwrap();
@@ -227,9 +242,10 @@ fn sigint_writes_a_checkpoint_and_resume_gives_the_uninterrupted_files() {
         "{}",
         String::from_utf8_lossy(&resumed.stderr)
     );
+    let curves = |run: &str| std::fs::read_to_string(d.join(run).join("curves.csv")).unwrap();
     assert_eq!(
-        std::fs::read_to_string(d.join("cut/curves.csv")).unwrap(),
-        full,
+        curves("cut"),
+        curves("clean"),
         "curves.csv of the resumed run"
     );
     assert_eq!(
@@ -239,15 +255,6 @@ fn sigint_writes_a_checkpoint_and_resume_gives_the_uninterrupted_files() {
     assert!(
         !d.join("cut/checkpoint").exists(),
         "a completed run keeps no checkpoint"
-    );
-    // The ParaView series too: the same frames at the same strains, no extra one at a resume.
-    let series = |run: &str| {
-        std::fs::read_to_string(d.join(run).join("vtk/test_100kpa/series.pvd")).unwrap()
-    };
-    assert_eq!(
-        series("cut"),
-        series("clean"),
-        "series.pvd of the resumed run"
     );
 }
 
@@ -478,28 +485,7 @@ fn a_run_stopped_in_its_genesis_resumes_to_the_uninterrupted_files() {
     wait_for_packing(&mut child, &cut, &packing);
     child.kill().unwrap();
     child.wait().unwrap();
-    let resumed = loess_dem(d, &["resume", "cut", "--quiet"])
-        .output()
-        .unwrap();
-    assert!(
-        resumed.status.success(),
-        "{}",
-        String::from_utf8_lossy(&resumed.stderr)
-    );
-    let curves = |run: &str| std::fs::read_to_string(d.join(run).join("curves.csv")).unwrap();
-    assert_eq!(
-        curves("cut"),
-        curves("clean"),
-        "curves.csv of the resumed run"
-    );
-    assert_eq!(
-        summary_without_times(&cut),
-        summary_without_times(&d.join("clean"))
-    );
-    assert!(
-        !cut.join("checkpoint").exists(),
-        "a completed run keeps no checkpoint"
-    );
+    resume_run_as_clean(d);
 }
 
 #[test]
