@@ -40,26 +40,61 @@
 //! error, math, units
 //! ```
 #![warn(missing_docs)]
+// The 3D build's docs name modules its port has not reached yet (docs/dimensions.md).
+#![cfg_attr(feature = "dim3", allow(rustdoc::broken_intra_doc_links))]
 
-pub mod analysis;
-pub mod calibrate;
-pub mod cluster;
+// Both builds.
 pub mod error;
-pub mod job;
 pub mod math;
-pub mod output;
-pub mod paper;
 pub mod params;
-pub mod protocol;
-pub mod records;
-pub mod report;
-pub mod scene;
-pub mod specimen;
-pub mod step;
-pub mod store;
-pub mod sweep;
-pub mod tables;
 pub mod units;
+
+// The 2D build alone, until the port reaches them (docs/dimensions.md, "The port").
+#[cfg(feature = "dim2")]
+pub mod analysis;
+#[cfg(feature = "dim2")]
+pub mod calibrate;
+#[cfg(feature = "dim2")]
+pub mod cluster;
+#[cfg(feature = "dim2")]
+pub mod job;
+#[cfg(feature = "dim2")]
+pub mod output;
+#[cfg(feature = "dim2")]
+pub mod paper;
+#[cfg(feature = "dim2")]
+pub mod protocol;
+#[cfg(feature = "dim2")]
+pub mod records;
+#[cfg(feature = "dim2")]
+pub mod report;
+#[cfg(feature = "dim2")]
+pub mod scene;
+#[cfg(feature = "dim2")]
+pub mod specimen;
+#[cfg(feature = "dim2")]
+pub mod step;
+#[cfg(feature = "dim2")]
+pub mod store;
+#[cfg(feature = "dim2")]
+pub mod sweep;
+#[cfg(feature = "dim2")]
+pub mod tables;
+#[cfg(feature = "dim2")]
 pub mod world;
+
+// What of the engine the 3D build has so far.
+#[cfg(feature = "dim3")]
+pub mod step {
+    //! One time step (3D so far: the contact geometry and law).
+    pub mod geometry;
+    pub mod law;
+}
+#[cfg(feature = "dim3")]
+pub mod world {
+    //! Bodies and contacts, in plain sets (3D so far: the grains and the contact records).
+    pub mod contacts;
+    pub mod discs;
+}
 
 pub use error::{Error, Result};

@@ -2,7 +2,7 @@
 //! [`crate::scene::validate`]; plain data with public fields. The scene names the kinds that
 //! need no checking ([`TestKind`], [`Output`]) from here, so that the engine reads no scene type.
 
-use crate::math::Vec2;
+use crate::math::Vector;
 use serde::{Deserialize, Serialize};
 
 /// Everything a run needs, checked and in SI units.
@@ -87,7 +87,7 @@ pub struct SpecimenParams {
     /// Height \[m\].
     pub height: f64,
     /// Explicit particles `(centre, radius)` \[m\], or `None` to generate.
-    pub particles: Option<Vec<(Vec2, f64)>>,
+    pub particles: Option<Vec<(Vector, f64)>>,
     /// Grain friction of an imported packing's relaxation.
     pub relax_friction: f64,
 }
@@ -115,8 +115,8 @@ pub struct GenerationParams {
     pub fixed_rotation: bool,
 }
 
-/// Out-of-plane thickness of every disc \[m\] (PFC 2D convention, SPEC §1).
-pub const THICKNESS: f64 = 1.0;
+#[cfg(feature = "dim2")]
+pub use crate::math::THICKNESS;
 
 /// How contact spring stiffnesses are set.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -644,7 +644,7 @@ struct JobObserver<'a> {
     /// Each test's ParaView series and the strain of its last frame, when asked for.
     frames: Option<Mutex<HashMap<u64, (vtk::Series, f64)>>>,
     /// The grains' positions at bonding, the origin of the frames' displacements.
-    reference: Vec<crate::math::Vec2>,
+    reference: Vec<crate::math::Vector>,
 }
 
 impl<'a> JobObserver<'a> {
@@ -679,7 +679,7 @@ impl<'a> JobObserver<'a> {
                 (s.to_bits(), (now, strain))
             })
             .collect();
-        let reference: Vec<crate::math::Vec2> =
+        let reference: Vec<crate::math::Vector> =
             specimen.discs.grains().iter().map(|d| d.pos).collect();
         let frames = match job.params.output.vtk {
             Some(_) => Some(Mutex::new(resumed_series(
@@ -730,7 +730,7 @@ fn resumed_series(
     job: &Job,
     confining: &[f64],
     starts: &[Option<TestCheckpoint>],
-    reference: &[crate::math::Vec2],
+    reference: &[crate::math::Vector],
 ) -> Result<HashMap<u64, (vtk::Series, f64)>> {
     let mut series = HashMap::new();
     for (&s3, from) in confining.iter().zip(starts) {

@@ -3,7 +3,7 @@
 //! time is the axial strain, so that ParaView plays the series against the strain.
 
 use crate::error::{Error, Result};
-use crate::math::Vec2;
+use crate::math::Vector;
 use crate::world::World;
 use crate::world::contacts::{Bond, BreakMode};
 use std::path::{Path, PathBuf};
@@ -28,7 +28,7 @@ pub mod bond_state {
 pub struct Series {
     dir: PathBuf,
     /// The grains' positions at bonding: the origin of their displacement.
-    reference: Vec<Vec2>,
+    reference: Vec<Vector>,
     /// Strain and file stem of every frame written.
     frames: Vec<(f64, String)>,
 }
@@ -37,7 +37,7 @@ impl Series {
     /// A series in `dir` (created), measuring displacements from `reference`. A series that
     /// `dir` holds already (a resumed test's) keeps its frames up to strain `from` (the
     /// checkpoint's: its frame, if one was due there, came before it).
-    pub fn new(dir: &Path, reference: Vec<Vec2>, from: f64) -> Result<Self> {
+    pub fn new(dir: &Path, reference: Vec<Vector>, from: f64) -> Result<Self> {
         std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
         let old = std::fs::read_to_string(dir.join("series.pvd")).unwrap_or_default();
         let frames = old
@@ -126,19 +126,19 @@ fn points(world: &World) -> Vec<f64> {
 }
 
 /// Vectors of the plane as VTK's three components.
-fn vectors(v: impl Iterator<Item = Vec2>) -> Vec<f64> {
+fn vectors(v: impl Iterator<Item = Vector>) -> Vec<f64> {
     v.flat_map(|v| [v.x, v.y, 0.0]).collect()
 }
 
 /// Grains and membrane discs as vertices: `radius`, `velocity`, `spin`, `displacement` since
 /// bonding (zero for membrane discs) and `membrane` (1 for a membrane disc).
-fn discs(world: &World, reference: &[Vec2]) -> PolyDataPiece {
+fn discs(world: &World, reference: &[Vector]) -> PolyDataPiece {
     let discs = &world.discs.discs;
     let n = discs.len() as u64;
     let displacement = discs
         .iter()
         .enumerate()
-        .map(|(k, d)| reference.get(k).map_or(Vec2::zeros(), |r| d.pos - r));
+        .map(|(k, d)| reference.get(k).map_or(Vector::zeros(), |r| d.pos - r));
     let membrane: Vec<u8> = (0..discs.len())
         .map(|k| u8::from(k >= world.discs.grains))
         .collect();

@@ -3,7 +3,7 @@
 //! platens' friction; and the test's contact law on every record.
 
 use super::settings::{pair_kinds, test_step_params};
-use crate::math::Vec2;
+use crate::math::Vector;
 use crate::params::{AxialLinks, LateralParams, Params, TestKind};
 use crate::specimen::bonds;
 use crate::step::StepPipeline;
@@ -91,7 +91,7 @@ fn attach_membrane(
         let first = world.discs.len();
         let fractions: Vec<f64> = (0..count).map(|k| k as f64 / (count - 1) as f64).collect();
         for &s in &fractions {
-            let pos = Vec2::new(x, bottom + s * (top - bottom));
+            let pos = Vector::new(x, bottom + s * (top - bottom));
             world.discs.discs.push(Disc::new(pos, radius, density));
         }
         let links = match axial {

@@ -6,7 +6,7 @@
 use super::estimate::Estimate;
 use super::{Lateral, Limits, Particles, Porosity2d, Scene, Stiffness};
 use crate::error::{Error, Result};
-use crate::math::Vec2;
+use crate::math::Vector;
 use crate::params::*;
 use crate::specimen::porosity;
 use crate::units::{KPA, MM, WATER_DENSITY};
@@ -759,7 +759,7 @@ fn resources(check: &Checker, p: &Params, limits: &Limits) -> Result<()> {
 
 /// Reads `x_m,y_m,radius_m` rows, each with its line; every disc must lie inside the box, give
 /// or take less than half its radius of overlap with a wall.
-fn read_particles(file: &Path, width: f64, height: f64) -> Result<Vec<(Vec2, f64, usize)>> {
+fn read_particles(file: &Path, width: f64, height: f64) -> Result<Vec<(Vector, f64, usize)>> {
     let text = super::read_text(file, MAX_PARTICLE_FILE_BYTES)?;
     let bad = |line: usize, reason: String| Error::CsvFile {
         path: file.to_path_buf(),
@@ -805,7 +805,7 @@ fn read_particles(file: &Path, width: f64, height: f64) -> Result<Vec<(Vec2, f64
                 ),
             ));
         }
-        discs.push((Vec2::new(x, y), r, k + 1));
+        discs.push((Vector::new(x, y), r, k + 1));
     }
     if discs.is_empty() {
         return Err(bad(1, "no particles".into()));
@@ -816,7 +816,7 @@ fn read_particles(file: &Path, width: f64, height: f64) -> Result<Vec<(Vec2, f64
 /// Refuses what the first step would: two discs of `file` overlapping by more than
 /// `max_ratio` of the smaller radius (`numerics.max_overlap_ratio`). A sweep along x over the
 /// discs sorted by it finds every such pair.
-fn refuse_overlaps(file: &Path, discs: &[(Vec2, f64, usize)], max_ratio: f64) -> Result<()> {
+fn refuse_overlaps(file: &Path, discs: &[(Vector, f64, usize)], max_ratio: f64) -> Result<()> {
     let mut order: Vec<usize> = (0..discs.len()).collect();
     order.sort_by(|&a, &b| discs[a].0.x.total_cmp(&discs[b].0.x));
     let r_max = discs.iter().map(|d| d.1).fold(0.0, f64::max);

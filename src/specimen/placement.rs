@@ -1,7 +1,7 @@
 //! Seeded random placement of non-overlapping discs in a box.
 
 use crate::error::{Error, Result};
-use crate::math::Vec2;
+use crate::math::Vector;
 use rand::Rng;
 
 /// Attempts per disc before giving up.
@@ -9,7 +9,7 @@ const ATTEMPTS: usize = 10_000;
 
 /// Places discs of the given radii (largest first) at random, non-overlapping, inside
 /// `[0, width] × [0, height]`. Returns centres in the order of `radii`.
-pub fn place(radii: &[f64], width: f64, height: f64, rng: &mut impl Rng) -> Result<Vec<Vec2>> {
+pub fn place(radii: &[f64], width: f64, height: f64, rng: &mut impl Rng) -> Result<Vec<Vector>> {
     let r_max = radii.iter().copied().fold(0.0, f64::max);
     // At least a disc's diameter, so that a disc's neighbours lie in the 3 × 3 cells around
     // it; at least the area per disc, so that a loose box does not allocate empty cells.
@@ -28,7 +28,7 @@ pub fn place(radii: &[f64], width: f64, height: f64, rng: &mut impl Rng) -> Resu
     }
     let (nx, ny) = (cols as usize, rows as usize);
     let mut grid: Vec<Vec<usize>> = vec![Vec::new(); nx * ny];
-    let cell_of = |p: Vec2| {
+    let cell_of = |p: Vector| {
         (
             ((p.x / cell) as usize).min(nx - 1),
             ((p.y / cell) as usize).min(ny - 1),
@@ -36,7 +36,7 @@ pub fn place(radii: &[f64], width: f64, height: f64, rng: &mut impl Rng) -> Resu
     };
     let mut order: Vec<usize> = (0..radii.len()).collect();
     order.sort_by(|&a, &b| radii[b].total_cmp(&radii[a]));
-    let mut centres = vec![Vec2::zeros(); radii.len()];
+    let mut centres = vec![Vector::zeros(); radii.len()];
     for &k in &order {
         let r = radii[k];
         if 2.0 * r > width || 2.0 * r > height {
@@ -46,7 +46,7 @@ pub fn place(radii: &[f64], width: f64, height: f64, rng: &mut impl Rng) -> Resu
         }
         let mut placed = false;
         for _ in 0..ATTEMPTS {
-            let p = Vec2::new(
+            let p = Vector::new(
                 r + (width - 2.0 * r) * rng.random::<f64>(),
                 r + (height - 2.0 * r) * rng.random::<f64>(),
             );

@@ -8,7 +8,7 @@
 use super::geometry::{self, ContactGeometry};
 use super::law::{self, ContactForce};
 use super::{CHUNK, worth_splitting};
-use crate::math::{Vec2, perp};
+use crate::math::{AngVector, Tangent, Vector, from_tangential, moment_of};
 use crate::world::Wrench;
 use crate::world::contacts::{BondCounts, Contact, ContactTable, Pair, WallId};
 use crate::world::discs::Disc;
@@ -18,9 +18,9 @@ use rayon::prelude::*;
 /// What one contact puts on its discs: `force` on B (its opposite on A) and each torque.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct PairForce {
-    force: Vec2,
-    torque_a: f64,
-    torque_b: f64,
+    force: Vector,
+    torque_a: AngVector,
+    torque_b: AngVector,
 }
 
 impl PairForce {
@@ -516,14 +516,16 @@ unsafe fn evaluate<const SUB_MODELS: bool>(
 /// `−M_r` (a contact of a law without it has none).
 #[inline(always)]
 pub fn pair_force<const ROLLING: bool>(g: &ContactGeometry, f: &ContactForce) -> Option<PairForce> {
-    (f.normal != 0.0 || f.shear != 0.0).then(|| {
-        let (mut torque_a, mut torque_b) = (g.arm_a * f.shear, g.arm_b * f.shear);
+    (f.normal != 0.0 || f.shear != nalgebra::zero::<Tangent>()).then(|| {
+        // Each body turns by the moment of the shear force at its lever arm, n × F_s.
+        let lever = moment_of(f.shear, g.normal);
+        let (mut torque_a, mut torque_b) = (g.arm_a * lever, g.arm_b * lever);
         if ROLLING {
             torque_a += f.moment;
             torque_b -= f.moment;
         }
         PairForce {
-            force: g.normal * f.normal + perp(g.normal) * f.shear,
+            force: g.normal * f.normal + from_tangential(f.shear, g.normal),
             torque_a,
             torque_b,
         }
@@ -540,7 +542,7 @@ pub fn wall_pass(
     step: u64,
 ) {
     for w in &mut walls.walls {
-        w.force = Vec2::zeros();
+        w.force = Vector::zeros();
         w.stiffness = 0.0;
         w.damping = 0.0;
     }

@@ -1,28 +1,49 @@
 //! Contact geometry: overlap, normal and relative velocity, computed once per contact.
 
-use crate::math::{Vec2, from_glam, perp, to_glam};
+use crate::math::{AngVector, Tangent, Vector, spin_velocity, tangential};
 use crate::world::discs::Disc;
-use crate::world::walls::Wall;
-use parry2d_f64::math::Pose;
-use parry2d_f64::shape::{Ball, Cuboid};
+#[cfg(feature = "dim2")]
+pub use walls::{wall_disc, wall_query};
 
 /// Kinematics of one contact between body A and body B (SPEC §2).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ContactGeometry {
     /// Unit normal from A to B.
-    pub normal: Vec2,
+    pub normal: Vector,
     /// Overlap `U_n` \[m\], positive in compression, negative for a gap.
     pub overlap: f64,
     /// Closing speed along the normal [m/s], positive when approaching.
     pub closing_speed: f64,
-    /// Sliding speed of B relative to A along the tangent `perp(normal)` [m/s].
-    pub sliding_speed: f64,
+    /// Sliding velocity of B relative to A [m/s], along the tangent `perp(normal)` (in 3D
+    /// in the tangent plane).
+    pub sliding: Tangent,
     /// Lever arm of the contact point from A's centre \[m\] (0 for a wall).
     pub arm_a: f64,
     /// Lever arm of the contact point from B's centre \[m\].
     pub arm_b: f64,
     /// Relative spin `ω_B − ω_A` [rad/s] (a wall does not turn).
-    pub spin: f64,
+    pub spin: AngVector,
+    /// The contact frame's spin about the normal, `(ω_A + ω_B)/2 · n` [rad/s], which turns
+    /// the shear force with the bodies (3D; in 2D the tangent is always `perp(n)`).
+    #[cfg(feature = "dim3")]
+    pub twist: f64,
+}
+
+impl ContactGeometry {
+    /// The tangential history `s` of the last step (a shear force, a rolling moment) carried
+    /// with the contact frame over the step `dt`: in 3D into the new tangent plane and turned
+    /// by the twist ([`math::carried`](crate::math)); in 2D `s` itself, a component along the
+    /// tangent `perp(n)` that turns with `n`.
+    #[inline(always)]
+    pub fn carry(&self, s: Tangent, dt: f64) -> Tangent {
+        #[cfg(feature = "dim3")]
+        return crate::math::carried(s, self.normal, self.twist * dt);
+        #[cfg(feature = "dim2")]
+        {
+            let _ = dt;
+            s
+        }
+    }
 }
 
 /// How far apart two discs' centres are: the first part of their geometry, enough to tell a
@@ -30,7 +51,7 @@ pub struct ContactGeometry {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Separation {
     /// From A's centre to B's [m].
-    offset: Vec2,
+    offset: Vector,
     /// Centre distance [m].
     distance: f64,
     /// Overlap `U_n` \[m\], positive in compression, negative for a gap.
@@ -56,19 +77,20 @@ impl Separation {
     #[inline]
     pub fn geometry(&self, a: &Disc, b: &Disc) -> ContactGeometry {
         let normal = self.offset / self.distance;
-        let t = perp(normal);
         let overlap = self.overlap;
         let (arm_a, arm_b) = (a.radius - 0.5 * overlap, b.radius - 0.5 * overlap);
-        // v_B + ω_B × (−arm_B n) − (v_A + ω_A × (arm_A n)); ω × (r n) = ω r perp(n) in 2D.
-        let rel = b.vel - a.vel - t * (b.omega * arm_b + a.omega * arm_a);
+        // v_B + ω_B × (−arm_B n) − (v_A + ω_A × (arm_A n)).
+        let rel = b.vel - a.vel - spin_velocity(b.omega * arm_b + a.omega * arm_a, normal);
         ContactGeometry {
             normal,
             overlap,
             closing_speed: -rel.dot(&normal),
-            sliding_speed: rel.dot(&t),
+            sliding: tangential(rel, normal),
             arm_a,
             arm_b,
             spin: b.omega - a.omega,
+            #[cfg(feature = "dim3")]
+            twist: 0.5 * (a.omega + b.omega).dot(&normal),
         }
     }
 }
@@ -79,39 +101,45 @@ pub fn disc_disc(a: &Disc, b: &Disc) -> ContactGeometry {
     separation(a, b).geometry(a, b)
 }
 
-/// Wall–disc geometry from parry's contact query, or `None` when they do not touch.
-#[inline]
-pub fn wall_disc(wall: &Wall, disc: &Disc) -> Option<ContactGeometry> {
-    let c = wall_query(wall, disc, 0.0)?;
-    let normal = from_glam(c.normal1);
-    let t = perp(normal);
-    let arm = disc.radius + 0.5 * c.dist; // mid-overlap, as for two discs
-    let rel = disc.vel - t * (disc.omega * arm) - wall.velocity;
-    Some(ContactGeometry {
-        normal,
-        overlap: -c.dist,
-        closing_speed: -rel.dot(&normal),
-        sliding_speed: rel.dot(&t),
-        arm_a: 0.0,
-        arm_b: arm,
-        spin: disc.omega,
-    })
-}
+/// The walls' side of the geometry (the 2D build's box; docs/dimensions.md).
+#[cfg(feature = "dim2")]
+mod walls {
+    use super::ContactGeometry;
+    use crate::math::{from_glam, spin_velocity, tangential, to_glam};
+    use crate::world::discs::Disc;
+    use crate::world::walls::Wall;
+    use parry::math::Pose;
+    use parry::shape::{Ball, Cuboid};
 
-/// parry's cuboid–ball contact query within `prediction` \[m\] of touching, in the world frame
-/// (walls are not rotated). The typed query, not the `dyn Shape` dispatcher: the dispatcher's
-/// downcasts cost more than the whole disc–disc law.
-#[inline]
-pub fn wall_query(
-    wall: &Wall,
-    disc: &Disc,
-    prediction: f64,
-) -> Option<parry2d_f64::query::Contact> {
-    let relative = Pose::from_translation(to_glam(disc.pos - wall.centre));
-    parry2d_f64::query::details::contact_convex_polyhedron_ball(
-        &relative,
-        &Cuboid::new(to_glam(wall.half_extents)),
-        &Ball::new(disc.radius),
-        prediction,
-    )
+    /// Wall–disc geometry from parry's contact query, or `None` when they do not touch.
+    #[inline]
+    pub fn wall_disc(wall: &Wall, disc: &Disc) -> Option<ContactGeometry> {
+        let c = wall_query(wall, disc, 0.0)?;
+        let normal = from_glam(c.normal1);
+        let arm = disc.radius + 0.5 * c.dist; // mid-overlap, as for two discs
+        let rel = disc.vel - spin_velocity(disc.omega * arm, normal) - wall.velocity;
+        Some(ContactGeometry {
+            normal,
+            overlap: -c.dist,
+            closing_speed: -rel.dot(&normal),
+            sliding: tangential(rel, normal),
+            arm_a: 0.0,
+            arm_b: arm,
+            spin: disc.omega,
+        })
+    }
+
+    /// parry's cuboid–ball contact query within `prediction` \[m\] of touching, in the world frame
+    /// (walls are not rotated). The typed query, not the `dyn Shape` dispatcher: the dispatcher's
+    /// downcasts cost more than the whole disc–disc law.
+    #[inline]
+    pub fn wall_query(wall: &Wall, disc: &Disc, prediction: f64) -> Option<parry::query::Contact> {
+        let relative = Pose::from_translation(to_glam(disc.pos - wall.centre));
+        parry::query::details::contact_convex_polyhedron_ball(
+            &relative,
+            &Cuboid::new(to_glam(wall.half_extents)),
+            &Ball::new(disc.radius),
+            prediction,
+        )
+    }
 }

@@ -1,7 +1,7 @@
 //! Explicit central-difference integration with PFC local damping (SPEC §5).
 
 use super::{CHUNK, worth_splitting};
-use crate::math::Vec2;
+use crate::math::Vector;
 use crate::world::discs::Disc;
 use crate::world::membrane::Membrane;
 use crate::world::walls::{WallRole, WallSet};
@@ -32,7 +32,7 @@ pub fn grains(
     rotation: bool,
     verlet: &mut VerletState,
 ) -> Option<usize> {
-    let chunk = |((ds, ws), refs): ((&mut [Disc], &[Wrench]), &[Vec2])| {
+    let chunk = |((ds, ws), refs): ((&mut [Disc], &[Wrench]), &[Vector])| {
         advance(ds, ws, refs, alpha, dt, rotation)
     };
     let refs = &verlet.disc_ref[..discs.len()];
@@ -91,7 +91,7 @@ impl Motion {
 fn advance(
     discs: &mut [Disc],
     forces: &[Wrench],
-    refs: &[Vec2],
+    refs: &[Vector],
     alpha: f64,
     dt: f64,
     rotation: bool,
@@ -100,7 +100,7 @@ fn advance(
     let mut check = 0.0;
     let mut too_fast = false;
     for ((d, w), reference) in discs.iter_mut().zip(forces).zip(refs) {
-        let f = Vec2::new(
+        let f = Vector::new(
             damped(w.force.x, d.vel.x, alpha),
             damped(w.force.y, d.vel.y, alpha),
         );

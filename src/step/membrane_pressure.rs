@@ -3,7 +3,7 @@
 
 use super::forces::pair_force;
 use super::{geometry, law};
-use crate::math::Vec2;
+use crate::math::Vector;
 use crate::params::THICKNESS;
 use crate::world::Wrench;
 use crate::world::discs::Disc;
@@ -80,7 +80,7 @@ fn carrying(
     for (k, link) in (first..).zip(chain.links.iter_mut()) {
         let (a, b) = (&discs[k], &discs[k + 1]);
         let d = b.pos - a.pos;
-        let push = Vec2::new(-d.y, d.x) * (0.5 * p * side);
+        let push = Vector::new(-d.y, d.x) * (0.5 * p * side);
         forces[k].force += push;
         forces[k + 1].force += push;
         let g = geometry::disc_disc(a, b);

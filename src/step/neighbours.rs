@@ -19,8 +19,8 @@ use crate::step::geometry;
 use crate::step::law::pairing::{self, Bodies, PairKinds};
 use crate::world::World;
 use crate::world::contacts::{DiscId, Pair, WallId};
-use rapier2d_f64::dynamics::{IntegrationParameters, RigidBodySet};
-use rapier2d_f64::geometry::{
+use rapier::dynamics::{IntegrationParameters, RigidBodySet};
+use rapier::geometry::{
     ActiveCollisionTypes, BroadPhaseBvh, BroadPhasePairEvent, ColliderBuilder, ColliderHandle,
     ColliderSet, SharedShape,
 };

@@ -1,6 +1,6 @@
 //! Wall drives: prescribed platen velocities and PFC-style stress servos (SPEC §3).
 
-use crate::math::Vec2;
+use crate::math::Vector;
 use crate::params::{ServoParams, THICKNESS};
 use crate::world::walls::WallRole;
 use crate::world::{LateralDrive, PlatenDrive, World};
@@ -49,7 +49,7 @@ pub fn drive(world: &mut World, servo: &ServoParams, dt: f64) {
         wall.velocity = if wall.active {
             wall.inward_normal() * speed
         } else {
-            Vec2::zeros()
+            Vector::zeros()
         };
     }
 }

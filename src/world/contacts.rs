@@ -3,6 +3,7 @@
 //! two arrays of one [`ContactTable`], so that a pass changes the records while the pairs,
 //! which its cut and its reads rely on, stay as the table built them.
 
+use crate::math::{AngVector, Tangent};
 use serde::{Deserialize, Serialize};
 use std::fmt;
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -136,8 +137,9 @@ pub struct Contact {
     pub cs: f64,
     /// Elastic normal force of the last step \[N\] (positive in compression).
     pub force_n: f64,
-    /// Shear force along the tangent `perp(n)` \[N\], the incremental history.
-    pub force_s: f64,
+    /// Shear force \[N\] along the tangent `perp(n)` (in 3D a vector in the tangent
+    /// plane), the incremental history.
+    pub force_s: Tangent,
     /// Bond state.
     pub bond: Bond,
     /// Rolling stiffness `k_r` [N m/rad] (0: free rolling).
@@ -145,7 +147,7 @@ pub struct Contact {
     /// Rolling limit per unit normal force, `μ_r R̄` \[m\].
     pub roll_arm: f64,
     /// Rolling moment on B \[N m\] (its opposite on A), the incremental history.
-    pub moment: f64,
+    pub moment: AngVector,
 }
 
 impl Contact {
@@ -159,11 +161,11 @@ impl Contact {
             cn,
             cs,
             force_n: 0.0,
-            force_s: 0.0,
+            force_s: nalgebra::zero(),
             bond: Bond::None,
             kr: 0.0,
             roll_arm: 0.0,
-            moment: 0.0,
+            moment: nalgebra::zero(),
         }
     }
 

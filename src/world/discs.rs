@@ -1,40 +1,41 @@
 //! The disc set: grains first, then membrane discs, in one flat array indexed by disc number
 //! (discs are never removed mid-run).
 
-use crate::math::Vec2;
+use crate::math::{self, AngVector, Vector};
 use serde::{Deserialize, Serialize};
 
 /// State of one disc of unit thickness (SPEC §1).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Disc {
     /// Centre \[m\].
-    pub pos: Vec2,
+    pub pos: Vector,
     /// Velocity [m/s].
-    pub vel: Vec2,
-    /// Rotation angle \[rad\].
-    pub angle: f64,
+    pub vel: Vector,
+    /// Rotation \[rad\]: the angle in 2D, the integrated spin vector in 3D.
+    pub angle: AngVector,
     /// Angular velocity [rad/s].
-    pub omega: f64,
+    pub omega: AngVector,
     /// Radius \[m\].
     pub radius: f64,
     /// Inertial mass \[kg\] (after density scaling).
     pub mass: f64,
-    /// Moment of inertia `m R² / 2` [kg m²] (after density scaling).
+    /// Moment of inertia `m R² / 2` (a disc; `2 m R² / 5` for a sphere) [kg m²] (after
+    /// density scaling).
     pub inertia: f64,
 }
 
 impl Disc {
-    /// A disc at rest with mass `ρ π R² t`.
-    pub fn new(pos: Vec2, radius: f64, density: f64) -> Self {
-        let mass = density * std::f64::consts::PI * radius * radius * crate::params::THICKNESS;
+    /// A disc at rest with mass `ρ π R² t` (a sphere's `ρ 4/3 π R³` in 3D).
+    pub fn new(pos: Vector, radius: f64, density: f64) -> Self {
+        let mass = math::grain_mass(density, radius);
         Disc {
             pos,
-            vel: Vec2::zeros(),
-            angle: 0.0,
-            omega: 0.0,
+            vel: Vector::zeros(),
+            angle: nalgebra::zero(),
+            omega: nalgebra::zero(),
             radius,
             mass,
-            inertia: 0.5 * mass * radius * radius,
+            inertia: math::INERTIA_FACTOR * mass * radius * radius,
         }
     }
 }

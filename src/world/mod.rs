@@ -8,7 +8,7 @@ pub mod discs;
 pub mod membrane;
 pub mod walls;
 
-use crate::math::Vec2;
+use crate::math::{AngVector, Vector};
 use crate::params::THICKNESS;
 use contacts::{BondCounts, Contact, ContactTable, DiscId, WallId};
 use discs::DiscSet;
@@ -21,9 +21,9 @@ use walls::{WallRole, WallSet};
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct Wrench {
     /// Force \[N\].
-    pub force: Vec2,
+    pub force: Vector,
     /// Torque [N m].
-    pub torque: f64,
+    pub torque: AngVector,
 }
 
 /// Simulated time.
@@ -86,11 +86,11 @@ pub struct Control {
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct VerletState {
     /// Disc centres at the last refresh.
-    pub disc_ref: Vec<Vec2>,
+    pub disc_ref: Vec<Vector>,
     /// Disc radii at the last refresh.
     pub radius_ref: Vec<f64>,
     /// Wall centres at the last refresh.
-    pub wall_ref: Vec<Vec2>,
+    pub wall_ref: Vec<Vector>,
     /// Largest disc displacement since the last refresh \[m\].
     pub max_disc_move: f64,
     /// Largest radius growth since the last refresh \[m\] (generation only).
@@ -199,10 +199,10 @@ impl World {
         };
         let inner = |c: &membrane::Chain, k: usize| {
             let p = self.discs.discs[k].pos;
-            Vec2::new(p.x - c.side * m.radius, p.y)
+            Vector::new(p.x - c.side * m.radius, p.y)
         };
         let [left, right] = &m.chains;
-        let ring: Vec<Vec2> = left
+        let ring: Vec<Vector> = left
             .discs()
             .map(|k| inner(left, k))
             .chain(right.discs().rev().map(|k| inner(right, k)))

@@ -1,6 +1,6 @@
 //! Rigid walls: the two platens and, when present, two lateral walls, as cuboids.
 
-use crate::math::Vec2;
+use crate::math::Vector;
 use serde::{Deserialize, Serialize};
 
 /// Which side of the specimen a wall bounds.
@@ -22,17 +22,17 @@ pub struct Wall {
     /// Its side.
     pub role: WallRole,
     /// Centre of the cuboid \[m\].
-    pub centre: Vec2,
+    pub centre: Vector,
     /// Half extents of the cuboid \[m\].
-    pub half_extents: Vec2,
+    pub half_extents: Vector,
     /// Velocity [m/s].
-    pub velocity: Vec2,
+    pub velocity: Vector,
     /// Grain–wall friction coefficient.
     pub friction: f64,
     /// Whether grains interact with it (lateral walls are retired when the membrane goes on).
     pub active: bool,
     /// Force exerted by the grains on the wall in the last step \[N\].
-    pub force: Vec2,
+    pub force: Vector,
     /// Sum of the normal stiffnesses of its contacts in the last step [N/m] (servo gain).
     pub stiffness: f64,
     /// Sum of the normal dashpot coefficients of its contacts in the last step [N s/m]
@@ -42,12 +42,12 @@ pub struct Wall {
 
 impl Wall {
     /// Unit normal of the inner face, pointing into the specimen.
-    pub fn inward_normal(&self) -> Vec2 {
+    pub fn inward_normal(&self) -> Vector {
         match self.role {
-            WallRole::Bottom => Vec2::new(0.0, 1.0),
-            WallRole::Top => Vec2::new(0.0, -1.0),
-            WallRole::Left => Vec2::new(1.0, 0.0),
-            WallRole::Right => Vec2::new(-1.0, 0.0),
+            WallRole::Bottom => Vector::new(0.0, 1.0),
+            WallRole::Top => Vector::new(0.0, -1.0),
+            WallRole::Left => Vector::new(1.0, 0.0),
+            WallRole::Right => Vector::new(-1.0, 0.0),
         }
     }
 
@@ -76,25 +76,29 @@ impl WallSet {
     /// thick and extends well beyond the box so bulging grains stay on it.
     pub fn rigid_box(width: f64, height: f64, thickness: f64) -> Self {
         let h = 0.5 * thickness;
-        let wall = |role, centre: Vec2, half_extents: Vec2| Wall {
+        let wall = |role, centre: Vector, half_extents: Vector| Wall {
             role,
             centre,
             half_extents,
-            velocity: Vec2::zeros(),
+            velocity: Vector::zeros(),
             friction: 0.0,
             active: true,
-            force: Vec2::zeros(),
+            force: Vector::zeros(),
             stiffness: 0.0,
             damping: 0.0,
         };
-        let platen = Vec2::new(2.0 * width, h);
-        let lateral = Vec2::new(h, 2.0 * height);
+        let platen = Vector::new(2.0 * width, h);
+        let lateral = Vector::new(h, 2.0 * height);
         WallSet {
             walls: vec![
-                wall(WallRole::Bottom, Vec2::new(0.5 * width, -h), platen),
-                wall(WallRole::Top, Vec2::new(0.5 * width, height + h), platen),
-                wall(WallRole::Left, Vec2::new(-h, 0.5 * height), lateral),
-                wall(WallRole::Right, Vec2::new(width + h, 0.5 * height), lateral),
+                wall(WallRole::Bottom, Vector::new(0.5 * width, -h), platen),
+                wall(WallRole::Top, Vector::new(0.5 * width, height + h), platen),
+                wall(WallRole::Left, Vector::new(-h, 0.5 * height), lateral),
+                wall(
+                    WallRole::Right,
+                    Vector::new(width + h, 0.5 * height),
+                    lateral,
+                ),
             ],
         }
     }

@@ -43,11 +43,11 @@ pub fn reference(name: &str) -> Vec<Vec<f64>> {
 /// Two equal discs of radius `r` [m], 1 µm apart along x in the middle of a 10 × 20 mm box,
 /// closing at `speed` [m/s] each.
 pub fn head_on_pair(r: f64, speed: f64) -> loess_dem::world::World {
-    use loess_dem::math::Vec2;
+    use loess_dem::math::Vector;
     use loess_dem::world::discs::{Disc, DiscSet};
     use rand::SeedableRng;
-    let mut a = Disc::new(Vec2::new(4.0e-3, 10.0e-3), r, 2716.0);
-    let mut b = Disc::new(Vec2::new(4.0e-3 + 2.0 * r + 1.0e-6, 10.0e-3), r, 2716.0);
+    let mut a = Disc::new(Vector::new(4.0e-3, 10.0e-3), r, 2716.0);
+    let mut b = Disc::new(Vector::new(4.0e-3 + 2.0 * r + 1.0e-6, 10.0e-3), r, 2716.0);
     a.vel.x = speed;
     b.vel.x = -speed;
     loess_dem::world::World::new(

@@ -2,7 +2,7 @@
 //! symplectic, so the total energy oscillates but does not drift; with damping it only falls.
 
 use crate::common;
-use loess_dem::math::Vec2;
+use loess_dem::math::Vector;
 use loess_dem::protocol::step_params;
 use loess_dem::step::{StepPipeline, law, law::linear};
 use loess_dem::world::World;
@@ -24,16 +24,16 @@ fn lattice(local_damping: f64) -> (World, StepPipeline, loess_dem::step::StepPar
         for col in 0..10 {
             let x = 5e-3 + (2 * col + row % 2) as f64 * r;
             let y = 5e-3 + row as f64 * r * 3f64.sqrt();
-            let mut d = Disc::new(Vec2::new(x, y), r, 2716.0);
-            d.vel = Vec2::new(rng.random::<f64>() - 0.5, rng.random::<f64>() - 0.5) * 1e-3;
+            let mut d = Disc::new(Vector::new(x, y), r, 2716.0);
+            d.vel = Vector::new(rng.random::<f64>() - 0.5, rng.random::<f64>() - 0.5) * 1e-3;
             discs.push(d);
         }
     }
     // No net momentum nor angular momentum: internal forces cannot take the energy of a rigid
     // motion out, damped or not.
     let n = discs.len() as f64;
-    let mean = discs.iter().map(|d| d.vel).sum::<Vec2>() / n;
-    let centre = discs.iter().map(|d| d.pos).sum::<Vec2>() / n;
+    let mean = discs.iter().map(|d| d.vel).sum::<Vector>() / n;
+    let centre = discs.iter().map(|d| d.pos).sum::<Vector>() / n;
     discs.iter_mut().for_each(|d| d.vel -= mean);
     let spin: f64 = discs
         .iter()

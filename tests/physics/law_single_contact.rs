@@ -3,7 +3,7 @@
 
 use crate::common;
 
-use loess_dem::math::Vec2;
+use loess_dem::math::Vector;
 use loess_dem::params::{ContactLaw, StiffnessModel};
 use loess_dem::step::geometry;
 use loess_dem::step::law::{self, linear};
@@ -30,8 +30,8 @@ fn law() -> ContactLaw {
 
 /// Two discs with centres `gap + RA + RB` apart along x (negative gap = overlap).
 fn pair(gap: f64) -> (Disc, Disc) {
-    let a = Disc::new(Vec2::zeros(), RA, 2716.0);
-    let b = Disc::new(Vec2::new(RA + RB + gap, 0.0), RB, 2716.0);
+    let a = Disc::new(Vector::zeros(), RA, 2716.0);
+    let b = Disc::new(Vector::new(RA + RB + gap, 0.0), RB, 2716.0);
     (a, b)
 }
 
@@ -121,7 +121,7 @@ fn bonded_pair_breaks_in_shear_at_cb_shears_times_area_then_obeys_coulomb() {
     let mut c = common::grain_contact(&law(), &a, &b);
     bonded(&mut c);
     // Slide A along −y, i.e. B along +t relative to A, 0.1 % of the strength per step.
-    a.vel = Vec2::new(0.0, -1e-3 * strength / (c.ks * DT));
+    a.vel = Vector::new(0.0, -1e-3 * strength / (c.ks * DT));
     let mut max_shear: f64 = 0.0;
     for _ in 0..100_000 {
         let f = law::evaluate(&mut c, &geometry::disc_disc(&a, &b), DT, 0);
@@ -154,7 +154,7 @@ fn unbonded_pair_slides_at_fric_times_normal_force() {
     let (mut a, b) = pair(-overlap);
     let mut c = common::grain_contact(&law(), &a, &b);
     // 20,000 steps of ks·v·dt slide 2 mm·s⁻¹·2 ms: far past the slip limit.
-    a.vel = Vec2::new(0.0, 1e-2);
+    a.vel = Vector::new(0.0, 1e-2);
     let mut last = law::ContactForce::default();
     for _ in 0..20_000 {
         last = law::evaluate(&mut c, &geometry::disc_disc(&a, &b), DT, 0);

@@ -4,7 +4,7 @@
 
 use crate::common;
 
-use loess_dem::math::Vec2;
+use loess_dem::math::Vector;
 use loess_dem::params::{ContactLaw, Rolling, StiffnessModel, StrengthScatter};
 use loess_dem::step::law::contact_bond::strengths;
 use loess_dem::step::law::{self, linear, rolling, strength_scatter};
@@ -32,8 +32,8 @@ fn law() -> ContactLaw {
 
 /// Two discs of radii `ra`, `rb` overlapping by `overlap` along x.
 fn pair(ra: f64, rb: f64, overlap: f64) -> (Disc, Disc) {
-    let a = Disc::new(Vec2::zeros(), ra, DENSITY);
-    let b = Disc::new(Vec2::new(ra + rb - overlap, 0.0), rb, DENSITY);
+    let a = Disc::new(Vector::zeros(), ra, DENSITY);
+    let b = Disc::new(Vector::new(ra + rb - overlap, 0.0), rb, DENSITY);
     (a, b)
 }
 
@@ -54,7 +54,7 @@ fn roll(
     (0..steps)
         .map(|_| {
             let g = geometry::disc_disc(a, b);
-            assert!(g.sliding_speed.abs() < 1e-12, "pure rolling: no sliding");
+            assert!(g.sliding.abs() < 1e-12, "pure rolling: no sliding");
             let f = law::evaluate(c, &g, DT, 0);
             theta += spin * DT;
             (theta, f.moment)
@@ -202,7 +202,7 @@ fn shear_to_failure(l: &ContactLaw, overlap: f64, expected: f64) -> (f64, BreakM
         j: DiscId(1),
     };
     c.bond = strengths(l, pair, a.radius, b.radius).intact(0.0);
-    a.vel = Vec2::new(0.0, -5e-4 * expected / (c.ks * DT));
+    a.vel = Vector::new(0.0, -5e-4 * expected / (c.ks * DT));
     let mut max_shear: f64 = 0.0;
     for _ in 0..100_000 {
         let f = law::evaluate(&mut c, &geometry::disc_disc(&a, &b), DT, 0);

@@ -2,7 +2,7 @@
 //! across a gap, and results that do not depend on the skin.
 
 use crate::common;
-use loess_dem::math::Vec2;
+use loess_dem::math::Vector;
 use loess_dem::params::{ContactLaw, StiffnessModel};
 use loess_dem::step::{geometry, law, neighbours};
 use loess_dem::world::contacts::Bond;
@@ -38,13 +38,13 @@ fn a_pair_bonded_across_a_gap_spinning_rigidly_has_no_shear() {
         1e12,
     );
     let (r, gap, omega) = (0.5e-3, 0.1 * 0.5e-3, 100.0);
-    let mut a = Disc::new(Vec2::zeros(), r, 2716.0);
-    let mut b = Disc::new(Vec2::new(2.0 * r + gap, 0.0), r, 2716.0);
+    let mut a = Disc::new(Vector::zeros(), r, 2716.0);
+    let mut b = Disc::new(Vector::new(2.0 * r + gap, 0.0), r, 2716.0);
     // Rigid rotation about the midpoint: v = ω × (x − centre), every disc spinning at ω.
-    let centre = Vec2::new(r + 0.5 * gap, 0.0);
+    let centre = Vector::new(r + 0.5 * gap, 0.0);
     for d in [&mut a, &mut b] {
         let x = d.pos - centre;
-        d.vel = Vec2::new(-omega * x.y, omega * x.x);
+        d.vel = Vector::new(-omega * x.y, omega * x.x);
         d.omega = omega;
     }
     let mut c = common::grain_contact(&law, &a, &b);
@@ -55,11 +55,7 @@ fn a_pair_bonded_across_a_gap_spinning_rigidly_has_no_shear() {
         friction: 0.0,
     };
     let g = geometry::disc_disc(&a, &b);
-    assert!(
-        g.sliding_speed.abs() < 1e-12 * omega * r,
-        "sliding {}",
-        g.sliding_speed
-    );
+    assert!(g.sliding.abs() < 1e-12 * omega * r, "sliding {}", g.sliding);
     assert!(
         (g.arm_a + g.arm_b - (2.0 * r + gap)).abs() < 1e-15,
         "the arms span the centres"

@@ -1,16 +1,17 @@
 //! Contact bonds: strengths as forces and the two failure tests (SPEC §2).
 
 use super::{linear, strength_scatter};
+use crate::math::{Tangent, Tangential};
 use crate::params::ContactLaw;
 use crate::world::contacts::{Bond, BreakMode, Pair};
 
 /// The failure a bond suffers under normal force `force_n` (negative in tension) and shear
 /// force `force_s`, if any: tension first (`−F_n ≥ F_t,max`), then shear (`|F_s| ≥ F_s,max`).
 #[inline]
-pub fn failure(force_n: f64, force_s: f64, tension: f64, shear: f64) -> Option<BreakMode> {
+pub fn failure(force_n: f64, force_s: Tangent, tension: f64, shear: f64) -> Option<BreakMode> {
     if -force_n >= tension {
         Some(BreakMode::Tension)
-    } else if force_s.abs() >= shear {
+    } else if force_s.magnitude() >= shear {
         Some(BreakMode::Shear)
     } else {
         None

@@ -4,13 +4,18 @@
 pub mod contact_bond;
 pub mod coulomb;
 pub mod linear;
+#[cfg(feature = "dim2")]
 pub mod pairing;
 pub mod rolling;
 pub mod strength_scatter;
 pub mod viscous;
 
-use crate::params::{ContactLaw, StiffnessModel, THICKNESS};
+use crate::math::{AngVector, Tangent, Tangential};
+use crate::params::ContactLaw;
+#[cfg(feature = "dim2")]
+use crate::params::{StiffnessModel, THICKNESS};
 use crate::step::geometry::ContactGeometry;
+#[cfg(feature = "dim2")]
 use crate::world::World;
 use crate::world::contacts::{Bond, BreakMode, Contact};
 
@@ -19,10 +24,10 @@ use crate::world::contacts::{Bond, BreakMode, Contact};
 pub struct ContactForce {
     /// Normal force, dashpot included \[N\].
     pub normal: f64,
-    /// Shear force along `perp(n)`, dashpot included \[N\].
-    pub shear: f64,
+    /// Shear force along `perp(n)` (in 3D in the tangent plane), dashpot included \[N\].
+    pub shear: Tangent,
     /// Rolling moment on B \[N m\] (its opposite on A).
-    pub moment: f64,
+    pub moment: AngVector,
     /// The bond failure that happened this step, if any.
     pub broke: Option<BreakMode>,
     /// The contact was born bonded this step ([`Bond::Ready`]).
@@ -78,6 +83,7 @@ pub fn pair_stiffness(law: &ContactLaw, ra: f64, rb: Option<f64>) -> Stiffness {
 
 /// The modulus of a bar of the law's springs \[Pa\], for the speed of its elastic waves:
 /// Emod, or `kn / t` for given stiffnesses.
+#[cfg(feature = "dim2")]
 pub fn bar_modulus(law: &ContactLaw) -> f64 {
     match law.stiffness {
         StiffnessModel::Deformability { emod, .. } => emod,
@@ -90,11 +96,14 @@ pub fn bar_modulus(law: &ContactLaw) -> f64 {
 /// stores none).
 pub fn elastic_energy(c: &Contact) -> f64 {
     let spring = |f: f64, k: f64| if k > 0.0 { f * f / (2.0 * k) } else { 0.0 };
-    spring(c.force_n, c.kn) + spring(c.force_s, c.ks) + spring(c.moment, c.kr)
+    spring(c.force_n, c.kn)
+        + spring(c.force_s.magnitude(), c.ks)
+        + spring(c.moment.magnitude(), c.kr)
 }
 
 /// Elastic energy stored in every contact of `world` \[J\] at the last step's forces, as
 /// [`elastic_energy`] counts it.
+#[cfg(feature = "dim2")]
 pub fn stored_energy(world: &World) -> f64 {
     (world.contacts.contacts().iter())
         .chain(world.wall_contacts.contacts())
@@ -114,8 +123,8 @@ pub fn carries_force(c: &Contact, overlap: f64) -> bool {
 #[inline(always)]
 pub fn release(c: &mut Contact) {
     c.force_n = 0.0;
-    c.force_s = 0.0;
-    c.moment = 0.0;
+    c.force_s = nalgebra::zero();
+    c.moment = nalgebra::zero();
 }
 
 /// Whether a contact under `law` may use a sub-model (rolling resistance or a Mohr–Coulomb
@@ -184,7 +193,7 @@ fn springs<const SUB_MODELS: bool>(
     dt: f64,
     step: u64,
 ) -> ContactForce {
-    let trial_shear = c.force_s - c.ks * g.sliding_speed * dt;
+    let trial_shear = g.carry(c.force_s, dt) - c.ks * g.sliding * dt;
     let Bond::Intact {
         gap0,
         tension,
@@ -206,7 +215,7 @@ fn springs<const SUB_MODELS: bool>(
             c.force_s = trial_shear;
             ContactForce {
                 normal: force_n + c.cn * g.closing_speed,
-                shear: trial_shear - c.cs * g.sliding_speed,
+                shear: trial_shear - c.cs * g.sliding,
                 ..ContactForce::default()
             }
         }
@@ -214,7 +223,7 @@ fn springs<const SUB_MODELS: bool>(
             c.bond = Bond::Broken { mode, step };
             let trial = match mode {
                 // Tensile failure zeroes both forces.
-                BreakMode::Tension => 0.0,
+                BreakMode::Tension => nalgebra::zero(),
                 // Shear failure keeps the forces, now under the Coulomb limit.
                 BreakMode::Shear => trial_shear,
             };
@@ -228,7 +237,7 @@ fn springs<const SUB_MODELS: bool>(
 
 /// The plain linear law: no tension, Coulomb slip.
 #[inline(always)]
-fn unbonded(c: &mut Contact, g: &ContactGeometry, trial_shear: f64) -> ContactForce {
+fn unbonded(c: &mut Contact, g: &ContactGeometry, trial_shear: Tangent) -> ContactForce {
     if g.overlap <= 0.0 {
         release(c);
         return ContactForce::default();
@@ -243,7 +252,7 @@ fn unbonded(c: &mut Contact, g: &ContactGeometry, trial_shear: f64) -> ContactFo
         shear: if sliding {
             force_s
         } else {
-            force_s - c.cs * g.sliding_speed
+            force_s - c.cs * g.sliding
         },
         ..ContactForce::default()
     }

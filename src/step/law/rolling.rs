@@ -2,6 +2,7 @@
 //! spring on the relative rotation, capped like Coulomb friction.
 
 use super::coulomb;
+use crate::math::AngVector;
 use crate::params::Rolling;
 use crate::world::contacts::Contact;
 
@@ -27,7 +28,7 @@ pub fn arm(r: &Rolling, ra: f64, rb: f64) -> f64 {
 /// (`spin = ω_B − ω_A`): `M_r ← M_r − k_r Δθ`, capped at `μ_r R̄ F_n` with the contact's
 /// elastic normal force (none in tension or across a gap). Returns the moment on B.
 #[inline(always)]
-pub fn moment(c: &mut Contact, spin: f64, dt: f64) -> f64 {
+pub fn moment(c: &mut Contact, spin: AngVector, dt: f64) -> AngVector {
     let trial = c.moment - c.kr * spin * dt;
     c.moment = coulomb::slip(trial, c.force_n, c.roll_arm);
     c.moment

@@ -1,0 +1,110 @@
+//! The 3D build's vectors: spheres in space, turning about any axis.
+
+use super::Tangential;
+
+/// The number of dimensions of this build.
+pub const DIM: usize = 3;
+
+/// A 3D vector in metres (positions), m/s (velocities) or newtons (forces).
+pub type Vector = nalgebra::Vector3<f64>;
+
+/// A tangential quantity at a contact: a vector in the tangent plane.
+pub type Tangent = Vector;
+
+/// An angular quantity (spin, torque, rolling moment): an axial vector.
+pub type AngVector = Vector;
+
+/// The mass \[kg\] of a sphere of radius `r` and density `density`: `ρ 4/3 π R³`.
+#[inline]
+pub fn grain_mass(density: f64, r: f64) -> f64 {
+    density * (4.0 / 3.0) * std::f64::consts::PI * r * r * r
+}
+
+/// A grain's moment of inertia over `m R²`: `2/5` for a sphere.
+pub const INERTIA_FACTOR: f64 = 0.4;
+
+/// The cross-section \[m²\] of a bond of radius `r`: the disc `π R²` (PFC3D's
+/// deformability method).
+#[inline]
+pub fn bond_section(r: f64) -> f64 {
+    std::f64::consts::PI * r * r
+}
+
+/// `ω × n`: the velocity a spin `ω` gives a point at unit lever `n`.
+#[inline(always)]
+pub fn spin_velocity(omega: AngVector, n: Vector) -> Vector {
+    omega.cross(&n)
+}
+
+/// The tangential part of velocity `v` at a contact of unit normal `n`: `v − (v·n) n`.
+#[inline(always)]
+pub fn tangential(v: Vector, n: Vector) -> Tangent {
+    v - n * v.dot(&n)
+}
+
+/// The vector of the tangential quantity `s` at a contact of unit normal `n`: `s` itself.
+#[inline(always)]
+pub fn from_tangential(s: Tangent, _n: Vector) -> Vector {
+    s
+}
+
+/// `n × s`: the moment of the tangential force `s` about a point at unit lever `−n` (the
+/// torque on B is `−arm_B n × s`).
+#[inline(always)]
+pub fn moment_of(s: Tangent, n: Vector) -> AngVector {
+    n.cross(&s)
+}
+
+/// The cross product `a × b`.
+#[inline]
+pub fn cross(a: Vector, b: Vector) -> Vector {
+    a.cross(&b)
+}
+
+/// Converts to the glam vector type used by Rapier and parry.
+#[inline]
+pub fn to_glam(v: Vector) -> parry::math::Vector {
+    parry::math::Vector::new(v.x, v.y, v.z)
+}
+
+/// Converts from the glam vector type used by Rapier and parry.
+#[inline]
+pub fn from_glam(v: parry::math::Vector) -> Vector {
+    Vector::new(v.x, v.y, v.z)
+}
+
+impl Tangential for Vector {
+    #[inline(always)]
+    fn magnitude(self) -> f64 {
+        self.norm()
+    }
+
+    #[inline(always)]
+    fn capped(self, limit: f64) -> Vector {
+        let limit = limit.max(0.0);
+        let size = self.norm();
+        if size > limit {
+            self * (limit / size)
+        } else {
+            self
+        }
+    }
+}
+
+/// The tangential vector `s` of the last step carried with its contact's frame into the
+/// tangent plane of the new unit normal `n`, then turned by `twist` \[rad\] about `n`
+/// (PFC3D's two rotations of the shear force): the tilt as LAMMPS's `gran/hooke/history`
+/// does it, the part along `n` taken away and the rest scaled back to the old size; the
+/// twist exactly, `s cos θ + (n × s) sin θ`.
+#[inline(always)]
+pub fn carried(s: Vector, n: Vector, twist: f64) -> Vector {
+    let size = s.norm();
+    let inplane = s - n * n.dot(&s);
+    let left = inplane.norm();
+    if left == 0.0 {
+        return inplane;
+    }
+    let tilted = inplane * (size / left);
+    let (sin, cos) = twist.sin_cos();
+    tilted * cos + n.cross(&tilted) * sin
+}
