@@ -72,7 +72,6 @@ pub mod report;
 pub mod scene;
 #[cfg(feature = "dim2")]
 pub mod specimen;
-#[cfg(feature = "dim2")]
 pub mod step;
 #[cfg(feature = "dim2")]
 pub mod store;
@@ -80,21 +79,6 @@ pub mod store;
 pub mod sweep;
 #[cfg(feature = "dim2")]
 pub mod tables;
-#[cfg(feature = "dim2")]
 pub mod world;
-
-// What of the engine the 3D build has so far.
-#[cfg(feature = "dim3")]
-pub mod step {
-    //! One time step (3D so far: the contact geometry and law).
-    pub mod geometry;
-    pub mod law;
-}
-#[cfg(feature = "dim3")]
-pub mod world {
-    //! Bodies and contacts, in plain sets (3D so far: the grains and the contact records).
-    pub mod contacts;
-    pub mod discs;
-}
 
 pub use error::{Error, Result};

@@ -89,6 +89,11 @@ impl Tangential for f64 {
     }
 
     #[inline(always)]
+    fn squared(self) -> f64 {
+        self * self
+    }
+
+    #[inline(always)]
     fn capped(self, limit: f64) -> f64 {
         let limit = limit.max(0.0);
         self.clamp(-limit, limit)

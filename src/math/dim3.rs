@@ -80,6 +80,11 @@ impl Tangential for Vector {
     }
 
     #[inline(always)]
+    fn squared(self) -> f64 {
+        self.norm_squared()
+    }
+
+    #[inline(always)]
     fn capped(self, limit: f64) -> Vector {
         let limit = limit.max(0.0);
         let size = self.norm();

@@ -22,6 +22,8 @@ pub use dim3::*;
 pub trait Tangential: Copy {
     /// Its size.
     fn magnitude(self) -> f64;
+    /// Its size squared.
+    fn squared(self) -> f64;
     /// Itself, shortened to `limit` when longer, its direction kept (a Coulomb cap). A
     /// limit that is not a number caps at 0 instead of panicking.
     fn capped(self, limit: f64) -> Self;

@@ -6,6 +6,7 @@ pub mod porosity;
 pub mod psd;
 
 use crate::error::Result;
+use crate::math::Vector;
 use crate::params::Params;
 use crate::world::World;
 use crate::world::discs::{Disc, DiscSet};
@@ -72,7 +73,7 @@ pub fn build(params: &Params) -> Result<Specimen> {
     // Walls as thick as two of the largest discs.
     let world = World::new(
         DiscSet::from_grains(discs),
-        WallSet::rigid_box(w, h, 4.0 * r_max),
+        WallSet::rigid_box(Vector::new(w, h), 4.0 * r_max),
         rng,
     );
     Ok(Specimen {

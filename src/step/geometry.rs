@@ -1,9 +1,10 @@
 //! Contact geometry: overlap, normal and relative velocity, computed once per contact.
 
-use crate::math::{AngVector, Tangent, Vector, spin_velocity, tangential};
+use crate::math::{AngVector, Tangent, Vector, from_glam, spin_velocity, tangential, to_glam};
 use crate::world::discs::Disc;
-#[cfg(feature = "dim2")]
-pub use walls::{wall_disc, wall_query};
+use crate::world::walls::Wall;
+use parry::math::Pose;
+use parry::shape::{Ball, Cuboid};
 
 /// Kinematics of one contact between body A and body B (SPEC §2).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -101,45 +102,36 @@ pub fn disc_disc(a: &Disc, b: &Disc) -> ContactGeometry {
     separation(a, b).geometry(a, b)
 }
 
-/// The walls' side of the geometry (the 2D build's box; docs/dimensions.md).
-#[cfg(feature = "dim2")]
-mod walls {
-    use super::ContactGeometry;
-    use crate::math::{from_glam, spin_velocity, tangential, to_glam};
-    use crate::world::discs::Disc;
-    use crate::world::walls::Wall;
-    use parry::math::Pose;
-    use parry::shape::{Ball, Cuboid};
+/// Wall–disc geometry from parry's contact query, or `None` when they do not touch.
+#[inline]
+pub fn wall_disc(wall: &Wall, disc: &Disc) -> Option<ContactGeometry> {
+    let c = wall_query(wall, disc, 0.0)?;
+    let normal = from_glam(c.normal1);
+    let arm = disc.radius + 0.5 * c.dist; // mid-overlap, as for two discs
+    let rel = disc.vel - spin_velocity(disc.omega * arm, normal) - wall.velocity;
+    Some(ContactGeometry {
+        normal,
+        overlap: -c.dist,
+        closing_speed: -rel.dot(&normal),
+        sliding: tangential(rel, normal),
+        arm_a: 0.0,
+        arm_b: arm,
+        spin: disc.omega,
+        #[cfg(feature = "dim3")]
+        twist: 0.5 * disc.omega.dot(&normal),
+    })
+}
 
-    /// Wall–disc geometry from parry's contact query, or `None` when they do not touch.
-    #[inline]
-    pub fn wall_disc(wall: &Wall, disc: &Disc) -> Option<ContactGeometry> {
-        let c = wall_query(wall, disc, 0.0)?;
-        let normal = from_glam(c.normal1);
-        let arm = disc.radius + 0.5 * c.dist; // mid-overlap, as for two discs
-        let rel = disc.vel - spin_velocity(disc.omega * arm, normal) - wall.velocity;
-        Some(ContactGeometry {
-            normal,
-            overlap: -c.dist,
-            closing_speed: -rel.dot(&normal),
-            sliding: tangential(rel, normal),
-            arm_a: 0.0,
-            arm_b: arm,
-            spin: disc.omega,
-        })
-    }
-
-    /// parry's cuboid–ball contact query within `prediction` \[m\] of touching, in the world frame
-    /// (walls are not rotated). The typed query, not the `dyn Shape` dispatcher: the dispatcher's
-    /// downcasts cost more than the whole disc–disc law.
-    #[inline]
-    pub fn wall_query(wall: &Wall, disc: &Disc, prediction: f64) -> Option<parry::query::Contact> {
-        let relative = Pose::from_translation(to_glam(disc.pos - wall.centre));
-        parry::query::details::contact_convex_polyhedron_ball(
-            &relative,
-            &Cuboid::new(to_glam(wall.half_extents)),
-            &Ball::new(disc.radius),
-            prediction,
-        )
-    }
+/// parry's cuboid–ball contact query within `prediction` \[m\] of touching, in the world frame
+/// (walls are not rotated). The typed query, not the `dyn Shape` dispatcher: the dispatcher's
+/// downcasts cost more than the whole disc–disc law.
+#[inline]
+pub fn wall_query(wall: &Wall, disc: &Disc, prediction: f64) -> Option<parry::query::Contact> {
+    let relative = Pose::from_translation(to_glam(disc.pos - wall.centre));
+    parry::query::details::contact_convex_polyhedron_ball(
+        &relative,
+        &Cuboid::new(to_glam(wall.half_extents)),
+        &Ball::new(disc.radius),
+        prediction,
+    )
 }

@@ -1,10 +1,13 @@
 //! Explicit central-difference integration with PFC local damping (SPEC §5).
 
 use super::{CHUNK, worth_splitting};
-use crate::math::Vector;
+use crate::math::{Tangential, Vector};
 use crate::world::discs::Disc;
+#[cfg(feature = "dim2")]
 use crate::world::membrane::Membrane;
-use crate::world::walls::{WallRole, WallSet};
+#[cfg(feature = "dim2")]
+use crate::world::walls::WallRole;
+use crate::world::walls::WallSet;
 use crate::world::{VerletState, Wrench};
 use rayon::prelude::*;
 
@@ -15,6 +18,25 @@ use rayon::prelude::*;
 fn damped(force: f64, velocity: f64, alpha: f64) -> f64 {
     let damping = (alpha * force.abs()).copysign(velocity);
     force - if velocity.abs() > 0.0 { damping } else { 0.0 }
+}
+
+/// [`damped`] for each degree of freedom of a force or a torque.
+trait Damped: Copy {
+    fn damped(self, velocity: Self, alpha: f64) -> Self;
+}
+
+impl Damped for f64 {
+    #[inline(always)]
+    fn damped(self, velocity: f64, alpha: f64) -> f64 {
+        damped(self, velocity, alpha)
+    }
+}
+
+impl Damped for Vector {
+    #[inline(always)]
+    fn damped(self, velocity: Vector, alpha: f64) -> Vector {
+        self.zip_map(&velocity, |f, v| damped(f, v, alpha))
+    }
 }
 
 /// A disc moving more than this fraction of its radius in one step is unstable.
@@ -54,7 +76,7 @@ pub fn grains(
         None
     } else {
         discs.iter().position(|d| {
-            !(d.pos.x.is_finite() && d.pos.y.is_finite() && d.omega.is_finite())
+            !(d.pos.iter().all(|x| x.is_finite()) && d.omega.magnitude().is_finite())
                 || (d.vel * dt).norm() > MAX_STEP_MOVE * d.radius
         })
     }
@@ -100,21 +122,17 @@ fn advance(
     let mut check = 0.0;
     let mut too_fast = false;
     for ((d, w), reference) in discs.iter_mut().zip(forces).zip(refs) {
-        let f = Vector::new(
-            damped(w.force.x, d.vel.x, alpha),
-            damped(w.force.y, d.vel.y, alpha),
-        );
-        d.vel += f * (dt / d.mass);
+        d.vel += w.force.damped(d.vel, alpha) * (dt / d.mass);
         let step = d.vel * dt;
         too_fast |= step.norm_squared() > (MAX_STEP_MOVE * d.radius).powi(2);
         d.pos += step;
         if rotation {
-            d.omega += damped(w.torque, d.omega, alpha) * (dt / d.inertia);
+            d.omega += w.torque.damped(d.omega, alpha) * (dt / d.inertia);
             d.angle += d.omega * dt;
         }
         let moved = (d.pos - reference).norm_squared();
         max_move2 = max_move2.max(moved);
-        check += moved + d.omega;
+        check += moved + d.omega.magnitude();
     }
     Motion {
         max_move2,
@@ -133,6 +151,7 @@ pub fn walls(walls: &mut WallSet, dt: f64) {
 /// faces where the chain prescribes it (every disc of a prescribed chain, the end discs of a
 /// carrying one), else free; laterally free, but for a carrying chain's end discs, fixed to
 /// their (frictionless, laterally still) platens; turning where the membrane's discs turn.
+#[cfg(feature = "dim2")]
 pub fn membrane(
     discs: &mut [Disc],
     forces: &[Wrench],

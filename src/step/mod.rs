@@ -8,6 +8,7 @@ pub mod forces;
 pub mod geometry;
 pub mod integrate;
 pub mod law;
+#[cfg(feature = "dim2")]
 pub mod membrane_pressure;
 pub mod neighbours;
 pub mod servo;
@@ -15,6 +16,7 @@ pub mod servo;
 use crate::error::{Error, Result};
 use crate::params::{ContactLaw, ServoParams};
 use crate::world::contacts::{Contact, Pair, WallId};
+#[cfg(feature = "dim2")]
 use crate::world::discs::Disc;
 use crate::world::{World, Wrench};
 use law::pairing::PairKinds;
@@ -200,6 +202,7 @@ impl StepPipeline {
             step,
         );
         watch.lap(|t| &mut t.wall_contacts);
+        #[cfg(feature = "dim2")]
         if let Some(m) = &mut world.membrane {
             membrane_pressure::apply(
                 &world.discs.discs,
@@ -223,6 +226,7 @@ impl StepPipeline {
             &mut world.verlet,
         );
         integrate::walls(&mut world.walls, dt);
+        #[cfg(feature = "dim2")]
         if let Some(m) = &world.membrane {
             // Undamped: local damping of these light discs would bias the force they pass on,
             // time-averaged, away from σ3; the damped grains take the energy out.
@@ -282,6 +286,7 @@ pub const DT_EVERY: u64 = 100;
 /// with a dashpot are stable below `(2 / ω)(sqrt(1 + ξ²) − ξ)`; the undamped bound
 /// `sqrt(m / 2 k_l)` is `√2` below `2 / ω`, which covers `ξ` up to about 0.35. 1 for a
 /// prescribed chain, whose links are soft.
+#[cfg(feature = "dim2")]
 fn damped_chain_factor(chain: &crate::world::membrane::Chain, disc: &Disc) -> f64 {
     let Some(link) = chain.links.first() else {
         return 1.0;
@@ -323,7 +328,9 @@ pub fn critical_dt(world: &World, law: &ContactLaw) -> f64 {
         k_rot[j] += s.shear * discs[j].radius.powi(2);
     }
     // A membrane disc has two links; those of a carrying chain also resist its turning.
+    #[allow(unused_mut)]
     let mut rotating = vec![false; discs.len()];
+    #[cfg(feature = "dim2")]
     if let Some(m) = &world.membrane {
         for chain in &m.chains {
             for i in chain.discs() {

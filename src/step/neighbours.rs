@@ -22,7 +22,7 @@ use crate::world::contacts::{DiscId, Pair, WallId};
 use rapier::dynamics::{IntegrationParameters, RigidBodySet};
 use rapier::geometry::{
     ActiveCollisionTypes, BroadPhaseBvh, BroadPhasePairEvent, ColliderBuilder, ColliderHandle,
-    ColliderSet, SharedShape,
+    ColliderSet, Cuboid, SharedShape,
 };
 
 /// Rapier's mirror of the world's bodies, with the broad phase's current pair set.
@@ -55,7 +55,7 @@ impl BroadPhase {
             handles.push(colliders.insert(c));
         }
         for w in &world.walls.walls {
-            let c = ColliderBuilder::cuboid(w.half_extents.x, w.half_extents.y)
+            let c = ColliderBuilder::new(SharedShape::new(Cuboid::new(to_glam(w.half_extents))))
                 .translation(to_glam(w.centre))
                 .active_collision_types(ActiveCollisionTypes::all());
             handles.push(colliders.insert(c));

@@ -1,7 +1,7 @@
 //! Wall drives: prescribed platen velocities and PFC-style stress servos (SPEC §3).
 
 use crate::math::Vector;
-use crate::params::{ServoParams, THICKNESS};
+use crate::params::ServoParams;
 use crate::world::walls::WallRole;
 use crate::world::{LateralDrive, PlatenDrive, World};
 
@@ -12,39 +12,29 @@ use crate::world::{LateralDrive, PlatenDrive, World};
 /// platen alone lets the membrane, which follows the platens, drag the specimen along with them
 /// in a runaway rigid drift.
 pub fn drive(world: &mut World, servo: &ServoParams, dt: f64) {
-    let (width, height) = (world.width(), world.height());
     let control = world.control;
     let platen_speed = match control.platens {
         PlatenDrive::Fixed => [0.0, 0.0],
         PlatenDrive::Velocity { speed, top_only } => [if top_only { 0.0 } else { speed }, speed],
         PlatenDrive::Servo { target } => {
-            let v = servo_speed(
-                world,
-                [WallRole::Bottom, WallRole::Top],
-                target,
-                width,
-                servo,
-                dt,
-            );
+            let v = servo_speed(world, PLATENS, target, servo, dt);
             [v, v]
         }
     };
     let lateral_speed = match control.lateral {
         LateralDrive::Servo { target, integral } => {
-            let pair = [WallRole::Left, WallRole::Right];
-            let (speed, integral) = pi_speed(world, pair, target, integral, height, servo, dt);
+            let (speed, integral) = pi_speed(world, LATERAL, target, integral, servo, dt);
             world.control.lateral = LateralDrive::Servo { target, integral };
             speed
         }
         LateralDrive::Fixed | LateralDrive::Membrane => 0.0,
     };
-    let speeds = [
-        (WallRole::Bottom, platen_speed[0]),
-        (WallRole::Top, platen_speed[1]),
-        (WallRole::Left, lateral_speed),
-        (WallRole::Right, lateral_speed),
-    ];
-    for (role, speed) in speeds {
+    for role in WallRole::ALL {
+        let speed = match role {
+            WallRole::Bottom => platen_speed[0],
+            WallRole::Top => platen_speed[1],
+            _ => lateral_speed,
+        };
         let wall = world.walls.get_mut(role);
         wall.velocity = if wall.active {
             wall.inward_normal() * speed
@@ -53,6 +43,17 @@ pub fn drive(world: &mut World, servo: &ServoParams, dt: f64) {
         };
     }
 }
+
+/// The platens, a servo's pair of walls.
+const PLATENS: &[[WallRole; 2]] = &[[WallRole::Bottom, WallRole::Top]];
+
+/// The lateral walls, in pairs: in 3D both pairs follow σ3 together, at the speed of their
+/// mean error (σ2 = σ3).
+const LATERAL: &[[WallRole; 2]] = &[
+    [WallRole::Left, WallRole::Right],
+    #[cfg(feature = "dim3")]
+    [WallRole::Front, WallRole::Back],
+];
 
 /// Steps of the lateral servo's integral time: long beside the proportional response (one
 /// step at α = 1), short beside a test (10⁵–10⁶ steps).
@@ -63,13 +64,12 @@ pub const INTEGRAL_STEPS: f64 = 10.0;
 /// wall step `v Δt` changes the force by `k v Δt + c v`), capped.
 fn servo_speed(
     world: &World,
-    pair: [WallRole; 2],
+    pairs: &[[WallRole; 2]],
     target: f64,
-    length: f64,
     servo: &ServoParams,
     dt: f64,
 ) -> f64 {
-    let (error, area, response) = error_and_response(world, pair, target, length, dt);
+    let (error, area, response) = error_and_response(world, pairs, target, dt);
     let speed = if response > 0.0 {
         servo.gain * area * error / response
     } else if error > 0.0 {
@@ -86,19 +86,15 @@ fn servo_speed(
 /// speed and the new integral.
 fn pi_speed(
     world: &World,
-    pair: [WallRole; 2],
+    pairs: &[[WallRole; 2]],
     target: f64,
     integral: f64,
-    length: f64,
     servo: &ServoParams,
     dt: f64,
 ) -> (f64, f64) {
-    let (error, area, response) = error_and_response(world, pair, target, length, dt);
+    let (error, area, response) = error_and_response(world, pairs, target, dt);
     if response <= 0.0 {
-        return (
-            servo_speed(world, pair, target, length, servo, dt),
-            integral,
-        );
+        return (servo_speed(world, pairs, target, servo, dt), integral);
     }
     let next = integral + error / INTEGRAL_STEPS;
     let speed = servo.gain * area * (error + next) / response;
@@ -112,18 +108,31 @@ fn pi_speed(
     }
 }
 
-/// The stress error `σ_target − σ` of a wall pair [Pa], its area, and its force response to
-/// a unit speed over a step, `k Δt + c` [N s/m] (0 without a contact).
+/// The stress error `σ_target − σ` of a wall pair [Pa], its area (the specimen's section
+/// across the pair), and its force response to a unit speed over a step, `k Δt + c` [N s/m]
+/// (0 without a contact); for several pairs, the means of theirs.
 fn error_and_response(
     world: &World,
-    pair: [WallRole; 2],
+    pairs: &[[WallRole; 2]],
     target: f64,
-    length: f64,
     dt: f64,
 ) -> (f64, f64, f64) {
-    let [a, b] = pair.map(|r| world.walls.get(r));
-    let area = length * THICKNESS;
-    let stress = 0.5 * (a.normal_force() + b.normal_force()) / area;
-    let response = 0.5 * (a.stiffness + b.stiffness) * dt + 0.5 * (a.damping + b.damping);
-    (target - stress, area, response)
+    let one = |pair: &[WallRole; 2]| {
+        let [a, b] = pair.map(|r| world.walls.get(r));
+        let area = world.face_area(pair[0]);
+        let stress = 0.5 * (a.normal_force() + b.normal_force()) / area;
+        let response = 0.5 * (a.stiffness + b.stiffness) * dt + 0.5 * (a.damping + b.damping);
+        (target - stress, area, response)
+    };
+    match pairs {
+        [pair] => one(pair),
+        _ => {
+            let n = pairs.len() as f64;
+            let sum = pairs
+                .iter()
+                .map(one)
+                .fold((0.0, 0.0, 0.0), |s, e| (s.0 + e.0, s.1 + e.1, s.2 + e.2));
+            (sum.0 / n, sum.1 / n, sum.2 / n)
+        }
+    }
 }

@@ -5,13 +5,16 @@
 
 pub mod contacts;
 pub mod discs;
+#[cfg(feature = "dim2")]
 pub mod membrane;
 pub mod walls;
 
-use crate::math::{AngVector, Vector};
+use crate::math::{AngVector, Tangential, Vector};
+#[cfg(feature = "dim2")]
 use crate::params::THICKNESS;
 use contacts::{BondCounts, Contact, ContactTable, DiscId, WallId};
 use discs::DiscSet;
+#[cfg(feature = "dim2")]
 use membrane::Membrane;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
@@ -106,7 +109,8 @@ pub struct World {
     pub discs: DiscSet,
     /// Rigid walls.
     pub walls: WallSet,
-    /// The membrane, when on.
+    /// The membrane, when on (2D: the 3D shell is to come, docs/dimensions.md).
+    #[cfg(feature = "dim2")]
     pub membrane: Option<Membrane>,
     /// Disc–disc neighbour pairs, sorted by `(i, j)`.
     pub contacts: ContactTable<DiscId>,
@@ -132,6 +136,7 @@ impl World {
         World {
             discs,
             walls,
+            #[cfg(feature = "dim2")]
             membrane: None,
             contacts: ContactTable::default(),
             wall_contacts: ContactTable::default(),
@@ -173,12 +178,20 @@ impl World {
 
     /// Height between the platen faces \[m\].
     pub fn height(&self) -> f64 {
-        self.walls.get(WallRole::Top).face() - self.walls.get(WallRole::Bottom).face()
+        self.between(WallRole::Bottom, WallRole::Top)
     }
 
-    /// Width of the specimen \[m\]: between the membrane's inner surfaces (mean over each chain)
-    /// or between the lateral wall faces.
+    /// The distance between the inner faces of two walls \[m\].
+    fn between(&self, low: WallRole, high: WallRole) -> f64 {
+        self.walls.get(high).face() - self.walls.get(low).face()
+    }
+
+    /// Width of the specimen along x \[m\]: between the membrane's inner surfaces (mean over
+    /// each chain) or between the lateral wall faces.
     pub fn width(&self) -> f64 {
+        #[cfg(feature = "dim3")]
+        return self.between(WallRole::Left, WallRole::Right);
+        #[cfg(feature = "dim2")]
         match &self.membrane {
             Some(m) => {
                 let mean_x = |c: &membrane::Chain| {
@@ -187,10 +200,34 @@ impl World {
                 };
                 mean_x(&m.chains[1]) - mean_x(&m.chains[0]) - 2.0 * m.radius
             }
-            None => self.walls.get(WallRole::Right).face() - self.walls.get(WallRole::Left).face(),
+            None => self.between(WallRole::Left, WallRole::Right),
         }
     }
 
+    /// Depth of the specimen along z \[m\], between the front and back wall faces (3D).
+    #[cfg(feature = "dim3")]
+    pub fn depth(&self) -> f64 {
+        self.between(WallRole::Front, WallRole::Back)
+    }
+
+    /// The area \[m²\] a wall's stress acts on: the specimen's section across the wall's
+    /// axis (in 2D a length times the discs' thickness).
+    pub fn face_area(&self, role: WallRole) -> f64 {
+        #[cfg(feature = "dim2")]
+        let across = match role.axis().0 {
+            1 => self.width(),
+            _ => self.height(),
+        } * THICKNESS;
+        #[cfg(feature = "dim3")]
+        let across = match role.axis().0 {
+            0 => self.height() * self.depth(),
+            1 => self.width() * self.depth(),
+            _ => self.width() * self.height(),
+        };
+        across
+    }
+
+    #[cfg(feature = "dim2")]
     /// Area enclosed by the boundary \[m²\]: the membrane polygon (shoelace over the chains'
     /// inner surfaces) or the wall box.
     pub fn enclosed_area(&self) -> f64 {
@@ -218,17 +255,31 @@ impl World {
         let f = 0.5
             * (self.walls.get(WallRole::Bottom).normal_force()
                 + self.walls.get(WallRole::Top).normal_force());
-        f / (self.width() * THICKNESS)
+        f / self.face_area(WallRole::Bottom)
     }
 
     /// The axial stress on one platen \[Pa\]: its reaction over the current width (with
     /// frictional lateral walls the top and bottom ones differ).
     pub fn platen_stress(&self, role: WallRole) -> f64 {
-        self.walls.get(role).normal_force() / (self.width() * THICKNESS)
+        self.walls.get(role).normal_force() / self.face_area(role)
+    }
+
+    /// Lateral stress σ3 measured on the boundary \[Pa\]: the grains' push on the membrane chains
+    /// or the lateral walls, mean of both sides, over the current height (in 3D the mean of
+    /// the two lateral pairs' stresses).
+    #[cfg(feature = "dim3")]
+    pub fn lateral_stress(&self) -> f64 {
+        let pair = |low: WallRole, high: WallRole| {
+            let f =
+                0.5 * (self.walls.get(low).normal_force() + self.walls.get(high).normal_force());
+            f / self.face_area(low)
+        };
+        0.5 * (pair(WallRole::Left, WallRole::Right) + pair(WallRole::Front, WallRole::Back))
     }
 
     /// Lateral stress σ3 measured on the boundary \[Pa\]: the grains' push on the membrane chains
     /// or the lateral walls, mean of both sides, over the current height.
+    #[cfg(feature = "dim2")]
     pub fn lateral_stress(&self) -> f64 {
         let f = match &self.membrane {
             Some(m) => 0.5 * (m.chains[0].grain_force + m.chains[1].grain_force),
@@ -242,7 +293,7 @@ impl World {
 
     /// Whether a contact record carried force in the last step.
     fn carries_force(c: &Contact) -> bool {
-        c.force_n != 0.0 || c.force_s != 0.0
+        c.force_n != 0.0 || c.force_s != nalgebra::zero::<crate::math::Tangent>()
     }
 
     /// Grain–grain contacts that carried force in the last step or hold a bond (a bond
@@ -278,10 +329,11 @@ impl World {
         self.discs
             .discs
             .iter()
-            .map(|d| 0.5 * (d.mass * d.vel.norm_squared() + d.inertia * d.omega * d.omega))
+            .map(|d| 0.5 * (d.mass * d.vel.norm_squared() + d.inertia * d.omega.squared()))
             .sum()
     }
 
+    #[cfg(feature = "dim2")]
     /// Grain porosity inside the boundary.
     pub fn porosity(&self) -> f64 {
         1.0 - self.discs.grain_area() / self.enclosed_area()

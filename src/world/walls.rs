@@ -1,9 +1,11 @@
-//! Rigid walls: the two platens and, when present, two lateral walls, as cuboids.
+//! Rigid walls: the two platens and, when present, the lateral walls (two in 2D, four in 3D),
+//! as cuboids.
 
-use crate::math::Vector;
+use crate::math::{DIM, Vector};
 use serde::{Deserialize, Serialize};
 
-/// Which side of the specimen a wall bounds.
+/// Which side of the specimen a wall bounds: the platens bound y, the lateral walls x (and z
+/// in 3D).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub enum WallRole {
     /// Bottom platen.
@@ -14,6 +16,40 @@ pub enum WallRole {
     Left,
     /// Right lateral wall.
     Right,
+    /// Front lateral wall (3D).
+    #[cfg(feature = "dim3")]
+    Front,
+    /// Back lateral wall (3D).
+    #[cfg(feature = "dim3")]
+    Back,
+}
+
+impl WallRole {
+    /// Every role, in the order of a [`WallSet`].
+    pub const ALL: [WallRole; 2 * DIM] = [
+        WallRole::Bottom,
+        WallRole::Top,
+        WallRole::Left,
+        WallRole::Right,
+        #[cfg(feature = "dim3")]
+        WallRole::Front,
+        #[cfg(feature = "dim3")]
+        WallRole::Back,
+    ];
+
+    /// The axis the wall bounds (0 x, 1 y, 2 z), and whether it bounds it from below.
+    pub fn axis(self) -> (usize, bool) {
+        match self {
+            WallRole::Bottom => (1, true),
+            WallRole::Top => (1, false),
+            WallRole::Left => (0, true),
+            WallRole::Right => (0, false),
+            #[cfg(feature = "dim3")]
+            WallRole::Front => (2, true),
+            #[cfg(feature = "dim3")]
+            WallRole::Back => (2, false),
+        }
+    }
 }
 
 /// A rigid wall: a cuboid whose inner face bounds the specimen.
@@ -43,19 +79,16 @@ pub struct Wall {
 impl Wall {
     /// Unit normal of the inner face, pointing into the specimen.
     pub fn inward_normal(&self) -> Vector {
-        match self.role {
-            WallRole::Bottom => Vector::new(0.0, 1.0),
-            WallRole::Top => Vector::new(0.0, -1.0),
-            WallRole::Left => Vector::new(1.0, 0.0),
-            WallRole::Right => Vector::new(-1.0, 0.0),
-        }
+        let (axis, below) = self.role.axis();
+        Vector::ith(axis, if below { 1.0 } else { -1.0 })
     }
 
-    /// Coordinate of the inner face along its normal axis (y for platens, x for lateral walls).
+    /// Coordinate of the inner face along its normal axis (y for platens, x or z for lateral
+    /// walls).
     pub fn face(&self) -> f64 {
         let n = self.inward_normal();
         let c = self.centre + n.component_mul(&self.half_extents);
-        if n.x == 0.0 { c.y } else { c.x }
+        c[self.role.axis().0]
     }
 
     /// Normal force the grains press on the wall with \[N\] (positive in compression).
@@ -64,7 +97,7 @@ impl Wall {
     }
 }
 
-/// The walls, in the order Bottom, Top, Left, Right.
+/// The walls, in the order of [`WallRole::ALL`]: Bottom, Top, Left, Right (Front, Back).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct WallSet {
     /// The walls, indexed by `WallRole as usize`.
@@ -72,34 +105,31 @@ pub struct WallSet {
 }
 
 impl WallSet {
-    /// A box `[0, width] × [0, height]` of four frictionless walls; each cuboid is `thickness`
-    /// thick and extends well beyond the box so bulging grains stay on it.
-    pub fn rigid_box(width: f64, height: f64, thickness: f64) -> Self {
+    /// A box from the origin to `size` (`[0, width] × [0, height]`, × `[0, depth]` in 3D) of
+    /// frictionless walls; each cuboid is `thickness` thick and extends well beyond the box so
+    /// bulging grains stay on it.
+    pub fn rigid_box(size: Vector, thickness: f64) -> Self {
         let h = 0.5 * thickness;
-        let wall = |role, centre: Vector, half_extents: Vector| Wall {
-            role,
-            centre,
-            half_extents,
-            velocity: Vector::zeros(),
-            friction: 0.0,
-            active: true,
-            force: Vector::zeros(),
-            stiffness: 0.0,
-            damping: 0.0,
+        let wall = |role: WallRole| {
+            let (axis, below) = role.axis();
+            let mut centre = size * 0.5;
+            centre[axis] = if below { -h } else { size[axis] + h };
+            let mut half_extents = size * 2.0;
+            half_extents[axis] = h;
+            Wall {
+                role,
+                centre,
+                half_extents,
+                velocity: Vector::zeros(),
+                friction: 0.0,
+                active: true,
+                force: Vector::zeros(),
+                stiffness: 0.0,
+                damping: 0.0,
+            }
         };
-        let platen = Vector::new(2.0 * width, h);
-        let lateral = Vector::new(h, 2.0 * height);
         WallSet {
-            walls: vec![
-                wall(WallRole::Bottom, Vector::new(0.5 * width, -h), platen),
-                wall(WallRole::Top, Vector::new(0.5 * width, height + h), platen),
-                wall(WallRole::Left, Vector::new(-h, 0.5 * height), lateral),
-                wall(
-                    WallRole::Right,
-                    Vector::new(width + h, 0.5 * height),
-                    lateral,
-                ),
-            ],
+            walls: WallRole::ALL.map(wall).to_vec(),
         }
     }
 

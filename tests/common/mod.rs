@@ -52,7 +52,10 @@ pub fn head_on_pair(r: f64, speed: f64) -> loess_dem::world::World {
     b.vel.x = -speed;
     loess_dem::world::World::new(
         DiscSet::from_grains(vec![a, b]),
-        loess_dem::world::walls::WallSet::rigid_box(10.0e-3, 20.0e-3, 2.0e-3),
+        loess_dem::world::walls::WallSet::rigid_box(
+            loess_dem::math::Vector::new(10.0e-3, 20.0e-3),
+            2.0e-3,
+        ),
         rand_chacha::ChaCha8Rng::seed_from_u64(1),
     )
 }

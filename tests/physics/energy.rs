@@ -46,7 +46,7 @@ fn lattice(local_damping: f64) -> (World, StepPipeline, loess_dem::step::StepPar
         .for_each(|d| d.vel -= loess_dem::math::perp(d.pos - centre) * omega);
     let mut world = World::new(
         DiscSet::from_grains(discs),
-        WallSet::rigid_box(40e-3, 40e-3, 2e-3),
+        WallSet::rigid_box(Vector::new(40e-3, 40e-3), 2e-3),
         rand_chacha::ChaCha8Rng::seed_from_u64(1),
     );
     let sp = step_params(&params, r);

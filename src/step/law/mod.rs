@@ -4,7 +4,6 @@
 pub mod contact_bond;
 pub mod coulomb;
 pub mod linear;
-#[cfg(feature = "dim2")]
 pub mod pairing;
 pub mod rolling;
 pub mod strength_scatter;
@@ -15,7 +14,6 @@ use crate::params::ContactLaw;
 #[cfg(feature = "dim2")]
 use crate::params::{StiffnessModel, THICKNESS};
 use crate::step::geometry::ContactGeometry;
-#[cfg(feature = "dim2")]
 use crate::world::World;
 use crate::world::contacts::{Bond, BreakMode, Contact};
 
@@ -103,7 +101,6 @@ pub fn elastic_energy(c: &Contact) -> f64 {
 
 /// Elastic energy stored in every contact of `world` \[J\] at the last step's forces, as
 /// [`elastic_energy`] counts it.
-#[cfg(feature = "dim2")]
 pub fn stored_energy(world: &World) -> f64 {
     (world.contacts.contacts().iter())
         .chain(world.wall_contacts.contacts())
