@@ -97,19 +97,18 @@ impl Tangential for Vector {
 }
 
 /// The tangential vector `s` of the last step carried with its contact's frame into the
-/// tangent plane of the new unit normal `n`, then turned by `twist` \[rad\] about `n`
-/// (PFC3D's two rotations of the shear force): the tilt as LAMMPS's `gran/hooke/history`
-/// does it, the part along `n` taken away and the rest scaled back to the old size; the
-/// twist exactly, `s cos θ + (n × s) sin θ`.
+/// tangent plane of the new unit normal `n`, and turned by `twist` \[rad\] about `n`
+/// (PFC3D's two rotations of the shear force): the part along `n` taken away, the twist
+/// added to first order, `+ θ n × s`, and the whole scaled back to the old size, as LAMMPS's
+/// `gran/hooke/history` does for the tilt. The turn of one step is small (`θ = ω Δt`, about
+/// 1e-6 rad), so the first order costs no accuracy and spares a sine and a cosine a contact.
 #[inline(always)]
 pub fn carried(s: Vector, n: Vector, twist: f64) -> Vector {
-    let size = s.norm();
     let inplane = s - n * n.dot(&s);
-    let left = inplane.norm();
+    let turned = inplane + n.cross(&inplane) * twist;
+    let left = turned.norm_squared();
     if left == 0.0 {
-        return inplane;
+        return turned;
     }
-    let tilted = inplane * (size / left);
-    let (sin, cos) = twist.sin_cos();
-    tilted * cos + n.cross(&tilted) * sin
+    turned * (s.norm_squared() / left).sqrt()
 }

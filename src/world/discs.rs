@@ -1,7 +1,7 @@
 //! The disc set: grains first, then membrane discs, in one flat array indexed by disc number
 //! (discs are never removed mid-run).
 
-use crate::math::{self, AngVector, Vector};
+use crate::math::{self, AngVector, DIM, Vector};
 use serde::{Deserialize, Serialize};
 
 /// State of one disc of unit thickness (SPEC §1).
@@ -54,6 +54,24 @@ impl DiscSet {
     pub fn from_grains(discs: Vec<Disc>) -> Self {
         let grains = discs.len();
         DiscSet { discs, grains }
+    }
+
+    /// Grains of radius `radius` touching on a square (in 3D cubic) grid of spacing `2R`,
+    /// `per_side` along each axis, their box's corner at `corner`: the regular packing of
+    /// lattice checks, numbered with x fastest.
+    pub fn lattice(per_side: usize, radius: f64, density: f64, corner: Vector) -> Self {
+        let grains = (0..per_side.pow(DIM as u32))
+            .map(|k| {
+                let mut pos = corner;
+                let mut rest = k;
+                for axis in 0..DIM {
+                    pos[axis] += (2 * (rest % per_side) + 1) as f64 * radius;
+                    rest /= per_side;
+                }
+                Disc::new(pos, radius, density)
+            })
+            .collect();
+        DiscSet::from_grains(grains)
     }
 
     /// Number of discs, membrane included.

@@ -7,7 +7,7 @@ use loess_dem3d::params::{ContactLaw, ServoParams, StiffnessModel};
 use loess_dem3d::step::law::pairing::PairKinds;
 use loess_dem3d::step::law::{self, contact_bond};
 use loess_dem3d::step::{StepParams, StepPipeline};
-use loess_dem3d::world::discs::{Disc, DiscSet};
+use loess_dem3d::world::discs::DiscSet;
 use loess_dem3d::world::walls::WallSet;
 use loess_dem3d::world::{PlatenDrive, World};
 use rand::{Rng, SeedableRng};
@@ -48,26 +48,36 @@ fn step_params(local_damping: f64) -> StepParams {
 
 /// `n³` touching spheres on a cubic grid of spacing `2R`, `margin` \[m\] from the walls of
 /// their box on every side, every sphere–sphere pair bonded (unbreakable); each sphere given
-/// a random velocity of size up to `jiggle` [m/s], the mean taken away.
+/// a random velocity of size up to `jiggle` [m/s], the rigid motion taken away.
 fn lattice(n: usize, jiggle: f64, margin: f64, sp: &StepParams) -> (World, StepPipeline) {
     let mut rng = ChaCha8Rng::seed_from_u64(7);
-    let mut discs = Vec::new();
-    for i in 0..n {
-        for j in 0..n {
-            for k in 0..n {
-                let at = |m: usize| margin + (2 * m + 1) as f64 * R;
-                let mut d = Disc::new(Vector::new(at(i), at(j), at(k)), R, 2716.0);
-                let mut random = || rng.random::<f64>() - 0.5;
-                d.vel = Vector::new(random(), random(), random()) * jiggle;
-                discs.push(d);
-            }
-        }
+    let mut set = DiscSet::lattice(n, R, 2716.0, Vector::repeat(margin));
+    let discs = &mut set.discs;
+    for d in discs.iter_mut() {
+        let mut random = || rng.random::<f64>() - 0.5;
+        d.vel = Vector::new(random(), random(), random()) * jiggle;
     }
+    // No net momentum nor angular momentum, as in 2D (tests/physics/energy.rs): internal
+    // forces cannot take the energy of a rigid motion out, damped or not.
     let mean = discs.iter().map(|d| d.vel).sum::<Vector>() / discs.len() as f64;
+    let centre = discs.iter().map(|d| d.pos).sum::<Vector>() / discs.len() as f64;
     discs.iter_mut().for_each(|d| d.vel -= mean);
+    let momentum: Vector = discs.iter().map(|d| (d.pos - centre).cross(&d.vel)).sum();
+    let inertia: nalgebra::Matrix3<f64> = discs
+        .iter()
+        .map(|d| {
+            let r = d.pos - centre;
+            nalgebra::Matrix3::identity() * r.norm_squared() - r * r.transpose()
+        })
+        .sum();
+    if let Some(spin) = inertia.try_inverse().map(|i| i * momentum) {
+        discs
+            .iter_mut()
+            .for_each(|d| d.vel -= spin.cross(&(d.pos - centre)));
+    }
     let side = 2.0 * R * n as f64 + 2.0 * margin;
     let mut world = World::new(
-        DiscSet::from_grains(discs),
+        set,
         WallSet::rigid_box(Vector::repeat(side), 2.0 * R),
         ChaCha8Rng::seed_from_u64(1),
     );
@@ -160,8 +170,14 @@ fn damped_lattice_only_loses_energy() {
         .chunks(1_000)
         .map(|w| w.iter().sum::<f64>() / w.len() as f64)
         .collect();
+    // Non-increasing, to within the undamped scheme's own error: the shear force is carried
+    // with its contact frame to first order in the frame's turn, so energy is kept to second
+    // order in it, not to round-off; the test above bounds that drift by 1e-4 over 1e5 steps,
+    // 1e-6 of the energy per window. (Once the motion has died, the energy left is the
+    // self-stress the incremental shear springs lock in, flat to 2e-9 of itself.)
+    let slack = 1e-6 * windows[0];
     assert!(
-        windows.windows(2).all(|w| w[1] <= w[0] * (1.0 + 1e-9)),
+        windows.windows(2).all(|w| w[1] <= w[0] + slack),
         "{windows:?}"
     );
     assert!(windows.last().unwrap() < &(0.5 * windows[0]), "{windows:?}");
