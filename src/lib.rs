@@ -43,42 +43,25 @@
 // The 3D build's docs name modules its port has not reached yet (docs/dimensions.md).
 #![cfg_attr(feature = "dim3", allow(rustdoc::broken_intra_doc_links))]
 
-// Both builds.
-pub mod error;
-pub mod math;
-pub mod params;
-pub mod units;
-
-// The 2D build alone, until the port reaches them (docs/dimensions.md, "The port").
-#[cfg(feature = "dim2")]
 pub mod analysis;
-#[cfg(feature = "dim2")]
 pub mod calibrate;
-#[cfg(feature = "dim2")]
 pub mod cluster;
-#[cfg(feature = "dim2")]
+pub mod error;
 pub mod job;
-#[cfg(feature = "dim2")]
+pub mod math;
 pub mod output;
-#[cfg(feature = "dim2")]
 pub mod paper;
-#[cfg(feature = "dim2")]
+pub mod params;
 pub mod protocol;
-#[cfg(feature = "dim2")]
 pub mod records;
-#[cfg(feature = "dim2")]
 pub mod report;
-#[cfg(feature = "dim2")]
 pub mod scene;
-#[cfg(feature = "dim2")]
 pub mod specimen;
 pub mod step;
-#[cfg(feature = "dim2")]
 pub mod store;
-#[cfg(feature = "dim2")]
 pub mod sweep;
-#[cfg(feature = "dim2")]
 pub mod tables;
+pub mod units;
 pub mod world;
 
 pub use error::{Error, Result};

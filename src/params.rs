@@ -39,8 +39,8 @@ pub struct MaterialParams {
     pub grain_density: f64,
     /// 3D void ratio from the dry density, Eq. 9.
     pub void_ratio_3d: f64,
-    /// Target 2D porosity of the specimen.
-    pub porosity_2d: f64,
+    /// Target porosity of the specimen: Table 1's n2d in 2D, n3d (Eq. 8) in 3D.
+    pub porosity: f64,
     /// Size bands after the size factor, fractions normalised to 1.
     pub bands: Vec<Band>,
 }
@@ -86,10 +86,28 @@ pub struct SpecimenParams {
     pub width: f64,
     /// Height \[m\].
     pub height: f64,
+    /// Depth \[m\] (3D).
+    #[cfg(feature = "dim3")]
+    pub depth: f64,
     /// Explicit particles `(centre, radius)` \[m\], or `None` to generate.
     pub particles: Option<Vec<(Vector, f64)>>,
     /// Grain friction of an imported packing's relaxation.
     pub relax_friction: f64,
+}
+
+impl SpecimenParams {
+    /// The box's size: width and height (and depth in 3D) \[m\].
+    pub fn size(&self) -> Vector {
+        #[cfg(feature = "dim2")]
+        return Vector::new(self.width, self.height);
+        #[cfg(feature = "dim3")]
+        return Vector::new(self.width, self.height, self.depth);
+    }
+
+    /// The box's volume \[m³\] (its area times the discs' unit thickness in 2D).
+    pub fn volume(&self) -> f64 {
+        self.size().product()
+    }
 }
 
 /// Material genesis in SI (SPEC §1).

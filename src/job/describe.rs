@@ -2,6 +2,7 @@
 //! sizes, porosity, time step) and its estimated steps, memory and core time.
 
 use crate::error::Result;
+use crate::math::DIM;
 use crate::params::Params;
 use crate::scene::estimate::Estimate;
 use crate::units::{to_kpa, to_mm};
@@ -29,7 +30,7 @@ pub fn describe(p: &Params) -> Result<String> {
             )
         }
         None => (
-            m.porosity_2d,
+            m.porosity,
             m.mean_diameter(),
             e.min_radius,
             0.5 * m.max_diameter(),
@@ -48,7 +49,7 @@ pub fn describe(p: &Params) -> Result<String> {
     line("scene", p.name.clone());
     line("void ratio e (3D)", format!("{:.3}", m.void_ratio_3d));
     line(
-        "2D porosity n2d",
+        &format!("{DIM}D porosity n{DIM}d"),
         format!(
             "{porosity:.3} ({})",
             if p.specimen.particles.is_some() {
@@ -83,12 +84,12 @@ pub fn describe(p: &Params) -> Result<String> {
         line(
             "genesis",
             format!(
-                "p0 {} kPa; μ_g from {}, lowered × {:.2}–{:.2} a stage, to n2d {:.3} ± {}; rotation {}",
+                "p0 {} kPa; μ_g from {}, lowered × {:.2}–{:.2} a stage, to n{DIM}d {:.3} ± {}; rotation {}",
                 to_kpa(g.stress),
                 g.friction_start,
                 g.friction_factor,
                 g.friction_factor.powi(4),
-                m.porosity_2d,
+                m.porosity,
                 g.porosity_tolerance,
                 if g.fixed_rotation { "fixed" } else { "free" }
             ),

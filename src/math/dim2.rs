@@ -23,6 +23,31 @@ pub fn grain_mass(density: f64, r: f64) -> f64 {
     density * std::f64::consts::PI * r * r * THICKNESS
 }
 
+/// The volume \[m³\] of a grain of diameter `d`: the disc's area `π D² / 4` times the unit
+/// thickness.
+#[inline]
+pub fn volume_of_diameter(d: f64) -> f64 {
+    0.25 * std::f64::consts::PI * d * d
+}
+
+/// The side of a square of area `x`: what scales a length with a volume in 2D.
+#[inline]
+pub fn root_dim(x: f64) -> f64 {
+    x.sqrt()
+}
+
+/// The volume \[m³\] of a grain of radius `r`: `π R² t`.
+#[inline]
+pub fn grain_volume(r: f64) -> f64 {
+    std::f64::consts::PI * r * r * THICKNESS
+}
+
+/// The volume \[m³\] a grain gains growing from radius `r` to `to`: `π (to² − R²) t`.
+#[inline]
+pub fn grown_volume(r: f64, to: f64) -> f64 {
+    std::f64::consts::PI * (to * to - r * r) * THICKNESS
+}
+
 /// A grain's moment of inertia over `m R²`: `1/2` for a disc.
 pub const INERTIA_FACTOR: f64 = 0.5;
 

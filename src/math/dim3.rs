@@ -20,6 +20,30 @@ pub fn grain_mass(density: f64, r: f64) -> f64 {
     density * (4.0 / 3.0) * std::f64::consts::PI * r * r * r
 }
 
+/// The volume \[m³\] of a grain of diameter `d`: `π D³ / 6`.
+#[inline]
+pub fn volume_of_diameter(d: f64) -> f64 {
+    std::f64::consts::PI * d * d * d / 6.0
+}
+
+/// The side of a cube of volume `x`: what scales a length with a volume in 3D.
+#[inline]
+pub fn root_dim(x: f64) -> f64 {
+    x.cbrt()
+}
+
+/// The volume \[m³\] of a grain of radius `r`: `4/3 π R³`.
+#[inline]
+pub fn grain_volume(r: f64) -> f64 {
+    (4.0 / 3.0) * std::f64::consts::PI * r * r * r
+}
+
+/// The volume \[m³\] a grain gains growing from radius `r` to `to`: `4/3 π (to³ − R³)`.
+#[inline]
+pub fn grown_volume(r: f64, to: f64) -> f64 {
+    (4.0 / 3.0) * std::f64::consts::PI * (to * to * to - r * r * r)
+}
+
 /// A grain's moment of inertia over `m R²`: `2/5` for a sphere.
 pub const INERTIA_FACTOR: f64 = 0.4;
 

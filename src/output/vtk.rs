@@ -3,7 +3,7 @@
 //! time is the axial strain, so that ParaView plays the series against the strain.
 
 use crate::error::{Error, Result};
-use crate::math::Vector;
+use crate::math::{DIM, Tangent, Vector};
 use crate::world::World;
 use crate::world::contacts::{Bond, BreakMode};
 use std::path::{Path, PathBuf};
@@ -115,19 +115,24 @@ fn export(path: &Path, piece: PolyDataPiece) -> Result<()> {
     })
 }
 
-/// Every disc centre, in the plane z = 0.
+/// Every disc centre (in 2D in the plane z = 0).
 fn points(world: &World) -> Vec<f64> {
-    world
-        .discs
-        .discs
-        .iter()
-        .flat_map(|d| [d.pos.x, d.pos.y, 0.0])
+    vectors(world.discs.discs.iter().map(|d| d.pos))
+}
+
+/// Vectors as VTK's three components (in 2D with z = 0).
+fn vectors(v: impl Iterator<Item = Vector>) -> Vec<f64> {
+    v.flat_map(|v| std::array::from_fn::<f64, 3, _>(|a| if a < DIM { v[a] } else { 0.0 }))
         .collect()
 }
 
-/// Vectors of the plane as VTK's three components.
-fn vectors(v: impl Iterator<Item = Vector>) -> Vec<f64> {
-    v.flat_map(|v| [v.x, v.y, 0.0]).collect()
+/// An angular or tangential quantity (a spin, a shear force): in 2D a scalar, its component
+/// out of the plane or along `perp(n)`; in 3D a vector.
+fn per_dimension(name: &str, values: impl Iterator<Item = Tangent>) -> Attribute {
+    #[cfg(feature = "dim2")]
+    return Attribute::scalars(name, 1).with_data(values.collect::<Vec<_>>());
+    #[cfg(feature = "dim3")]
+    return Attribute::vectors(name).with_data(vectors(values));
 }
 
 /// Grains and membrane discs as vertices: `radius`, `velocity`, `spin`, `displacement` since
@@ -156,8 +161,7 @@ fn discs(world: &World, reference: &[Vector]) -> PolyDataPiece {
                 Attribute::scalars("radius", 1)
                     .with_data(discs.iter().map(|d| d.radius).collect::<Vec<_>>()),
                 Attribute::vectors("velocity").with_data(vectors(discs.iter().map(|d| d.vel))),
-                Attribute::scalars("spin", 1)
-                    .with_data(discs.iter().map(|d| d.omega).collect::<Vec<_>>()),
+                per_dimension("spin", discs.iter().map(|d| d.omega)),
                 Attribute::vectors("displacement").with_data(vectors(displacement)),
                 Attribute::scalars("membrane", 1).with_data(membrane),
             ],
@@ -174,7 +178,7 @@ fn contacts(world: &World) -> PolyDataPiece {
         .iter()
         .filter(|(_, c)| {
             c.force_n != 0.0
-                || c.force_s != 0.0
+                || c.force_s != nalgebra::zero::<Tangent>()
                 || !matches!(c.bond, Bond::None | Bond::Ready { .. })
         })
         .collect();
@@ -207,8 +211,7 @@ fn contacts(world: &World) -> PolyDataPiece {
             cell: vec![
                 Attribute::scalars("force_n", 1)
                     .with_data(shown.iter().map(|(_, c)| c.force_n).collect::<Vec<_>>()),
-                Attribute::scalars("force_s", 1)
-                    .with_data(shown.iter().map(|(_, c)| c.force_s).collect::<Vec<_>>()),
+                per_dimension("force_s", shown.iter().map(|(_, c)| c.force_s)),
                 Attribute::scalars("bond", 1).with_data(
                     shown
                         .iter()

@@ -2,17 +2,24 @@
 //! grains bonded to them when asked) or servo walls, or fixed walls for the oedometer; the
 //! platens' friction; and the test's contact law on every record.
 
-use super::settings::{pair_kinds, test_step_params};
-use crate::math::Vector;
-use crate::params::{AxialLinks, LateralParams, Params, TestKind};
-use crate::specimen::bonds;
-use crate::step::StepPipeline;
-use crate::step::law::{pairing, viscous};
-use crate::world::contacts::{Bond, Contact};
-use crate::world::discs::Disc;
-use crate::world::membrane::{Chain, Membrane};
+use super::settings::pair_kinds;
+#[cfg(feature = "dim2")]
+use super::settings::test_step_params;
+use crate::params::{LateralParams, Params, TestKind};
+use crate::step::law::pairing;
 use crate::world::walls::WallRole;
 use crate::world::{LateralDrive, World};
+#[cfg(feature = "dim2")]
+use {
+    crate::math::Vector,
+    crate::params::AxialLinks,
+    crate::specimen::bonds,
+    crate::step::StepPipeline,
+    crate::step::law::viscous,
+    crate::world::contacts::{Bond, Contact},
+    crate::world::discs::Disc,
+    crate::world::membrane::{Chain, Membrane},
+};
 
 /// Puts on the test's boundaries (membrane or servo walls, or fixed walls for the oedometer)
 /// and the friction of every contact kind; returns the lateral drive.
@@ -20,13 +27,18 @@ pub fn set_boundaries(world: &mut World, confining: f64, params: &Params) -> Lat
     let lateral = if params.protocol.test == TestKind::Oedometer {
         // Fixed lateral walls, with the scene's wall friction when it gives rigid walls.
         if let LateralParams::RigidWalls { friction } = params.boundary.lateral {
-            for role in [WallRole::Left, WallRole::Right] {
+            for role in WallRole::LATERAL {
                 world.walls.get_mut(role).friction = friction;
             }
         }
         LateralDrive::Fixed
     } else {
         match params.boundary.lateral {
+            #[cfg(feature = "dim3")]
+            LateralParams::Membrane { .. } => {
+                unreachable!("the 3D build's validation refuses a membrane (scene::validate)")
+            }
+            #[cfg(feature = "dim2")]
             LateralParams::Membrane {
                 radius,
                 link_stiffness,
@@ -42,7 +54,7 @@ pub fn set_boundaries(world: &mut World, confining: f64, params: &Params) -> Lat
                 LateralDrive::Membrane
             }
             LateralParams::RigidWalls { friction } => {
-                for role in [WallRole::Left, WallRole::Right] {
+                for role in WallRole::LATERAL {
                     world.walls.get_mut(role).friction = friction;
                 }
                 LateralDrive::Servo {
@@ -55,6 +67,7 @@ pub fn set_boundaries(world: &mut World, confining: f64, params: &Params) -> Lat
     for role in [WallRole::Bottom, WallRole::Top] {
         world.walls.get_mut(role).friction = params.boundary.platen_friction;
     }
+    #[cfg(feature = "dim2")]
     if let Some(m) = &mut world.membrane {
         m.pressure = confining;
     }
@@ -67,6 +80,7 @@ pub fn set_boundaries(world: &mut World, confining: f64, params: &Params) -> Lat
     lateral
 }
 
+#[cfg(feature = "dim2")]
 /// Puts the membrane on: retires the lateral walls and lays a chain of discs of `radius`
 /// just outside each, from platen to platen, spaced at most one diameter apart.
 fn attach_membrane(
@@ -120,6 +134,7 @@ fn attach_membrane(
     });
 }
 
+#[cfg(feature = "dim2")]
 /// The links of a carrying chain of `discs` (bottom to top): bonded contacts of `axial`'s
 /// springs, stress-free as laid (their reference is the spacing), with dashpots of the
 /// membrane's damping ratio; frictionless once broken.
@@ -149,6 +164,7 @@ fn axial_links(discs: &[Disc], axial: &AxialLinks, damping: f64) -> Vec<Contact>
         .collect()
 }
 
+#[cfg(feature = "dim2")]
 /// Bonds the grains to the membrane just laid (`bond_grains`): every grain–membrane pair
 /// within the bonding gap, found by a neighbour refresh.
 fn tie_membrane(world: &mut World, params: &Params) {

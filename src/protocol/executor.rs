@@ -5,7 +5,7 @@
 
 use super::observer::{Observer, Saved, Task};
 use crate::error::{Error, Result};
-use crate::params::THICKNESS;
+use crate::math;
 use crate::step::StepPipeline;
 use crate::world::World;
 use serde::Serialize;
@@ -19,9 +19,10 @@ pub const CHECK_EVERY: u64 = 100;
 pub const REFERENCE_STRESS: f64 = crate::units::KPA;
 
 /// The force that floors the mean contact force of `world`'s unbalanced-force ratio
-/// \[N\]: [`REFERENCE_STRESS`] on a mean grain diameter of the slice.
+/// \[N\]: [`REFERENCE_STRESS`] on the section of a mean grain (a diameter of the slice in
+/// 2D).
 pub fn force_floor(world: &World) -> f64 {
-    REFERENCE_STRESS * 2.0 * world.discs.mean_grain_radius() * THICKNESS
+    REFERENCE_STRESS * math::bond_section(world.discs.mean_grain_radius())
 }
 
 /// What a stage's step leads to.

@@ -12,7 +12,8 @@ use super::observer::Observer;
 use super::settings;
 use super::stop::StopReason;
 use crate::error::{Error, Result};
-use crate::params::{ContactLaw, GenerationParams, Params, THICKNESS};
+use crate::math::{self, DIM};
+use crate::params::{ContactLaw, GenerationParams, Params};
 use crate::specimen::GROWTH_START;
 use crate::step::law::{self, pairing, pairing::PairKinds};
 use crate::step::{StepParams, StepPipeline};
@@ -209,8 +210,9 @@ fn stress_and_stiffness(world: &World) -> (f64, f64) {
         stress += c.force_n * r;
         stiffness += law::stiffness(c).normal * r * r;
     }
-    let area = 2.0 * world.enclosed_area() * THICKNESS;
-    (stress / area, stiffness / area)
+    // Love's `2A` in 2D, `3V` in 3D.
+    let volume = DIM as f64 * world.enclosed_volume();
+    (stress / volume, stiffness / volume)
 }
 
 /// Mean stress of the contact network \[Pa\]: Love's formula `p = Σ F_n l / 2A` over the
@@ -318,7 +320,7 @@ impl Genesis {
     pub fn new(mut world: World, target_radii: Vec<f64>, params: &Params) -> Self {
         let g = &params.generation;
         let mean_radius = target_radii.iter().sum::<f64>() / target_radii.len().max(1) as f64;
-        let across = params.specimen.width.max(params.specimen.height) / (2.0 * mean_radius);
+        let across = params.specimen.size().max() / (2.0 * mean_radius);
         let growth = growth_steps(params.numerics.dt_safety, across);
         let kinds = step_params(params, mean_radius, g.friction_start).kinds;
         pairing::set_friction(&mut world, &kinds);
@@ -335,7 +337,7 @@ impl Genesis {
                 last_error: 0.0,
                 stamped: None,
             },
-            search: FrictionSearch::new(params.material.porosity_2d, g),
+            search: FrictionSearch::new(params.material.porosity, g),
             friction: g.friction_start,
             mean_radius,
             floor: 0.0,
@@ -452,7 +454,7 @@ impl<'a> Packer<'a> {
     ) -> Result<Flow<GenesisReport>> {
         let (params, s) = (self.params, &self.state);
         let g = &params.generation;
-        let target = params.material.porosity_2d;
+        let target = params.material.porosity;
         let stage = FrictionStage {
             friction: s.friction,
             porosity: s.world.porosity(),
@@ -512,10 +514,13 @@ impl<'a> Packer<'a> {
             return Ok(self.floater_round());
         }
         if mu == 0.0 {
+            #[cfg(feature = "dim2")]
+            let raise = "raise material.porosity_2d (or the dry density's 2D porosity)";
+            #[cfg(feature = "dim3")]
+            let raise = "lower material.dry_density_g_cm3 (its n3d is the target)";
             return Err(Error::Generation(format!(
                 "the target porosity {target:.4} is denser than this size distribution packs \
-                 without friction ({porosity:.4} at {:.1} kPa); raise material.porosity_2d \
-                 (or the dry density's 2D porosity) or widen material.psd",
+                 without friction ({porosity:.4} at {:.1} kPa); {raise} or widen material.psd",
                 to_kpa(g.stress)
             )));
         }
@@ -535,7 +540,7 @@ impl<'a> Packer<'a> {
     fn floater_round(&mut self) -> Flow<GenesisReport> {
         let params = self.params;
         let g = &params.generation;
-        let low = params.material.porosity_2d - g.porosity_tolerance;
+        let low = params.material.porosity - g.porosity_tolerance;
         let s = &mut self.state;
         let rounds = s.floaters.as_ref().map_or(0, |f| f.rounds);
         if rounds >= MAX_FLOATER_ROUNDS || floater_fraction(&s.world) <= g.floater_limit {
@@ -543,7 +548,7 @@ impl<'a> Packer<'a> {
         }
         let before = s.save();
         // Half the room: the servo compacts the packing again after the growth.
-        let budget = 0.5 * (s.world.porosity() - low) * s.world.enclosed_area();
+        let budget = 0.5 * (s.world.porosity() - low) * s.world.enclosed_volume();
         let grown = grow_floaters(
             &mut s.world,
             &mut s.servo,
@@ -576,7 +581,7 @@ impl<'a> Packer<'a> {
             f.friction_stop
         };
         let report = GenesisReport {
-            target_porosity: params.material.porosity_2d,
+            target_porosity: params.material.porosity,
             porosity: s.world.porosity(),
             friction: s.friction,
             stress_kpa: to_kpa(mean_stress(&s.world)),
@@ -757,9 +762,9 @@ fn grow_floaters(
         }
     }
     for w in &world.walls.walls {
-        let (face, n) = (w.face(), w.inward_normal());
+        let (face, axis) = (w.face(), w.role.axis().0);
         for (k, d) in discs[..gap.len()].iter().enumerate() {
-            let along = if n.x == 0.0 { d.pos.y } else { d.pos.x };
+            let along = d.pos[axis];
             gap[k] = gap[k].min((along - face).abs() - d.radius);
         }
     }
@@ -771,7 +776,7 @@ fn grow_floaters(
     for k in floaters {
         let r = discs[k].radius;
         let to = r + gap[k].max(0.0) + FLOATER_OVERLAP * r;
-        added += std::f64::consts::PI * (to * to - r * r);
+        added += math::grown_volume(r, to);
         if added > budget {
             break;
         }

@@ -112,8 +112,8 @@ impl Shearing {
 /// the specimen height, at the bar speed `sqrt(E / ρ)` with `E` the contact modulus (Emod,
 /// or kn / t for given stiffnesses) and `ρ` the bulk density of the grains.
 pub fn ramp_time(params: &Params, world: &World) -> f64 {
-    let modulus = law::bar_modulus(&params.law);
-    let density = world.discs.grain_area() / world.enclosed_area()
+    let modulus = law::bar_modulus(&params.law, world.discs.mean_grain_radius());
+    let density = world.discs.grain_volume() / world.enclosed_volume()
         * params.material.grain_density
         * params.numerics.density_scaling;
     params.protocol.loading_ramp_transits * world.height() / (modulus / density).sqrt()

@@ -81,7 +81,7 @@ impl Record {
 pub struct StressMeter {
     confining: f64,
     height0: f64,
-    area0: f64,
+    volume0: f64,
     time0: f64,
     /// Running sums of σ1, σ3, σ_top and σ_bottom [Pa].
     sum: [f64; 4],
@@ -94,7 +94,7 @@ impl StressMeter {
         StressMeter {
             confining,
             height0: world.height(),
-            area0: world.enclosed_area(),
+            volume0: world.enclosed_volume(),
             time0: world.clock.time,
             sum: [0.0; 4],
             samples: 0,
@@ -135,7 +135,7 @@ impl StressMeter {
             step: world.clock.step,
             time_s: world.clock.time - self.time0,
             axial_strain: self.axial_strain(world),
-            volumetric_strain: (self.area0 - world.enclosed_area()) / self.area0,
+            volumetric_strain: (self.volume0 - world.enclosed_volume()) / self.volume0,
             sigma1_kpa: to_kpa(s1),
             sigma3_kpa: to_kpa(s3),
             deviatoric_kpa: to_kpa(s1 - s3),

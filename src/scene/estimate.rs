@@ -2,7 +2,9 @@
 //! and core time. Validation refuses a scene whose estimate exceeds its `limits`; `check`
 //! prints it.
 
-use crate::params::{LateralParams, Params, THICKNESS};
+use crate::math;
+use crate::params::{LateralParams, Params};
+use crate::specimen::psd;
 use crate::step::{self, law};
 
 /// Core time of one disc for one step [s], measured on the reference biaxial test (6,811
@@ -43,26 +45,26 @@ impl Estimate {
     /// The estimate of a run of `p`.
     pub fn of(p: &Params) -> Estimate {
         let m = &p.material;
-        let (w, h) = (p.specimen.width, p.specimen.height);
+        let h = p.specimen.height;
         let (grains, min_radius) = match &p.specimen.particles {
             Some(list) => (
                 list.len() as f64,
                 list.iter().map(|&(_, r)| r).fold(f64::INFINITY, f64::min),
             ),
             None => (
-                4.0 * w * h * (1.0 - m.porosity_2d)
-                    / (std::f64::consts::PI * m.mean_diameter().powi(2)),
+                psd::particle_estimate(p.specimen.volume(), m.porosity, m.mean_diameter()),
                 0.5 * m.min_diameter(),
             ),
         };
         let density = m.grain_density * p.numerics.density_scaling;
-        let mass = |r: f64| density * std::f64::consts::PI * r * r * THICKNESS;
+        let mass = |r: f64| math::grain_mass(density, r);
         let smallest = law::pair_stiffness(&p.law, min_radius, Some(min_radius));
-        // Translation, and rotation (I = m r² / 2) against shear springs and rolling.
+        // Translation, and rotation (I = k m r²) against shear springs and rolling.
         let turning = smallest.shear * min_radius * min_radius + smallest.rolling;
-        let mut dt_crit = (mass(min_radius) / (4.0 * smallest.max()))
-            .sqrt()
-            .min((0.5 * mass(min_radius) * min_radius * min_radius / (4.0 * turning)).sqrt());
+        let mut dt_crit = (mass(min_radius) / (4.0 * smallest.max())).sqrt().min(
+            (math::INERTIA_FACTOR * mass(min_radius) * min_radius * min_radius / (4.0 * turning))
+                .sqrt(),
+        );
         let membrane_discs = match p.boundary.lateral {
             LateralParams::Membrane {
                 radius,

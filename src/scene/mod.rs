@@ -19,6 +19,10 @@ use std::path::{Path, PathBuf};
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct Scene {
+    /// The build the scene is for: 2 (discs, `loess-dem`) or 3 (spheres, `loess-dem3d`;
+    /// docs/dimensions.md). Written out only when 3, so that a 2D scene reads as before.
+    #[serde(skip_serializing_if = "is_two")]
+    pub dimension: u8,
     /// Name of the scene, used for the default output folder `out/<name>/`.
     pub name: String,
     /// Seed of the ChaCha8 random stream (placement, bond selection). Same seed, same run.
@@ -113,9 +117,15 @@ pub struct SweepParameter {
     pub values: Vec<f64>,
 }
 
+/// Whether a scene is for the 2D build, which it need not say.
+fn is_two(dimension: &u8) -> bool {
+    *dimension == 2
+}
+
 impl Default for Scene {
     fn default() -> Self {
         Scene {
+            dimension: 2,
             name: "scene".into(),
             seed: 1,
             material: Material::default(),
@@ -212,6 +222,9 @@ pub struct Specimen {
     pub width_mm: f64,
     /// Specimen height \[mm\] (80 mm in the paper).
     pub height_mm: f64,
+    /// Specimen depth \[mm\], 3D only [default: the width, a square section].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub depth_mm: Option<f64>,
     /// Where the particles come from.
     pub particles: Particles,
     /// Grain friction while an imported packing (`FromCsv`) relaxes in its fixed box to
@@ -225,6 +238,7 @@ impl Default for Specimen {
         Specimen {
             width_mm: 39.1,
             height_mm: 80.0,
+            depth_mm: None,
             particles: Particles::Generate,
             relax_friction: None,
         }

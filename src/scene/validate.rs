@@ -6,9 +6,10 @@
 use super::estimate::Estimate;
 use super::{Lateral, Limits, Particles, Porosity2d, Scene, Stiffness};
 use crate::error::{Error, Result};
+use crate::math::DIM;
 use crate::math::Vector;
 use crate::params::*;
-use crate::specimen::porosity;
+use crate::specimen::{porosity, psd};
 use crate::units::{KPA, MM, WATER_DENSITY};
 use std::path::Path;
 
@@ -29,6 +30,7 @@ const MAX_NAME_LEN: usize = 100;
 /// Checks `scene` (read from `path`) and converts it to SI parameters.
 pub fn validate(scene: &Scene, path: &Path) -> Result<Params> {
     let check = Checker { path };
+    dimension(&check, scene.dimension)?;
     name(&check, &scene.name)?;
     limits(&check, &scene.limits)?;
     let material = material(&check, &scene.material)?;
@@ -57,6 +59,22 @@ pub fn validate(scene: &Scene, path: &Path) -> Result<Params> {
     };
     resources(&check, &params, &scene.limits)?;
     Ok(params)
+}
+
+/// The scene's dimension must be this build's: the other build runs it.
+fn dimension(check: &Checker, dimension: u8) -> Result<()> {
+    let other = match dimension {
+        2 => "loess-dem",
+        3 => "loess-dem3d (cargo run --release -p loess-dem3d --)",
+        _ => return Err(check.invalid("dimension", format!("{dimension}: 2 or 3"))),
+    };
+    if usize::from(dimension) != DIM {
+        return Err(check.invalid(
+            "dimension",
+            format!("{dimension}: this is the {DIM}D build; run the scene with {other} (docs/dimensions.md)"),
+        ));
+    }
+    Ok(())
 }
 
 /// The name makes the default output folder `out/<name>/`: a plain file name, so that no
@@ -109,32 +127,20 @@ fn material(check: &Checker, m: &super::Material) -> Result<MaterialParams> {
             )
         },
     )?;
-    let porosity_2d = match &m.porosity_2d {
-        Porosity2d::Table1 => porosity::table1_porosity_2d(m.dry_density_g_cm3).ok_or_else(|| {
-            check.invalid(
+    #[cfg(feature = "dim2")]
+    let porosity = porosity_2d(check, m, void_ratio_3d)?;
+    // Spheres pack the 3D porosity itself, Eq. 8 from the dry density.
+    #[cfg(feature = "dim3")]
+    let porosity = match m.porosity_2d {
+        Porosity2d::Table1 => porosity::porosity(void_ratio_3d),
+        _ => {
+            return Err(check.invalid(
                 "material.porosity_2d",
-                format!(
-                    "Table1 has no entry for ρd = {} g/cm³ (it lists 1.4, 1.5, 1.6, 1.7); give Value(n2d) or Reconstructed(e_max: .., e_min: ..)",
-                    m.dry_density_g_cm3
-                ),
-            )
-        })?,
-        Porosity2d::Value(n) => *n,
-        Porosity2d::Reconstructed { e_max, e_min } => {
-            if !(e_max > e_min && *e_min > 0.0 && e_max.is_finite()) {
-                return Err(check.invalid(
-                    "material.porosity_2d",
-                    format!("needs e_max > e_min > 0, both finite, got e_max = {e_max}, e_min = {e_min}"),
-                ));
-            }
-            porosity::reconstructed_porosity_2d(void_ratio_3d, *e_max, *e_min)
+                "a 3D specimen packs n3d from the dry density (Eq. 8): leave porosity_2d out"
+                    .into(),
+            ));
         }
     };
-    // Discs do not pack looser than about 0.35 even with rotation fixed (docs/reproduction.md);
-    // far looser targets would only make a box of mostly empty cells.
-    check.range_open("material.porosity_2d", porosity_2d, 0.0, 0.9, || {
-        format!("2D porosity {porosity_2d} must lie in (0, 0.9)")
-    })?;
     if m.psd.is_empty() {
         return Err(check.invalid("material.psd", "needs at least one size band".into()));
     }
@@ -183,9 +189,41 @@ fn material(check: &Checker, m: &super::Material) -> Result<MaterialParams> {
     Ok(MaterialParams {
         grain_density,
         void_ratio_3d,
-        porosity_2d,
+        porosity,
         bands,
     })
+}
+
+/// The target 2D porosity, `material.porosity_2d` (SPEC §1).
+#[cfg(feature = "dim2")]
+fn porosity_2d(check: &Checker, m: &super::Material, void_ratio_3d: f64) -> Result<f64> {
+    let porosity_2d = match &m.porosity_2d {
+        Porosity2d::Table1 => porosity::table1_porosity_2d(m.dry_density_g_cm3).ok_or_else(|| {
+            check.invalid(
+                "material.porosity_2d",
+                format!(
+                    "Table1 has no entry for ρd = {} g/cm³ (it lists 1.4, 1.5, 1.6, 1.7); give Value(n2d) or Reconstructed(e_max: .., e_min: ..)",
+                    m.dry_density_g_cm3
+                ),
+            )
+        })?,
+        Porosity2d::Value(n) => *n,
+        Porosity2d::Reconstructed { e_max, e_min } => {
+            if !(e_max > e_min && *e_min > 0.0 && e_max.is_finite()) {
+                return Err(check.invalid(
+                    "material.porosity_2d",
+                    format!("needs e_max > e_min > 0, both finite, got e_max = {e_max}, e_min = {e_min}"),
+                ));
+            }
+            porosity::reconstructed_porosity_2d(void_ratio_3d, *e_max, *e_min)
+        }
+    };
+    // Discs do not pack looser than about 0.35 even with rotation fixed (docs/reproduction.md);
+    // far looser targets would only make a box of mostly empty cells.
+    check.range_open("material.porosity_2d", porosity_2d, 0.0, 0.9, || {
+        format!("2D porosity {porosity_2d} must lie in (0, 0.9)")
+    })?;
+    Ok(porosity_2d)
 }
 
 /// The `specimen` section; reads the particle file of `FromCsv`.
@@ -208,6 +246,22 @@ fn specimen(
             ),
         ));
     }
+    let depth = match s.depth_mm {
+        #[cfg(feature = "dim2")]
+        Some(_) => {
+            return Err(check.invalid(
+                "specimen.depth_mm",
+                "a 2D specimen has no depth: remove it, or run the scene with the 3D build (loess-dem3d, docs/dimensions.md)".into(),
+            ));
+        }
+        #[cfg(feature = "dim3")]
+        Some(d) => check.positive_si("specimen.depth_mm", d, MM)?,
+        None => width,
+    };
+    #[cfg(feature = "dim2")]
+    let (size, _) = (Vector::new(width, height), depth);
+    #[cfg(feature = "dim3")]
+    let size = Vector::new(width, height, depth);
     let particles = match &s.particles {
         Particles::Generate => None,
         Particles::FromCsv(file) => {
@@ -218,7 +272,7 @@ fn specimen(
                 ));
             }
             let file = check.path.parent().unwrap_or(Path::new(".")).join(file);
-            let discs = read_particles(&file, width, height)?;
+            let discs = read_particles(&file, size)?;
             refuse_overlaps(&file, &discs, numerics.max_overlap_ratio)?;
             Some(
                 discs
@@ -230,10 +284,7 @@ fn specimen(
     };
     let count = match &particles {
         Some(list) => list.len() as f64,
-        None => {
-            let d = material.mean_diameter();
-            4.0 * width * height * (1.0 - material.porosity_2d) / (std::f64::consts::PI * d * d)
-        }
+        None => psd::particle_estimate(size.product(), material.porosity, material.mean_diameter()),
     };
     let max = limits.max_particles as f64;
     if !(count.round() >= 1.0 && count <= max) {
@@ -250,6 +301,8 @@ fn specimen(
     Ok(SpecimenParams {
         width,
         height,
+        #[cfg(feature = "dim3")]
+        depth,
         particles,
         relax_friction: s.relax_friction.unwrap_or(law.fric),
     })
@@ -361,6 +414,13 @@ fn rolling(
     r: &super::Rolling,
     stiffness: &StiffnessModel,
 ) -> Result<Option<Rolling>> {
+    #[cfg(feature = "dim3")]
+    if *r != super::Rolling::None {
+        return Err(check.invalid(
+            "contact.rolling",
+            "the 3D build has no rolling resistance yet: its moment must be carried with the contact frame and its twist kept apart (docs/dimensions.md); use None".into(),
+        ));
+    }
     let super::Rolling::Linear { mu_r, kr_ratio } = *r else {
         return Ok(None);
     };
@@ -417,31 +477,7 @@ fn boundary(
 ) -> Result<BoundaryParams> {
     check.non_negative("boundary.platen_friction", b.platen_friction)?;
     let lateral = match &b.lateral {
-        Lateral::Membrane(mem) => {
-            let diameter = match mem.disc_diameter_mm {
-                Some(d) => check.positive_si("boundary.lateral.disc_diameter_mm", d, MM)?,
-                None => material.min_diameter(),
-            };
-            check.positive(
-                "boundary.lateral.link_stiffness_n_per_m",
-                mem.link_stiffness_n_per_m,
-            )?;
-            check.non_negative("boundary.lateral.friction", mem.friction)?;
-            check.range_closed(
-                "boundary.lateral.damping_ratio",
-                mem.damping_ratio,
-                0.0,
-                1.0,
-            )?;
-            LateralParams::Membrane {
-                radius: 0.5 * diameter,
-                link_stiffness: mem.link_stiffness_n_per_m,
-                friction: mem.friction,
-                damping: mem.damping_ratio,
-                axial: axial_links(check, mem, diameter, law)?,
-                bond_grains: mem.bond_grains,
-            }
-        }
+        Lateral::Membrane(mem) => membrane(check, mem, material, law)?,
         Lateral::RigidWalls { friction } => {
             check.non_negative("boundary.lateral.friction", *friction)?;
             LateralParams::RigidWalls {
@@ -455,10 +491,59 @@ fn boundary(
     })
 }
 
+/// The lateral membrane of `boundary.lateral` (SPEC §3).
+#[cfg(feature = "dim2")]
+fn membrane(
+    check: &Checker,
+    mem: &super::MembraneSpec,
+    material: &MaterialParams,
+    law: &ContactLaw,
+) -> Result<LateralParams> {
+    let diameter = match mem.disc_diameter_mm {
+        Some(d) => check.positive_si("boundary.lateral.disc_diameter_mm", d, MM)?,
+        None => material.min_diameter(),
+    };
+    check.positive(
+        "boundary.lateral.link_stiffness_n_per_m",
+        mem.link_stiffness_n_per_m,
+    )?;
+    check.non_negative("boundary.lateral.friction", mem.friction)?;
+    check.range_closed(
+        "boundary.lateral.damping_ratio",
+        mem.damping_ratio,
+        0.0,
+        1.0,
+    )?;
+    Ok(LateralParams::Membrane {
+        radius: 0.5 * diameter,
+        link_stiffness: mem.link_stiffness_n_per_m,
+        friction: mem.friction,
+        damping: mem.damping_ratio,
+        axial: axial_links(check, mem, diameter, law)?,
+        bond_grains: mem.bond_grains,
+    })
+}
+
+/// The 3D build has no membrane yet: its shell of bonded spheres is to come
+/// (docs/dimensions.md).
+#[cfg(feature = "dim3")]
+fn membrane(
+    check: &Checker,
+    _mem: &super::MembraneSpec,
+    _material: &MaterialParams,
+    _law: &ContactLaw,
+) -> Result<LateralParams> {
+    Err(check.invalid(
+        "boundary.lateral",
+        "the 3D build has no membrane yet (docs/dimensions.md): use RigidWalls(friction: ..), whose four lateral walls follow σ3".into(),
+    ))
+}
+
 /// The links of a membrane that carries axial load (SPEC §3): `k_l` from its own Emod, given
 /// directly, or the grains' deformability for two equal discs (`Emod · t`, or their kn); the
 /// shear spring over the grains' stiffness ratio; the strength over `d_m t`. `None` for a
 /// prescribed membrane, which refuses the links' fields.
+#[cfg(feature = "dim2")]
 fn axial_links(
     check: &Checker,
     mem: &super::MembraneSpec,
@@ -757,9 +842,15 @@ fn resources(check: &Checker, p: &Params, limits: &Limits) -> Result<()> {
     Ok(())
 }
 
-/// Reads `x_m,y_m,radius_m` rows, each with its line; every disc must lie inside the box, give
-/// or take less than half its radius of overlap with a wall.
-fn read_particles(file: &Path, width: f64, height: f64) -> Result<Vec<(Vector, f64, usize)>> {
+/// The particle file's header: the centre's coordinates, then the radius.
+#[cfg(feature = "dim2")]
+const PARTICLE_HEADER: &str = "x_m,y_m,radius_m";
+#[cfg(feature = "dim3")]
+const PARTICLE_HEADER: &str = "x_m,y_m,z_m,radius_m";
+
+/// Reads [`PARTICLE_HEADER`] rows, each with its line; every disc must lie inside the box from
+/// the origin to `size`, give or take less than half its radius of overlap with a wall.
+fn read_particles(file: &Path, size: Vector) -> Result<Vec<(Vector, f64, usize)>> {
     let text = super::read_text(file, MAX_PARTICLE_FILE_BYTES)?;
     let bad = |line: usize, reason: String| Error::CsvFile {
         path: file.to_path_buf(),
@@ -768,14 +859,16 @@ fn read_particles(file: &Path, width: f64, height: f64) -> Result<Vec<(Vector, f
     };
     let mut lines = text.lines().enumerate();
     match lines.next() {
-        Some((_, header)) if header.trim().replace(' ', "") == "x_m,y_m,radius_m" => {}
+        Some((_, header)) if header.trim().replace(' ', "") == PARTICLE_HEADER => {}
         _ => {
             return Err(bad(
                 1,
-                "the first line must be the header x_m,y_m,radius_m".into(),
+                format!("the first line must be the header {PARTICLE_HEADER}"),
             ));
         }
     }
+    let columns = DIM + 1;
+    let words = ["", "", "", "three", "four"];
     let mut discs = Vec::new();
     for (k, line) in lines {
         if line.trim().is_empty() {
@@ -785,27 +878,36 @@ fn read_particles(file: &Path, width: f64, height: f64) -> Result<Vec<(Vector, f
             .split(',')
             .map(|v| v.trim().parse::<f64>())
             .collect::<std::result::Result<_, _>>()
-            .map_err(|e| bad(k + 1, format!("not three numbers: {e}")))?;
-        let [x, y, r] = values[..] else {
+            .map_err(|e| bad(k + 1, format!("not {} numbers: {e}", words[columns])))?;
+        if values.len() != columns {
             return Err(bad(
                 k + 1,
-                format!("expected 3 columns, found {}", values.len()),
+                format!("expected {columns} columns, found {}", values.len()),
             ));
-        };
+        }
+        let (centre, r) = (Vector::from_column_slice(&values[..DIM]), values[DIM]);
         if !(r > 0.0 && r.is_finite()) {
             return Err(bad(k + 1, format!("radius_m must be > 0, got {r}")));
         }
         // Centres inside; a packing pressed against its walls overlaps them a little.
         let inside = |c: f64, len: f64| c - 0.5 * r >= 0.0 && c + 0.5 * r <= len;
-        if !(inside(x, width) && inside(y, height)) {
+        if !centre
+            .iter()
+            .zip(size.iter())
+            .all(|(&c, &len)| inside(c, len))
+        {
+            let at: Vec<String> = centre.iter().map(|c| c.to_string()).collect();
+            let sides: Vec<String> = size.iter().map(|s| format!("[0, {s}]")).collect();
             return Err(bad(
                 k + 1,
                 format!(
-                    "disc ({x}, {y}, r = {r}) is not inside the box [0, {width}] × [0, {height}] m (overlapping a wall by half its radius or more)"
+                    "disc ({}, r = {r}) is not inside the box {} m (overlapping a wall by half its radius or more)",
+                    at.join(", "),
+                    sides.join(" × ")
                 ),
             ));
         }
-        discs.push((Vector::new(x, y), r, k + 1));
+        discs.push((centre, r, k + 1));
     }
     if discs.is_empty() {
         return Err(bad(1, "no particles".into()));

@@ -106,5 +106,5 @@ fn bond(
     let gap0 = if bonding.absolute { 0.0 } else { g };
     c.bond = strengths(law, pair, ra, rb).intact(gap0);
     c.force_n = 0.0;
-    c.force_s = 0.0;
+    c.force_s = nalgebra::zero();
 }

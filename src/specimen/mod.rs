@@ -6,7 +6,7 @@ pub mod porosity;
 pub mod psd;
 
 use crate::error::Result;
-use crate::math::Vector;
+use crate::math;
 use crate::params::Params;
 use crate::world::World;
 use crate::world::discs::{Disc, DiscSet};
@@ -34,7 +34,7 @@ pub struct Specimen {
 /// physical; only its end state is).
 pub fn build(params: &Params) -> Result<Specimen> {
     let mut rng = ChaCha8Rng::seed_from_u64(params.seed);
-    let (w, h) = (params.specimen.width, params.specimen.height);
+    let (size, volume) = (params.specimen.size(), params.specimen.volume());
     let density = params.material.grain_density * params.numerics.density_scaling;
     let mut grains: Vec<(Disc, f64)> = match &params.specimen.particles {
         Some(list) => list
@@ -43,16 +43,14 @@ pub fn build(params: &Params) -> Result<Specimen> {
             .collect(),
         None => {
             let m = &params.material;
-            let count = psd::particle_count(w * h, m.porosity_2d, m.mean_diameter());
+            let count = psd::particle_count(volume, m.porosity, m.mean_diameter());
             let diameters = psd::sample_diameters(m, count, &mut rng);
-            let solid: f64 = diameters
-                .iter()
-                .map(|d| 0.25 * std::f64::consts::PI * d * d)
-                .sum();
-            let scale = ((1.0 - m.porosity_2d) * w * h / solid).sqrt();
+            let solid: f64 = diameters.iter().map(|&d| math::volume_of_diameter(d)).sum();
+            let room = size.iter().fold(1.0 - m.porosity, |room, side| room * side);
+            let scale = math::root_dim(room / solid);
             let radii: Vec<f64> = diameters.iter().map(|d| 0.5 * d * scale).collect();
             let start: Vec<f64> = radii.iter().map(|r| r * GROWTH_START).collect();
-            let centres = placement::place(&start, w, h, &mut rng)?;
+            let centres = placement::place(&start, size, &mut rng)?;
             centres
                 .iter()
                 .zip(&radii)
@@ -73,7 +71,7 @@ pub fn build(params: &Params) -> Result<Specimen> {
     // Walls as thick as two of the largest discs.
     let world = World::new(
         DiscSet::from_grains(discs),
-        WallSet::rigid_box(Vector::new(w, h), 4.0 * r_max),
+        WallSet::rigid_box(size, 4.0 * r_max),
         rng,
     );
     Ok(Specimen {
@@ -82,16 +80,25 @@ pub fn build(params: &Params) -> Result<Specimen> {
     })
 }
 
-/// Orders the grains in rows of `row_height` [m] (alternating direction), so that neighbours
-/// sit close in memory; done before any contact exists, so no history is renumbered.
+/// Orders the grains in rows of `row_height` [m] (alternating direction; in 3D rows within
+/// layers along z as thick), so that neighbours sit close in memory; done before any contact
+/// exists, so no history is renumbered.
 fn sort_in_rows(grains: &mut [(Disc, f64)], row_height: f64) {
     let key = |d: &Disc| {
         let row = (d.pos.y / row_height).floor() as i64;
-        let x = if row % 2 == 0 { d.pos.x } else { -d.pos.x };
-        (row, x)
+        #[cfg(feature = "dim2")]
+        let layer = 0;
+        #[cfg(feature = "dim3")]
+        let layer = (d.pos.z / row_height).floor() as i64;
+        let x = if (row + layer) % 2 == 0 {
+            d.pos.x
+        } else {
+            -d.pos.x
+        };
+        (layer, row, x)
     };
     grains.sort_by(|(a, _), (b, _)| {
         let (ka, kb) = (key(a), key(b));
-        ka.0.cmp(&kb.0).then(ka.1.total_cmp(&kb.1))
+        (ka.0, ka.1).cmp(&(kb.0, kb.1)).then(ka.2.total_cmp(&kb.2))
     });
 }

@@ -1,66 +1,65 @@
 //! Seeded random placement of non-overlapping discs in a box.
 
 use crate::error::{Error, Result};
-use crate::math::Vector;
+use crate::math::{self, DIM, Vector};
 use rand::Rng;
 
 /// Attempts per disc before giving up.
 const ATTEMPTS: usize = 10_000;
 
-/// Places discs of the given radii (largest first) at random, non-overlapping, inside
-/// `[0, width] × [0, height]`. Returns centres in the order of `radii`.
-pub fn place(radii: &[f64], width: f64, height: f64, rng: &mut impl Rng) -> Result<Vec<Vector>> {
+/// Places discs of the given radii (largest first) at random, non-overlapping, inside the box
+/// from the origin to `size`. Returns centres in the order of `radii`.
+pub fn place(radii: &[f64], size: Vector, rng: &mut impl Rng) -> Result<Vec<Vector>> {
     let r_max = radii.iter().copied().fold(0.0, f64::max);
-    // At least a disc's diameter, so that a disc's neighbours lie in the 3 × 3 cells around
-    // it; at least the area per disc, so that a loose box does not allocate empty cells.
-    let cell = (2.0 * r_max).max((width * height / radii.len().max(1) as f64).sqrt());
-    let (cols, rows) = (
-        (width / cell).ceil().max(1.0),
-        (height / cell).ceil().max(1.0),
-    );
+    let volume: f64 = size.product();
+    // At least a disc's diameter, so that a disc's neighbours lie in the 3 × 3 (× 3) cells
+    // around it; at least the volume per disc, so that a loose box does not allocate empty
+    // cells.
+    let cell = (2.0 * r_max).max(math::root_dim(volume / radii.len().max(1) as f64));
+    let counts = size.map(|side| (side / cell).ceil().max(1.0));
+    let cells: f64 = counts.product();
     let most = 4.0 * radii.len() as f64 + 1024.0;
-    if (cols * rows).is_nan() || cols * rows > most {
+    let shown = || {
+        let sides: Vec<String> = size.iter().map(|s| s.to_string()).collect();
+        sides.join(" × ")
+    };
+    if cells.is_nan() || cells > most {
         return Err(Error::Generation(format!(
-            "a {width} × {height} m box of {} discs would need {:.3e} placement cells (at most {most}): the box is far longer than wide",
+            "a {} m box of {} discs would need {cells:.3e} placement cells (at most {most}): the box is far longer than wide",
+            shown(),
             radii.len(),
-            cols * rows
         )));
     }
-    let (nx, ny) = (cols as usize, rows as usize);
-    let mut grid: Vec<Vec<usize>> = vec![Vec::new(); nx * ny];
-    let cell_of = |p: Vector| {
-        (
-            ((p.x / cell) as usize).min(nx - 1),
-            ((p.y / cell) as usize).min(ny - 1),
-        )
+    let n: [usize; DIM] = std::array::from_fn(|a| counts[a] as usize);
+    let mut grid: Vec<Vec<usize>> = vec![Vec::new(); n.iter().product()];
+    let cell_of = |p: Vector| -> [usize; DIM] {
+        std::array::from_fn(|a| ((p[a] / cell) as usize).min(n[a] - 1))
     };
+    // Cell `c`'s index in the grid, x fastest.
+    let index = |c: [usize; DIM]| (0..DIM).rev().fold(0, |k, a| k * n[a] + c[a]);
     let mut order: Vec<usize> = (0..radii.len()).collect();
     order.sort_by(|&a, &b| radii[b].total_cmp(&radii[a]));
     let mut centres = vec![Vector::zeros(); radii.len()];
     for &k in &order {
         let r = radii[k];
-        if 2.0 * r > width || 2.0 * r > height {
+        if size.iter().any(|&side| 2.0 * r > side) {
             return Err(Error::Generation(format!(
-                "a disc of radius {r} m does not fit in the {width} × {height} m box"
+                "a disc of radius {r} m does not fit in the {} m box",
+                shown()
             )));
         }
         let mut placed = false;
         for _ in 0..ATTEMPTS {
-            let p = Vector::new(
-                r + (width - 2.0 * r) * rng.random::<f64>(),
-                r + (height - 2.0 * r) * rng.random::<f64>(),
-            );
-            let (cx, cy) = cell_of(p);
-            let free = (cx.saturating_sub(1)..=(cx + 1).min(nx - 1)).all(|x| {
-                (cy.saturating_sub(1)..=(cy + 1).min(ny - 1)).all(|y| {
-                    grid[y * nx + x]
-                        .iter()
-                        .all(|&o| (centres[o] - p).norm() >= radii[o] + r)
-                })
+            let p = size.map(|side| r + (side - 2.0 * r) * rng.random::<f64>());
+            let c = cell_of(p);
+            let free = neighbour_cells(c, n).all(|nc| {
+                grid[index(nc)]
+                    .iter()
+                    .all(|&o| (centres[o] - p).norm() >= radii[o] + r)
             });
             if free {
                 centres[k] = p;
-                grid[cy * nx + cx].push(k);
+                grid[index(c)].push(k);
                 placed = true;
                 break;
             }
@@ -72,4 +71,17 @@ pub fn place(radii: &[f64], width: f64, height: f64, rng: &mut impl Rng) -> Resu
         }
     }
     Ok(centres)
+}
+
+/// The cells within one of cell `c` along every axis, in a grid of `n` cells a side.
+fn neighbour_cells(c: [usize; DIM], n: [usize; DIM]) -> impl Iterator<Item = [usize; DIM]> {
+    let low: [usize; DIM] = std::array::from_fn(|a| c[a].saturating_sub(1));
+    let span: [usize; DIM] = std::array::from_fn(|a| (c[a] + 1).min(n[a] - 1) - low[a] + 1);
+    (0..span.iter().product::<usize>()).map(move |mut k| {
+        std::array::from_fn(|a| {
+            let at = low[a] + k % span[a];
+            k /= span[a];
+            at
+        })
+    })
 }

@@ -3,10 +3,19 @@
 use crate::params::MaterialParams;
 use rand::Rng;
 
-/// Particle count of Eq. 7: `M = 4 A (1 − n2d) / (π D²)`, rounded to the nearest integer.
-pub fn particle_count(area: f64, porosity_2d: f64, mean_diameter: f64) -> usize {
-    (4.0 * area * (1.0 - porosity_2d) / (std::f64::consts::PI * mean_diameter * mean_diameter))
-        .round() as usize
+/// Particle count of Eq. 7, [`particle_estimate`] rounded to the nearest integer.
+pub fn particle_count(volume: f64, porosity: f64, mean_diameter: f64) -> usize {
+    particle_estimate(volume, porosity, mean_diameter).round() as usize
+}
+
+/// Eq. 7, `M = 4 A (1 − n2d) / (π D²)` for a box of area (2D volume) `A`, or its 3D analogue
+/// `M = 6 V (1 − n3d) / (π D³)`, before rounding.
+pub fn particle_estimate(volume: f64, porosity: f64, mean_diameter: f64) -> f64 {
+    let d = mean_diameter;
+    #[cfg(feature = "dim2")]
+    return 4.0 * volume * (1.0 - porosity) / (std::f64::consts::PI * d * d);
+    #[cfg(feature = "dim3")]
+    return 6.0 * volume * (1.0 - porosity) / (std::f64::consts::PI * d * d * d);
 }
 
 /// Draws `count` diameters \[m\]: the band counts follow the fractions (largest remainders),

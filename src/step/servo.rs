@@ -23,7 +23,7 @@ pub fn drive(world: &mut World, servo: &ServoParams, dt: f64) {
     };
     let lateral_speed = match control.lateral {
         LateralDrive::Servo { target, integral } => {
-            let (speed, integral) = pi_speed(world, LATERAL, target, integral, servo, dt);
+            let (speed, integral) = pi_speed(world, LATERAL_PAIRS, target, integral, servo, dt);
             world.control.lateral = LateralDrive::Servo { target, integral };
             speed
         }
@@ -49,7 +49,7 @@ const PLATENS: &[[WallRole; 2]] = &[[WallRole::Bottom, WallRole::Top]];
 
 /// The lateral walls, in pairs: in 3D both pairs follow σ3 together, at the speed of their
 /// mean error (σ2 = σ3).
-const LATERAL: &[[WallRole; 2]] = &[
+const LATERAL_PAIRS: &[[WallRole; 2]] = &[
     [WallRole::Left, WallRole::Right],
     #[cfg(feature = "dim3")]
     [WallRole::Front, WallRole::Back],

@@ -100,11 +100,11 @@ impl DiscSet {
         self.grains().iter().map(|d| d.radius).sum::<f64>() / self.grains.max(1) as f64
     }
 
-    /// Total grain area \[m²\].
-    pub fn grain_area(&self) -> f64 {
+    /// Total grain volume \[m³\] (in 2D the discs' area times their unit thickness).
+    pub fn grain_volume(&self) -> f64 {
         self.grains()
             .iter()
-            .map(|d| std::f64::consts::PI * d.radius * d.radius)
+            .map(|d| math::grain_volume(d.radius))
             .sum()
     }
 }

@@ -333,9 +333,17 @@ impl World {
             .sum()
     }
 
-    #[cfg(feature = "dim2")]
+    /// Volume enclosed by the boundary \[m³\]: in 2D [`Self::enclosed_area`] times the unit
+    /// thickness, in 3D the wall box's.
+    pub fn enclosed_volume(&self) -> f64 {
+        #[cfg(feature = "dim2")]
+        return self.enclosed_area() * THICKNESS;
+        #[cfg(feature = "dim3")]
+        return self.width() * self.height() * self.depth();
+    }
+
     /// Grain porosity inside the boundary.
     pub fn porosity(&self) -> f64 {
-        1.0 - self.discs.grain_area() / self.enclosed_area()
+        1.0 - self.discs.grain_volume() / self.enclosed_volume()
     }
 }

@@ -62,7 +62,7 @@ fn a_specimen_written_out_loads_back_from_csv() {
     let params = common::params(&scene);
     let (loaded, report) = common::prepare(&params);
     assert_eq!(loaded.discs.grains, world.discs.grains);
-    let (a, b) = (world.discs.grain_area(), loaded.discs.grain_area());
+    let (a, b) = (world.discs.grain_volume(), loaded.discs.grain_volume());
     assert!((a - b).abs() < 1e-12 * a, "same solid area");
     assert!(report.bonds.contacts_at_bonding > 0);
     // Relaxed with the contact friction, the jammed packing keeps its stress: the file

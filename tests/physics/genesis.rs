@@ -23,7 +23,7 @@ fn every_table1_density_reaches_its_porosity_with_a_contact_network() {
         let g = &params.generation;
         let (world, report) = common::prepare(&params);
         let genesis = report.genesis.as_ref().expect("a generated specimen");
-        let target = params.material.porosity_2d;
+        let target = params.material.porosity;
         // The tolerance is the scene's own (SPEC §1: ± 0.002 by default).
         assert!(
             (world.porosity() - target).abs() <= g.porosity_tolerance,

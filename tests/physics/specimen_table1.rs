@@ -14,10 +14,7 @@ fn eq7_gives_table1_particle_counts_within_two_percent() {
         let (rho, n2d, count) = (row[0], row[3], row[4]);
         scene.material.dry_density_g_cm3 = rho;
         let p = common::params(&scene);
-        assert_eq!(
-            p.material.porosity_2d, n2d,
-            "Table1 porosity for ρd = {rho}"
-        );
+        assert_eq!(p.material.porosity, n2d, "Table1 porosity for ρd = {rho}");
         let m = psd::particle_count(0.0391 * 0.080, n2d, p.material.mean_diameter());
         let err = (m as f64 - count).abs() / count;
         assert!(

@@ -10,9 +10,9 @@ pub mod strength_scatter;
 pub mod viscous;
 
 use crate::math::{AngVector, Tangent, Tangential};
-use crate::params::ContactLaw;
 #[cfg(feature = "dim2")]
-use crate::params::{StiffnessModel, THICKNESS};
+use crate::params::THICKNESS;
+use crate::params::{ContactLaw, StiffnessModel};
 use crate::step::geometry::ContactGeometry;
 use crate::world::World;
 use crate::world::contacts::{Bond, BreakMode, Contact};
@@ -80,12 +80,18 @@ pub fn pair_stiffness(law: &ContactLaw, ra: f64, rb: Option<f64>) -> Stiffness {
 }
 
 /// The modulus of a bar of the law's springs \[Pa\], for the speed of its elastic waves:
-/// Emod, or `kn / t` for given stiffnesses.
-#[cfg(feature = "dim2")]
-pub fn bar_modulus(law: &ContactLaw) -> f64 {
+/// Emod, or for given stiffnesses `kn L / A_c` of two grains of radius `radius` (`kn / t` in
+/// 2D).
+pub fn bar_modulus(law: &ContactLaw, radius: f64) -> f64 {
     match law.stiffness {
         StiffnessModel::Deformability { emod, .. } => emod,
-        StiffnessModel::Direct { kn, .. } => kn / THICKNESS,
+        #[cfg(feature = "dim2")]
+        StiffnessModel::Direct { kn, .. } => {
+            let _ = radius;
+            kn / THICKNESS
+        }
+        #[cfg(feature = "dim3")]
+        StiffnessModel::Direct { kn, .. } => kn * 2.0 * radius / crate::math::bond_section(radius),
     }
 }
 
