@@ -5,6 +5,7 @@ mod cluster;
 use clap::{Parser, Subcommand};
 use loess_dem::error::Result;
 use loess_dem::job::{self, JobOptions};
+use loess_dem::math::DIM;
 use loess_dem::output::folders::{CalibrationFolder, RunFolder, SweepFolder};
 use loess_dem::output::progress::Bars;
 use loess_dem::protocol::Packings;
@@ -774,7 +775,7 @@ fn specimen_line(r: &loess_dem::protocol::SpecimenReport) -> String {
     };
     match &r.genesis {
         Some(g) => format!(
-            "specimen: n2d {:.4} (target {:.4}), mechanical coordination {:.2}, floaters {:.1} %, \
+            "specimen: n{DIM}d {:.4} (target {:.4}), mechanical coordination {:.2}, floaters {:.1} %, \
              μ_g {:.3}, {:.2} kPa at bonding, genesis {} steps in {:.1} s{stored}; {bonds}",
             g.porosity,
             g.target_porosity,
@@ -786,7 +787,7 @@ fn specimen_line(r: &loess_dem::protocol::SpecimenReport) -> String {
             g.seconds
         ),
         None => format!(
-            "specimen (imported): n2d {:.4}, {:.2} kPa, settled in {} steps; {bonds}",
+            "specimen (imported): n{DIM}d {:.4}, {:.2} kPa, settled in {} steps; {bonds}",
             r.porosity, r.stress_kpa, r.steps
         ),
     }

@@ -39,6 +39,28 @@ const USAGE: i32 = 2;
 const IO: i32 = 5;
 
 const CORPUS: &[Case] = &[
+    // 0. Scenes of the 3D build (docs/dimensions.md), and no other dimension.
+    case(
+        "a 3D scene",
+        "Scene(dimension: 3)",
+        &[],
+        BAD,
+        &["dimension", "loess-dem3d"],
+    ),
+    case(
+        "a 4D scene",
+        "Scene(dimension: 4)",
+        &[],
+        BAD,
+        &["dimension", "2 or 3"],
+    ),
+    case(
+        "a 2D specimen with a depth",
+        "Scene(specimen: (depth_mm: Some(39.1)))",
+        &[],
+        BAD,
+        &["specimen.depth_mm", "no depth"],
+    ),
     // 1. Panics in `run` after `check` passed.
     case(
         "thin specimen",

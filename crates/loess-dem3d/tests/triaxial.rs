@@ -1,0 +1,117 @@
+//! The 3D build end to end on a small cuboid of bonded spheres (`scenes/3d/quickstart_3d.ron`
+//! at twice its grain size, about 350 spheres): Eq. 7's 3D analogue, genesis to Table 1's
+//! n3d, the bond rate, σ3 held by the four lateral walls, and a Mohr–Coulomb series; and the
+//! scenes the 3D build refuses.
+
+use loess_dem3d::job;
+use loess_dem3d::scene::{Lateral, MembraneSpec, Scene, overrides};
+use std::f64::consts::PI;
+use std::path::PathBuf;
+
+fn scene_path() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenes/3d/quickstart_3d.ron")
+}
+
+/// The bundled 3D quickstart at size factor 200, at three pressures to 2 % axial strain.
+fn small() -> Scene {
+    let path = scene_path();
+    let mut scene = Scene::load(&path).unwrap();
+    for set in [
+        "material.size_factor=200",
+        "protocol.confining_kpa=[100, 250, 400]",
+        "protocol.final_strain=0.02",
+    ] {
+        overrides::apply(&mut scene, set, &path).unwrap();
+    }
+    scene
+}
+
+#[test]
+fn a_small_cuboid_runs_a_triaxial_series() {
+    let scene = small();
+    let sim = job::simulate(&scene, &scene_path(), &(), None).unwrap();
+    let s = &sim.summary;
+    // n3d from the dry density (Eq. 8–9): e = Gs ρw / ρd − 1, n = e / (1 + e).
+    let m = &scene.material;
+    let e = m.specific_gravity / m.dry_density_g_cm3 - 1.0;
+    let n3d = e / (1.0 + e);
+    // Eq. 7 in 3D: M = 6 V (1 − n) / (π D³), D the number-weighted mean diameter.
+    let d = m
+        .psd
+        .iter()
+        .map(|b| 0.5 * (b.d_min_mm + b.d_max_mm) * b.fraction)
+        .sum::<f64>()
+        / m.psd.iter().map(|b| b.fraction).sum::<f64>()
+        * m.size_factor;
+    let (w, h) = (scene.specimen.width_mm, scene.specimen.height_mm);
+    let count = 6.0 * w * h * w * (1.0 - n3d) / (PI * d.powi(3));
+    assert_eq!(
+        s.particles,
+        count.round() as usize,
+        "Eq. 7's 3D analogue: {count}"
+    );
+    // Genesis ends within generation.porosity_tolerance of the target.
+    let porosity = s.specimen.porosity;
+    let tolerance = scene.generation.porosity_tolerance;
+    assert!(
+        (porosity - n3d).abs() <= tolerance,
+        "n {porosity} against {n3d}"
+    );
+    for t in &s.tests {
+        // The bond rate is exact to one bond (SPEC §2), in 3D as in 2D.
+        let rate = t.bonds_installed as f64 / t.contacts_at_bonding as f64;
+        let wanted = scene.contact.bond.bond_rate;
+        assert!(
+            (rate - wanted).abs() <= 1.0 / t.contacts_at_bonding as f64,
+            "{rate}"
+        );
+        // The four lateral walls hold σ3 on the mean (the 2D servo's tolerance).
+        let err = (t.sigma3_mean_kpa - t.confining_kpa).abs() / t.confining_kpa;
+        assert!(
+            err < 0.01,
+            "σ3 {} at {}",
+            t.sigma3_mean_kpa,
+            t.confining_kpa
+        );
+    }
+    // A bonded, frictional specimen: strength rising with σ3, cohesion and friction > 0.
+    let peaks: Vec<f64> = s.tests.iter().map(|t| t.strength_kpa).collect();
+    assert!(peaks.windows(2).all(|p| p[1] > p[0]), "{peaks:?}");
+    let mc = s.mohr_coulomb.as_ref().expect("three pressures fit");
+    assert!(
+        mc.cohesion_kpa > 0.0 && mc.friction_angle_deg > 0.0,
+        "{mc:?}"
+    );
+    eprintln!(
+        "{} spheres, n {porosity:.4}; peaks {peaks:?} kPa; c {:.1} kPa, φ {:.1}°",
+        s.particles, mc.cohesion_kpa, mc.friction_angle_deg
+    );
+}
+
+/// The error the 3D build gives `scene`.
+fn refusal(scene: &Scene) -> String {
+    match job::simulate(scene, &scene_path(), &(), None) {
+        Ok(_) => panic!("the 3D build ran a scene it should refuse"),
+        Err(e) => e.to_string(),
+    }
+}
+
+#[test]
+fn the_3d_build_refuses_what_it_has_not_yet() {
+    let mut two = small();
+    two.dimension = 2;
+    let e = refusal(&two);
+    assert!(e.contains("dimension") && e.contains("loess-dem"), "{e}");
+    let mut membrane = small();
+    membrane.boundary.lateral = Lateral::Membrane(MembraneSpec::default());
+    let e = refusal(&membrane);
+    assert!(
+        e.contains("boundary.lateral") && e.contains("RigidWalls"),
+        "{e}"
+    );
+    let mut rolling = small();
+    let path = scene_path();
+    overrides::apply(&mut rolling, "rolling=Linear(mu_r: 0.1)", &path).unwrap();
+    let e = refusal(&rolling);
+    assert!(e.contains("contact.rolling"), "{e}");
+}
