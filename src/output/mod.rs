@@ -76,11 +76,21 @@ pub fn write_json(path: &Path, value: &impl serde::Serialize) -> Result<()> {
     write_text(path, &(text + "\n"))
 }
 
-/// Writes the grains as `x_m,y_m,radius_m`, loadable with `Particles: FromCsv`.
+/// The particle files' header: the centre's coordinates, then the radius.
+#[cfg(feature = "dim2")]
+pub const PARTICLE_HEADER: &str = "x_m,y_m,radius_m";
+/// The particle files' header: the centre's coordinates, then the radius.
+#[cfg(feature = "dim3")]
+pub const PARTICLE_HEADER: &str = "x_m,y_m,z_m,radius_m";
+
+/// Writes the grains as [`PARTICLE_HEADER`] rows, loadable with `Particles: FromCsv`.
 pub fn write_particles(path: &Path, discs: &[crate::world::discs::Disc]) -> Result<()> {
-    let mut out = String::from("x_m,y_m,radius_m\n");
+    let mut out = format!("{PARTICLE_HEADER}\n");
     for d in discs {
-        out.push_str(&format!("{:e},{:e},{:e}\n", d.pos.x, d.pos.y, d.radius));
+        for x in d.pos.iter() {
+            out.push_str(&format!("{x:e},"));
+        }
+        out.push_str(&format!("{:e}\n", d.radius));
     }
     write_text(path, &out)
 }

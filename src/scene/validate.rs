@@ -7,6 +7,7 @@ use super::estimate::Estimate;
 use super::{Lateral, Limits, Particles, Porosity2d, Scene, Stiffness};
 use crate::error::{Error, Result};
 use crate::math::DIM;
+use crate::output::PARTICLE_HEADER;
 use crate::math::Vector;
 use crate::params::*;
 use crate::specimen::{porosity, psd};
@@ -841,12 +842,6 @@ fn resources(check: &Checker, p: &Params, limits: &Limits) -> Result<()> {
     }
     Ok(())
 }
-
-/// The particle file's header: the centre's coordinates, then the radius.
-#[cfg(feature = "dim2")]
-const PARTICLE_HEADER: &str = "x_m,y_m,radius_m";
-#[cfg(feature = "dim3")]
-const PARTICLE_HEADER: &str = "x_m,y_m,z_m,radius_m";
 
 /// Reads [`PARTICLE_HEADER`] rows, each with its line; every disc must lie inside the box from
 /// the origin to `size`, give or take less than half its radius of overlap with a wall.
