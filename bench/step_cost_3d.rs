@@ -9,8 +9,9 @@
 
 use clap::Parser;
 use loess_dem3d::math::Vector;
-use loess_dem3d::params::{ContactLaw, ServoParams, StiffnessModel};
-use loess_dem3d::step::law::{contact_bond, pairing::PairKinds};
+use loess_dem3d::params::{BondingParams, ContactLaw, ServoParams, StiffnessModel};
+use loess_dem3d::specimen::bonds;
+use loess_dem3d::step::law::pairing::PairKinds;
 use loess_dem3d::step::{StepParams, StepPipeline};
 use loess_dem3d::world::discs::DiscSet;
 use loess_dem3d::world::walls::WallSet;
@@ -77,10 +78,14 @@ fn lattice(n: usize, sp: &StepParams) -> (World, StepPipeline) {
     );
     let mut pipeline = StepPipeline::new();
     pipeline.refresh(&mut world, sp, sp.skin);
-    let pairs: Vec<_> = world.contacts.iter().map(|(p, _)| p).collect();
-    for ((_, c), p) in world.contacts.iter_mut().zip(pairs) {
-        c.bond = contact_bond::strengths(&sp.law, p, R, R).intact(0.0);
-    }
+    // Every touching pair, stress-free as it stands.
+    let all = BondingParams {
+        rate: 1.0,
+        gap_ratio: 0.0,
+        absolute: false,
+        new_contacts: false,
+    };
+    bonds::install(&mut world, &sp.law, &all, 1e-3 * R);
     world.control.platens = PlatenDrive::Velocity {
         speed: 0.025 * side,
         top_only: false,

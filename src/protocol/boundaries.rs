@@ -27,7 +27,7 @@ pub fn set_boundaries(world: &mut World, confining: f64, params: &Params) -> Lat
     let lateral = if params.protocol.test == TestKind::Oedometer {
         // Fixed lateral walls, with the scene's wall friction when it gives rigid walls.
         if let LateralParams::RigidWalls { friction } = params.boundary.lateral {
-            for role in WallRole::LATERAL {
+            for &role in WallRole::lateral() {
                 world.walls.get_mut(role).friction = friction;
             }
         }
@@ -54,7 +54,7 @@ pub fn set_boundaries(world: &mut World, confining: f64, params: &Params) -> Lat
                 LateralDrive::Membrane
             }
             LateralParams::RigidWalls { friction } => {
-                for role in WallRole::LATERAL {
+                for &role in WallRole::lateral() {
                     world.walls.get_mut(role).friction = friction;
                 }
                 LateralDrive::Servo {

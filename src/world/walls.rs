@@ -37,15 +37,10 @@ impl WallRole {
         WallRole::Back,
     ];
 
-    /// The lateral walls (all but the platens).
-    pub const LATERAL: [WallRole; 2 * DIM - 2] = [
-        WallRole::Left,
-        WallRole::Right,
-        #[cfg(feature = "dim3")]
-        WallRole::Front,
-        #[cfg(feature = "dim3")]
-        WallRole::Back,
-    ];
+    /// The lateral walls: all but the platens, which come first in [`Self::ALL`].
+    pub fn lateral() -> &'static [WallRole] {
+        &Self::ALL[2..]
+    }
 
     /// The axis the wall bounds (0 x, 1 y, 2 z), and whether it bounds it from below.
     pub fn axis(self) -> (usize, bool) {

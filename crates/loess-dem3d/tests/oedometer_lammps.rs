@@ -22,8 +22,13 @@ fn lammps() -> Vec<(f64, [f64; 3])> {
         col("sigma_yy_top_kpa"),
         col("sigma_yy_bottom_kpa"),
     );
-    let lateral = ["sigma_xx_left_kpa", "sigma_xx_right_kpa", "sigma_zz_front_kpa", "sigma_zz_back_kpa"]
-        .map(col);
+    let lateral = [
+        "sigma_xx_left_kpa",
+        "sigma_xx_right_kpa",
+        "sigma_zz_front_kpa",
+        "sigma_zz_back_kpa",
+    ]
+    .map(col);
     (0..e.len())
         .map(|k| {
             let mean = lateral.iter().map(|c| c[k]).sum::<f64>() / 4.0;
@@ -46,15 +51,30 @@ fn k0_compression_matches_lammps_within_5_percent() {
     let records = &sim.curves[0];
     let ours: Vec<(f64, [f64; 3])> = records
         .iter()
-        .map(|r| (r.axial_strain, [r.sigma_top_kpa, r.sigma_bottom_kpa, r.sigma3_kpa]))
+        .map(|r| {
+            (
+                r.axial_strain,
+                [r.sigma_top_kpa, r.sigma_bottom_kpa, r.sigma3_kpa],
+            )
+        })
         .collect();
     let theirs = lammps();
     for strain in [0.005, 0.01] {
         let (a, b) = (at(&ours, strain), at(&theirs, strain));
         for (k, name) in ["top", "bottom", "lateral"].iter().enumerate() {
             let err = (a[k] - b[k]) / b[k];
-            eprintln!("ε {strain}: {name} {:.1} against {:.1} kPa ({:+.1} %)", a[k], b[k], 100.0 * err);
-            assert!(err.abs() < 0.05, "{name} at {strain}: {} against {}", a[k], b[k]);
+            eprintln!(
+                "ε {strain}: {name} {:.1} against {:.1} kPa ({:+.1} %)",
+                a[k],
+                b[k],
+                100.0 * err
+            );
+            assert!(
+                err.abs() < 0.05,
+                "{name} at {strain}: {} against {}",
+                a[k],
+                b[k]
+            );
         }
     }
 }
