@@ -43,7 +43,6 @@ fn at(curve: &[(f64, [f64; 3])], strain: f64) -> [f64; 3] {
 }
 
 #[test]
-#[ignore = "ours reads 4–6 % below LAMMPS's (docs/dimensions.md, \"Against LAMMPS\")"]
 fn k0_compression_matches_lammps_within_5_percent() {
     let path = root().join("scenes/3d/k0_lammps_3d.ron");
     let scene = Scene::load(&path).unwrap();
