@@ -2,7 +2,9 @@
 //!
 //! 2D discrete element method for bonded granular soils: the linear contact bond model with a
 //! *bond rate* (the fraction of contacts that are bonded) of Qi, Liu, Wang & Hu, *Materials*
-//! 2025, 18, 1726 (doi 10.3390/ma18081726), run as PFC-style biaxial tests.
+//! 2025, 18, 1726 (doi 10.3390/ma18081726), run as PFC-style biaxial tests. The same source
+//! builds the model in 3D (the package `loess-dem3d`, the feature `dim3`: spheres, true
+//! triaxial tests); [`math`] holds what differs (docs/dimensions.md).
 //!
 //! Data flow, one module each:
 //!
