@@ -1,6 +1,8 @@
 //! Shared helpers of the integration tests: small scenes built in code.
 #![allow(dead_code)]
 
+pub mod interrupt;
+
 use loess_dem::params::Params;
 use loess_dem::protocol::{self, Packings, SpecimenReport};
 use loess_dem::scene::{Lateral, MembraneSpec, Scene, validate};

@@ -6,6 +6,7 @@
 //! resumes to the uninterrupted packing.
 
 use crate::common;
+use crate::common::interrupt::InterruptAt;
 use loess_dem::protocol::genesis::Genesis;
 use loess_dem::protocol::observer::Saved;
 use loess_dem::protocol::{
@@ -18,35 +19,6 @@ use std::process::{Child, Command, Stdio};
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::{Duration, Instant};
-
-/// Asks for one checkpoint at the first check at or past `strain`, keeps its bytes, then
-/// interrupts.
-struct InterruptAt {
-    strain: f64,
-    kept: Mutex<Option<Vec<u8>>>,
-}
-
-impl Monitor for InterruptAt {
-    fn progress(&self, _: &str, _: &str, _: f64) {}
-}
-
-impl Observer for InterruptAt {
-    fn checkpoint_due(&self, _: Task, strain: f64) -> bool {
-        strain >= self.strain
-    }
-
-    fn checkpoint(&self, _: Task, saved: &Saved) -> loess_dem::Result<()> {
-        let mut kept = self.kept.lock().unwrap();
-        if kept.is_none() {
-            *kept = Some(saved.state.encode());
-        }
-        Ok(())
-    }
-
-    fn interrupted(&self) -> bool {
-        self.kept.lock().unwrap().is_some()
-    }
-}
 
 #[test]
 fn a_test_resumed_from_its_checkpoint_gives_the_uninterrupted_bits() {

@@ -2,40 +2,17 @@
 //! shearing) and continued from the checkpoint's bytes gives the uninterrupted test's bits, as
 //! `tests/operations/checkpoint.rs` shows in 2D.
 
-use loess_dem3d::protocol::observer::Saved;
-use loess_dem3d::protocol::{self, Monitor, Observer, Task, TestCheckpoint};
+// The 3D library, under the name the shared test code uses.
+extern crate loess_dem3d as loess_dem;
+
+#[path = "../../../tests/common/interrupt.rs"]
+mod interrupt;
+
+use interrupt::InterruptAt;
+use loess_dem3d::protocol::{self, TestCheckpoint};
 use loess_dem3d::scene::{Scene, overrides, validate};
 use std::path::PathBuf;
 use std::sync::Mutex;
-
-/// Asks for one checkpoint at the first check at or past `strain`, keeps its bytes, then
-/// interrupts.
-struct InterruptAt {
-    strain: f64,
-    kept: Mutex<Option<Vec<u8>>>,
-}
-
-impl Monitor for InterruptAt {
-    fn progress(&self, _: &str, _: &str, _: f64) {}
-}
-
-impl Observer for InterruptAt {
-    fn checkpoint_due(&self, _: Task, strain: f64) -> bool {
-        strain >= self.strain
-    }
-
-    fn checkpoint(&self, _: Task, saved: &Saved) -> loess_dem3d::Result<()> {
-        let mut kept = self.kept.lock().unwrap();
-        if kept.is_none() {
-            *kept = Some(saved.state.encode());
-        }
-        Ok(())
-    }
-
-    fn interrupted(&self) -> bool {
-        self.kept.lock().unwrap().is_some()
-    }
-}
 
 #[test]
 fn a_3d_test_resumed_from_its_checkpoint_gives_the_uninterrupted_bits() {
