@@ -53,7 +53,9 @@ fn main() -> loess_dem::Result<()> {
         // --quick's own overrides are the 2D specimen's; the 3D one is set here.
         args.common.quick = false;
         args.common.overrides.insert(0, QUICK_SIZE_FACTOR.into());
-        args.common.out.get_or_insert_with(|| "out/paper/sec6_3d_bond_rate_quick".into());
+        args.common
+            .out
+            .get_or_insert_with(|| "out/paper/sec6_3d_bond_rate_quick".into());
     }
     let study = paper::study("sec3_4_bond_rate").expect("the paper's Table 7 study");
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/3d/sec6_3d_bond_rate.ron");
