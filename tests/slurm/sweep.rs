@@ -143,7 +143,9 @@ fn queued_tasks(name: &str) -> Vec<(String, String)> {
 #[test]
 #[ignore = "needs a Slurm: tests/slurm/start.sh, then --ignored"]
 fn a_cancelled_task_is_reported_and_finishes_on_resubmission_from_its_checkpoint() {
-    let s = scene("slurm_cancel", 1.0, 0.01);
+    // Sheared to 3 %, so that case 2 is still shearing when the cancel lands: to 1 % it
+    // could finish in the second between the test seeing it start and Slurm's signal.
+    let s = scene("slurm_cancel", 1.0, 0.03);
     let dir = tempfile::tempdir().unwrap();
     let (path, settings) = setup(dir.path(), &s, "cpus_per_task: 1, max_tasks: 2");
     let out = dir.path().join("out");
@@ -160,7 +162,7 @@ fn a_cancelled_task_is_reported_and_finishes_on_resubmission_from_its_checkpoint
             t0.elapsed() < Duration::from_secs(300),
             "task 1 never started"
         );
-        std::thread::sleep(Duration::from_millis(200));
+        std::thread::sleep(Duration::from_millis(50));
     }
     let task = queued_tasks("loess-dem:slurm_cancel")
         .into_iter()
