@@ -79,12 +79,6 @@ pub fn moment_of(s: Tangent, n: Vector) -> AngVector {
     n.cross(&s)
 }
 
-/// The cross product `a × b`.
-#[inline]
-pub fn cross(a: Vector, b: Vector) -> Vector {
-    a.cross(&b)
-}
-
 /// Converts to the glam vector type used by Rapier and parry.
 #[inline]
 pub fn to_glam(v: Vector) -> parry::math::Vector {

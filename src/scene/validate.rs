@@ -247,20 +247,20 @@ fn specimen(
             ),
         ));
     }
+    #[cfg(feature = "dim2")]
+    if s.depth_mm.is_some() {
+        return Err(check.invalid(
+            "specimen.depth_mm",
+            "a 2D specimen has no depth: remove it, or run the scene with the 3D build (loess-dem3d, docs/dimensions.md)".into(),
+        ));
+    }
+    #[cfg(feature = "dim2")]
+    let size = Vector::new(width, height);
+    #[cfg(feature = "dim3")]
     let depth = match s.depth_mm {
-        #[cfg(feature = "dim2")]
-        Some(_) => {
-            return Err(check.invalid(
-                "specimen.depth_mm",
-                "a 2D specimen has no depth: remove it, or run the scene with the 3D build (loess-dem3d, docs/dimensions.md)".into(),
-            ));
-        }
-        #[cfg(feature = "dim3")]
         Some(d) => check.positive_si("specimen.depth_mm", d, MM)?,
         None => width,
     };
-    #[cfg(feature = "dim2")]
-    let (size, _) = (Vector::new(width, height), depth);
     #[cfg(feature = "dim3")]
     let size = Vector::new(width, height, depth);
     let particles = match &s.particles {

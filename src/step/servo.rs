@@ -17,13 +17,16 @@ pub fn drive(world: &mut World, servo: &ServoParams, dt: f64) {
         PlatenDrive::Fixed => [0.0, 0.0],
         PlatenDrive::Velocity { speed, top_only } => [if top_only { 0.0 } else { speed }, speed],
         PlatenDrive::Servo { target } => {
-            let v = servo_speed(world, PLATENS, target, servo, dt);
+            let v = servo_speed(world, &[WallRole::PLATENS], target, servo, dt);
             [v, v]
         }
     };
     let lateral_speed = match control.lateral {
         LateralDrive::Servo { target, integral } => {
-            let (speed, integral) = pi_speed(world, LATERAL_PAIRS, target, integral, servo, dt);
+            // In 3D both lateral pairs follow σ3 together, at the speed of their mean error
+            // (σ2 = σ3).
+            let pairs = &WallRole::LATERAL_PAIRS;
+            let (speed, integral) = pi_speed(world, pairs, target, integral, servo, dt);
             world.control.lateral = LateralDrive::Servo { target, integral };
             speed
         }
@@ -43,17 +46,6 @@ pub fn drive(world: &mut World, servo: &ServoParams, dt: f64) {
         };
     }
 }
-
-/// The platens, a servo's pair of walls.
-const PLATENS: &[[WallRole; 2]] = &[[WallRole::Bottom, WallRole::Top]];
-
-/// The lateral walls, in pairs: in 3D both pairs follow σ3 together, at the speed of their
-/// mean error (σ2 = σ3).
-const LATERAL_PAIRS: &[[WallRole; 2]] = &[
-    [WallRole::Left, WallRole::Right],
-    #[cfg(feature = "dim3")]
-    [WallRole::Front, WallRole::Back],
-];
 
 /// Steps of the lateral servo's integral time: long beside the proportional response (one
 /// step at α = 1), short beside a test (10⁵–10⁶ steps).
@@ -117,22 +109,18 @@ fn error_and_response(
     target: f64,
     dt: f64,
 ) -> (f64, f64, f64) {
-    let one = |pair: &[WallRole; 2]| {
+    let one = |&pair: &[WallRole; 2]| {
         let [a, b] = pair.map(|r| world.walls.get(r));
-        let area = world.face_area(pair[0]);
-        let stress = 0.5 * (a.normal_force() + b.normal_force()) / area;
         let response = 0.5 * (a.stiffness + b.stiffness) * dt + 0.5 * (a.damping + b.damping);
-        (target - stress, area, response)
+        (
+            target - world.pair_stress(pair),
+            world.face_area(pair[0]),
+            response,
+        )
     };
-    match pairs {
-        [pair] => one(pair),
-        _ => {
-            let n = pairs.len() as f64;
-            let sum = pairs
-                .iter()
-                .map(one)
-                .fold((0.0, 0.0, 0.0), |s, e| (s.0 + e.0, s.1 + e.1, s.2 + e.2));
-            (sum.0 / n, sum.1 / n, sum.2 / n)
-        }
-    }
+    let n = pairs.len() as f64;
+    let (error, area, response) = (pairs.iter().map(one))
+        .reduce(|s, e| (s.0 + e.0, s.1 + e.1, s.2 + e.2))
+        .expect("a servo drives at least one pair of walls");
+    (error / n, area / n, response / n)
 }

@@ -250,12 +250,16 @@ impl World {
         0.5 * twice.abs()
     }
 
+    /// The stress of two walls facing each other \[Pa\]: their mean normal force over the
+    /// specimen's section across them.
+    pub fn pair_stress(&self, [a, b]: [WallRole; 2]) -> f64 {
+        let f = 0.5 * (self.walls.get(a).normal_force() + self.walls.get(b).normal_force());
+        f / self.face_area(a)
+    }
+
     /// Axial stress σ1 \[Pa\]: mean platen reaction over the current width (SPEC §4).
     pub fn axial_stress(&self) -> f64 {
-        let f = 0.5
-            * (self.walls.get(WallRole::Bottom).normal_force()
-                + self.walls.get(WallRole::Top).normal_force());
-        f / self.face_area(WallRole::Bottom)
+        self.pair_stress(WallRole::PLATENS)
     }
 
     /// The axial stress on one platen \[Pa\]: its reaction over the current width (with
@@ -264,31 +268,17 @@ impl World {
         self.walls.get(role).normal_force() / self.face_area(role)
     }
 
-    /// Lateral stress σ3 measured on the boundary \[Pa\]: the grains' push on the membrane chains
-    /// or the lateral walls, mean of both sides, over the current height (in 3D the mean of
-    /// the two lateral pairs' stresses).
-    #[cfg(feature = "dim3")]
+    /// Lateral stress σ3 measured on the boundary \[Pa\]: the grains' push on the membrane
+    /// chains, mean of both sides, over the current height; or the mean of the lateral wall
+    /// pairs' stresses ([`Self::pair_stress`]: one pair in 2D, two in 3D).
     pub fn lateral_stress(&self) -> f64 {
-        let pair = |low: WallRole, high: WallRole| {
-            let f =
-                0.5 * (self.walls.get(low).normal_force() + self.walls.get(high).normal_force());
-            f / self.face_area(low)
-        };
-        0.5 * (pair(WallRole::Left, WallRole::Right) + pair(WallRole::Front, WallRole::Back))
-    }
-
-    /// Lateral stress σ3 measured on the boundary \[Pa\]: the grains' push on the membrane chains
-    /// or the lateral walls, mean of both sides, over the current height.
-    #[cfg(feature = "dim2")]
-    pub fn lateral_stress(&self) -> f64 {
-        let f = match &self.membrane {
-            Some(m) => 0.5 * (m.chains[0].grain_force + m.chains[1].grain_force),
-            None => {
-                0.5 * (self.walls.get(WallRole::Left).normal_force()
-                    + self.walls.get(WallRole::Right).normal_force())
-            }
-        };
-        f / (self.height() * THICKNESS)
+        #[cfg(feature = "dim2")]
+        if let Some(m) = &self.membrane {
+            let f = 0.5 * (m.chains[0].grain_force + m.chains[1].grain_force);
+            return f / (self.height() * THICKNESS);
+        }
+        let pairs = WallRole::LATERAL_PAIRS;
+        pairs.iter().map(|&p| self.pair_stress(p)).sum::<f64>() / pairs.len() as f64
     }
 
     /// Whether a contact record carried force in the last step.

@@ -37,6 +37,16 @@ impl WallRole {
         WallRole::Back,
     ];
 
+    /// The platens, a pair facing each other across y.
+    pub const PLATENS: [WallRole; 2] = [WallRole::Bottom, WallRole::Top];
+
+    /// The lateral walls in pairs facing each other: across x (and z in 3D).
+    pub const LATERAL_PAIRS: [[WallRole; 2]; DIM - 1] = [
+        [WallRole::Left, WallRole::Right],
+        #[cfg(feature = "dim3")]
+        [WallRole::Front, WallRole::Back],
+    ];
+
     /// The lateral walls: all but the platens, which come first in [`Self::ALL`].
     pub fn lateral() -> &'static [WallRole] {
         &Self::ALL[2..]

@@ -1,6 +1,7 @@
 //! Shared helpers of the integration tests: small scenes built in code.
 #![allow(dead_code)]
 
+pub mod energy;
 pub mod interrupt;
 
 use loess_dem::params::Params;

@@ -6,12 +6,10 @@
 //! resumes to the uninterrupted packing.
 
 use crate::common;
-use crate::common::interrupt::InterruptAt;
+use crate::common::interrupt;
 use loess_dem::protocol::genesis::Genesis;
 use loess_dem::protocol::observer::Saved;
-use loess_dem::protocol::{
-    self, Monitor, Observer, Packings, SpecimenReport, SpecimenState, Task, TestCheckpoint,
-};
+use loess_dem::protocol::{self, Monitor, Observer, Packings, SpecimenReport, SpecimenState, Task};
 use loess_dem::world::World;
 use serde_json::Value;
 use std::path::Path;
@@ -29,30 +27,7 @@ fn a_test_resumed_from_its_checkpoint_gives_the_uninterrupted_bits() {
     scene.protocol.consolidation_stress_tol = 0.05;
     let params = common::params(&scene);
     let (world, _) = common::prepare(&params);
-    let whole = protocol::run_test(world.clone(), 100e3, &params, &()).unwrap();
-    // Strain 0 is due at the first check of consolidation; 0.0008 in mid-shear.
-    for at in [0.0, 0.0008] {
-        let observer = InterruptAt {
-            strain: at,
-            kept: Mutex::new(None),
-        };
-        let stopped = protocol::run_test(world.clone(), 100e3, &params, &observer);
-        assert!(
-            matches!(stopped, Err(loess_dem::Error::Interrupted { .. })),
-            "{stopped:?}"
-        );
-        // Through the bytes a checkpoint file holds.
-        let bytes = observer
-            .kept
-            .into_inner()
-            .unwrap()
-            .expect("a checkpoint was written");
-        let Ok(TestCheckpoint::Running(state)) = postcard::from_bytes(&bytes) else {
-            panic!("no running checkpoint at strain {at}");
-        };
-        let resumed = state.run(&params, &()).unwrap();
-        assert_eq!(resumed, whole, "resumed at strain {at}");
-    }
+    interrupt::assert_resumes_to_the_uninterrupted_bits(&world, &params);
 }
 
 /// `summary.json` without the wall times, which no two runs share.

@@ -2,9 +2,10 @@
 //! symplectic, so the total energy oscillates but does not drift; with damping it only falls.
 
 use crate::common;
+use crate::common::energy;
 use loess_dem::math::Vector;
 use loess_dem::protocol::step_params;
-use loess_dem::step::{StepPipeline, law, law::linear};
+use loess_dem::step::{StepPipeline, law::linear};
 use loess_dem::world::World;
 use loess_dem::world::contacts::Bond;
 use loess_dem::world::discs::{Disc, DiscSet};
@@ -64,7 +65,7 @@ fn lattice(local_damping: f64) -> (World, StepPipeline, loess_dem::step::StepPar
     (world, pipeline, sp)
 }
 
-/// Total energy each step: springs at x_n plus the mean kinetic energy of v_{n−½} and v_{n+½}.
+/// Total energy each step of the lattice ([`energy::series`]).
 fn energies(local_damping: f64, steps: usize) -> Vec<f64> {
     let (mut world, mut pipeline, sp) = lattice(local_damping);
     assert!(
@@ -72,34 +73,19 @@ fn energies(local_damping: f64, steps: usize) -> Vec<f64> {
         "the lattice is bonded: {}",
         world.contacts.len()
     );
-    let mut out = Vec::with_capacity(steps);
-    let mut kinetic = world.kinetic_energy();
-    for _ in 0..steps {
-        pipeline.step(&mut world, &sp).unwrap();
-        let now = world.kinetic_energy();
-        out.push(law::stored_energy(&world) + 0.5 * (kinetic + now));
-        kinetic = now;
-    }
-    out
+    energy::series(&mut world, &mut pipeline, &sp, steps)
 }
 
 #[test]
 fn undamped_bonded_lattice_conserves_energy() {
-    let e = energies(0.0, 100_000);
-    let mean = |s: &[f64]| s.iter().sum::<f64>() / s.len() as f64;
-    let (start, end) = (mean(&e[..5_000]), mean(&e[e.len() - 5_000..]));
-    let drift = (end - start).abs() / start;
+    let drift = energy::drift(&energies(0.0, 100_000), 5_000);
     eprintln!("energy drift over 1e5 steps: {drift:.2e}");
     assert!(drift < 1e-4, "relative drift {drift:e}");
 }
 
 #[test]
 fn damped_lattice_only_loses_energy() {
-    let e = energies(0.7, 20_000);
-    let windows: Vec<f64> = e
-        .chunks(1_000)
-        .map(|w| w.iter().sum::<f64>() / w.len() as f64)
-        .collect();
+    let windows = energy::window_means(&energies(0.7, 20_000), 1_000);
     // Non-increasing, up to round-off in the last digits.
     assert!(
         windows.windows(2).all(|w| w[1] <= w[0] * (1.0 + 1e-9)),

@@ -8,11 +8,9 @@ extern crate loess_dem3d as loess_dem;
 #[path = "../../../tests/common/interrupt.rs"]
 mod interrupt;
 
-use interrupt::InterruptAt;
-use loess_dem3d::protocol::{self, TestCheckpoint};
+use loess_dem3d::protocol;
 use loess_dem3d::scene::{Scene, overrides, validate};
 use std::path::PathBuf;
-use std::sync::Mutex;
 
 #[test]
 fn a_3d_test_resumed_from_its_checkpoint_gives_the_uninterrupted_bits() {
@@ -30,23 +28,5 @@ fn a_3d_test_resumed_from_its_checkpoint_gives_the_uninterrupted_bits() {
     }
     let params = validate::validate(&scene, &path).unwrap();
     let (world, _) = protocol::prepare_shared(&params, &(), None).unwrap();
-    let whole = protocol::run_test(world.clone(), 100e3, &params, &()).unwrap();
-    // Strain 0 is due at the first check of consolidation; 0.0008 in mid-shear.
-    for at in [0.0, 0.0008] {
-        let observer = InterruptAt {
-            strain: at,
-            kept: Mutex::new(None),
-        };
-        let stopped = protocol::run_test(world.clone(), 100e3, &params, &observer);
-        assert!(
-            matches!(stopped, Err(loess_dem3d::Error::Interrupted { .. })),
-            "{stopped:?}"
-        );
-        let bytes = (observer.kept.into_inner().unwrap()).expect("a checkpoint was written");
-        let Ok(TestCheckpoint::Running(state)) = postcard::from_bytes(&bytes) else {
-            panic!("no running checkpoint at strain {at}");
-        };
-        let resumed = state.run(&params, &()).unwrap();
-        assert_eq!(resumed, whole, "resumed at strain {at}");
-    }
+    interrupt::assert_resumes_to_the_uninterrupted_bits(&world, &params);
 }

@@ -2,10 +2,15 @@
 //! its modulus against the closed form, its energy without damping, and its state for any
 //! thread count.
 
+// The 3D library, under the name the shared test code uses.
+extern crate loess_dem3d as loess_dem;
+
+#[path = "../../../tests/common/energy.rs"]
+mod energy;
+
 use loess_dem3d::math::Vector;
 use loess_dem3d::params::{BondingParams, ContactLaw, ServoParams, StiffnessModel};
 use loess_dem3d::specimen::bonds;
-use loess_dem3d::step::law;
 use loess_dem3d::step::law::pairing::PairKinds;
 use loess_dem3d::step::{StepParams, StepPipeline};
 use loess_dem3d::world::discs::DiscSet;
@@ -137,22 +142,14 @@ fn bonded_cubic_lattice_has_the_modulus_of_its_columns() {
     );
 }
 
-/// Total energy each step: springs at x_n plus the mean kinetic energy of v_{n−½} and v_{n+½}.
+/// Total energy each step of a jiggled lattice ([`energy::series`]).
 fn energies(local_damping: f64, steps: usize) -> Vec<f64> {
     let sp = step_params(local_damping);
     // The walls stand off: a contact that closes and opens within a few steps, as a vibrating
     // sphere's on a wall does, gains energy under central differences (the force starts a
     // little late and stops a little late).
     let (mut world, mut pipeline) = lattice(5, 1e-3, 5e-3, &sp);
-    let mut out = Vec::with_capacity(steps);
-    let mut kinetic = world.kinetic_energy();
-    for _ in 0..steps {
-        pipeline.step(&mut world, &sp).unwrap();
-        let now = world.kinetic_energy();
-        out.push(law::stored_energy(&world) + 0.5 * (kinetic + now));
-        kinetic = now;
-    }
-    out
+    energy::series(&mut world, &mut pipeline, &sp, steps)
 }
 
 #[test]
@@ -160,21 +157,14 @@ fn undamped_bonded_lattice_conserves_energy() {
     // Central differences are symplectic: the energy oscillates but does not drift, in 3D as
     // in 2D (tests/physics/energy.rs, the same bound), the shear springs turning with their
     // contacts included.
-    let e = energies(0.0, 100_000);
-    let mean = |s: &[f64]| s.iter().sum::<f64>() / s.len() as f64;
-    let (start, end) = (mean(&e[..5_000]), mean(&e[e.len() - 5_000..]));
-    let drift = (end - start).abs() / start;
+    let drift = energy::drift(&energies(0.0, 100_000), 5_000);
     eprintln!("energy drift over 1e5 steps: {drift:.2e}");
     assert!(drift < 1e-4, "relative drift {drift:e}");
 }
 
 #[test]
 fn damped_lattice_only_loses_energy() {
-    let e = energies(0.7, 20_000);
-    let windows: Vec<f64> = e
-        .chunks(1_000)
-        .map(|w| w.iter().sum::<f64>() / w.len() as f64)
-        .collect();
+    let windows = energy::window_means(&energies(0.7, 20_000), 1_000);
     // Non-increasing, to within the undamped scheme's own error: the shear force is carried
     // with its contact frame to first order in the frame's turn, so energy is kept to second
     // order in it, not to round-off; the test above bounds that drift by 1e-4 over 1e5 steps,
