@@ -86,9 +86,12 @@ pub struct SpecimenParams {
     pub width: f64,
     /// Height \[m\].
     pub height: f64,
-    /// Depth \[m\] (3D).
+    /// Depth \[m\] (3D; a cylinder's is its width).
     #[cfg(feature = "dim3")]
     pub depth: f64,
+    /// The specimen's shape (3D): a cuboid, or a cylinder of diameter `width`.
+    #[cfg(feature = "dim3")]
+    pub shape: crate::scene::SpecimenShape,
     /// Explicit particles `(centre, radius)` \[m\], or `None` to generate.
     pub particles: Option<Vec<(Vector, f64)>>,
     /// Grain friction of an imported packing's relaxation.
@@ -96,7 +99,7 @@ pub struct SpecimenParams {
 }
 
 impl SpecimenParams {
-    /// The box's size: width and height (and depth in 3D) \[m\].
+    /// The box's size: width and height (and depth in 3D) \[m\]; a cylinder's bounding box.
     pub fn size(&self) -> Vector {
         #[cfg(feature = "dim2")]
         return Vector::new(self.width, self.height);
@@ -104,9 +107,31 @@ impl SpecimenParams {
         return Vector::new(self.width, self.height, self.depth);
     }
 
-    /// The box's volume \[m³\] (its area times the discs' unit thickness in 2D).
+    /// The specimen's volume \[m³\] (its area times the discs' unit thickness in 2D).
     pub fn volume(&self) -> f64 {
-        self.size().product()
+        self.size().product() * self.section_fraction()
+    }
+
+    /// The specimen's section over its bounding box's: 1 for a box, `π/4` for a cylinder.
+    pub fn section_fraction(&self) -> f64 {
+        #[cfg(feature = "dim3")]
+        if self.shape == crate::scene::SpecimenShape::Cylinder {
+            return std::f64::consts::FRAC_PI_4;
+        }
+        1.0
+    }
+
+    /// Whether a disc of radius `r` centred at `p` lies inside the specimen's shape (the
+    /// bounding box is the placement's own bound).
+    pub fn holds(&self, p: Vector, r: f64) -> bool {
+        #[cfg(feature = "dim3")]
+        if self.shape == crate::scene::SpecimenShape::Cylinder {
+            let half = 0.5 * self.width;
+            let off = crate::math::radial(p - Vector::new(half, 0.0, half));
+            return off.norm() <= half - r;
+        }
+        let _ = (p, r);
+        true
     }
 }
 

@@ -130,3 +130,10 @@ pub fn carried(s: Vector, n: Vector, twist: f64) -> Vector {
     }
     turned * (s.norm_squared() / left).sqrt()
 }
+
+/// The part of `v` across the vertical axis, `(x, 0, z)`: a point's offset from a cylinder's
+/// axis, or a force's radial part.
+#[inline]
+pub fn radial(v: Vector) -> Vector {
+    Vector::new(v.x, 0.0, v.z)
+}

@@ -6,19 +6,19 @@ use super::settings::pair_kinds;
 #[cfg(feature = "dim2")]
 use super::settings::test_step_params;
 use crate::params::{LateralParams, Params, TestKind};
-use crate::step::law::pairing;
+use crate::math::Vector;
+use crate::step::law::{pairing, viscous};
+use crate::world::discs::Disc;
+use crate::world::membrane::Membrane;
 use crate::world::walls::WallRole;
 use crate::world::{LateralDrive, World};
 #[cfg(feature = "dim2")]
 use {
-    crate::math::Vector,
     crate::params::AxialLinks,
     crate::specimen::bonds,
     crate::step::StepPipeline,
-    crate::step::law::viscous,
     crate::world::contacts::{Bond, Contact},
-    crate::world::discs::Disc,
-    crate::world::membrane::{Chain, Membrane},
+    crate::world::membrane::Chain,
 };
 
 /// Puts on the test's boundaries (membrane or servo walls, or fixed walls for the oedometer)
@@ -27,16 +27,22 @@ pub fn set_boundaries(world: &mut World, confining: f64, params: &Params) -> Lat
     let lateral = if params.protocol.test == TestKind::Oedometer {
         // Fixed lateral walls, with the scene's wall friction when it gives rigid walls.
         if let LateralParams::RigidWalls { friction } = params.boundary.lateral {
-            for &role in WallRole::lateral() {
-                world.walls.get_mut(role).friction = friction;
+            for wall in world.walls.lateral_mut() {
+                wall.friction = friction;
             }
         }
         LateralDrive::Fixed
     } else {
         match params.boundary.lateral {
             #[cfg(feature = "dim3")]
-            LateralParams::Membrane { .. } => {
-                unreachable!("the 3D build's validation refuses a membrane (scene::validate)")
+            LateralParams::Membrane {
+                radius,
+                link_stiffness,
+                damping,
+                ..
+            } => {
+                attach_shell(world, params, radius, link_stiffness, damping);
+                LateralDrive::Membrane
             }
             #[cfg(feature = "dim2")]
             LateralParams::Membrane {
@@ -54,8 +60,8 @@ pub fn set_boundaries(world: &mut World, confining: f64, params: &Params) -> Lat
                 LateralDrive::Membrane
             }
             LateralParams::RigidWalls { friction } => {
-                for &role in WallRole::lateral() {
-                    world.walls.get_mut(role).friction = friction;
+                for wall in world.walls.lateral_mut() {
+                    wall.friction = friction;
                 }
                 LateralDrive::Servo {
                     target: confining,
@@ -67,7 +73,6 @@ pub fn set_boundaries(world: &mut World, confining: f64, params: &Params) -> Lat
     for role in [WallRole::Bottom, WallRole::Top] {
         world.walls.get_mut(role).friction = params.boundary.platen_friction;
     }
-    #[cfg(feature = "dim2")]
     if let Some(m) = &mut world.membrane {
         m.pressure = confining;
     }
@@ -132,6 +137,42 @@ fn attach_membrane(
         links_broken: 0,
         discs_turn: axial.is_some_and(|a| !a.bending),
     });
+}
+
+#[cfg(feature = "dim3")]
+/// Puts the shell on (docs/dimensions.md): retires the cylinder's tube and lays rings of
+/// spheres of `radius` just outside it, from platen to platen, spaced at most one diameter
+/// apart around and up.
+fn attach_shell(
+    world: &mut World,
+    params: &Params,
+    radius: f64,
+    link_stiffness: f64,
+    damping: f64,
+) {
+    let (bottom, top) = (
+        world.walls.get(WallRole::Bottom).face(),
+        world.walls.get(WallRole::Top).face(),
+    );
+    let tube = world.walls.get_mut(WallRole::Side);
+    tube.active = false;
+    let (axis, centre_radius) = (tube.centre, tube.face() + radius);
+    let around = (std::f64::consts::TAU * centre_radius / (2.0 * radius)).ceil() as usize;
+    let rings = ((top - bottom) / (2.0 * radius)).ceil() as usize + 1;
+    let fractions: Vec<f64> = (0..rings).map(|j| j as f64 / (rings - 1) as f64).collect();
+    let density = params.material.grain_density * params.numerics.density_scaling;
+    let mass = Disc::new(axis, radius, density).mass;
+    let dashpot = viscous::coefficient(damping, 0.5 * mass, link_stiffness);
+    let first = world.discs.len();
+    let shell = Membrane::new(first, around, fractions, axis, radius, link_stiffness, dashpot);
+    for &s in &shell.fractions {
+        for &u in &shell.directions {
+            let pos = axis + u * centre_radius;
+            let pos = Vector::new(pos.x, bottom + s * (top - bottom), pos.z);
+            world.discs.discs.push(Disc::new(pos, radius, density));
+        }
+    }
+    world.membrane = Some(shell);
 }
 
 #[cfg(feature = "dim2")]

@@ -762,10 +762,8 @@ fn grow_floaters(
         }
     }
     for w in &world.walls.walls {
-        let (face, axis) = (w.face(), w.role.axis().0);
         for (k, d) in discs[..gap.len()].iter().enumerate() {
-            let along = d.pos[axis];
-            gap[k] = gap[k].min((along - face).abs() - d.radius);
+            gap[k] = gap[k].min(w.distance(d.pos) - d.radius);
         }
     }
     let mut floaters: Vec<usize> = (0..counts.len())

@@ -6,6 +6,7 @@ use crate::math;
 use crate::params::{LateralParams, Params};
 use crate::specimen::psd;
 use crate::step::{self, law};
+use crate::world::membrane;
 
 /// Core time of one disc for one step [s], measured on the reference biaxial test (6,811
 /// discs, bonded, membrane; docs/performance.md): the scale of the time estimate.
@@ -23,13 +24,12 @@ fn bytes_per_disc() -> usize {
 pub struct Estimate {
     /// Grains (Eq. 7, or the particle file's count).
     pub grains: f64,
-    /// Membrane discs on both sides (0 with rigid walls).
+    /// Membrane discs on both sides, or spheres of the 3D shell (0 with rigid walls).
     pub membrane_discs: f64,
     /// Smallest radius of the grains \[m\].
     pub min_radius: f64,
     /// Critical time step: the smallest grain with four neighbours of its size, in
-    /// translation and in rotation, or a membrane disc with its two links and two grains
-    /// \[s\].
+    /// translation and in rotation, or a membrane disc with its links and two grains \[s\].
     pub dt_crit: f64,
     /// The time step: `dt_s`, or `dt_safety × dt_crit` \[s\].
     pub dt: f64,
@@ -71,10 +71,10 @@ impl Estimate {
                 link_stiffness,
                 ..
             } => {
-                let k = 2.0 * link_stiffness
+                let k = membrane::LINKS * link_stiffness
                     + 2.0 * law::pair_stiffness(&p.law, radius, Some(min_radius)).max();
                 dt_crit = dt_crit.min((mass(radius) / k).sqrt());
-                2.0 * (h / (2.0 * radius) + 2.0)
+                membrane::count(p.specimen.width, h, radius)
             }
             LateralParams::RigidWalls { .. } => 0.0,
         };

@@ -225,6 +225,10 @@ pub struct Specimen {
     /// Specimen depth \[mm\], 3D only [default: the width, a square section].
     #[serde(skip_serializing_if = "Option::is_none")]
     pub depth_mm: Option<f64>,
+    /// The specimen's shape, 3D only: `Cuboid` (default) or `Cylinder`, of diameter
+    /// `width_mm`, as the lab's specimens.
+    #[serde(skip_serializing_if = "SpecimenShape::is_cuboid")]
+    pub shape: SpecimenShape,
     /// Where the particles come from.
     pub particles: Particles,
     /// Grain friction while an imported packing (`FromCsv`) relaxes in its fixed box to
@@ -239,9 +243,28 @@ impl Default for Specimen {
             width_mm: 39.1,
             height_mm: 80.0,
             depth_mm: None,
+            shape: SpecimenShape::Cuboid,
             particles: Particles::Generate,
             relax_friction: None,
         }
+    }
+}
+
+/// A 3D specimen's shape.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum SpecimenShape {
+    /// A cuboid, `width × height × depth`, inside six rigid walls.
+    #[default]
+    Cuboid,
+    /// A cylinder of diameter `width` and the height, about the vertical axis: generated in
+    /// a rigid tube, tested inside a membrane (docs/dimensions.md).
+    Cylinder,
+}
+
+impl SpecimenShape {
+    /// Whether it is the default cuboid.
+    pub fn is_cuboid(&self) -> bool {
+        *self == SpecimenShape::Cuboid
     }
 }
 

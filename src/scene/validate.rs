@@ -58,8 +58,35 @@ pub fn validate(scene: &Scene, path: &Path) -> Result<Params> {
         numerics,
         output: output(&check, &scene.output, &scene.protocol)?,
     };
+    lateral_fits_shape(&check, &params)?;
     resources(&check, &params, &scene.limits)?;
     Ok(params)
+}
+
+/// A 3D specimen's lateral boundary must fit its shape: a membrane wraps a cylinder, rigid
+/// servo walls bound a cuboid; a cylinder's tube serves an oedometer as it stands.
+#[cfg(feature = "dim3")]
+fn lateral_fits_shape(check: &Checker, params: &Params) -> Result<()> {
+    let cylinder = params.specimen.shape == super::SpecimenShape::Cylinder;
+    let membrane = matches!(params.boundary.lateral, LateralParams::Membrane { .. });
+    let oedometer = params.protocol.test == TestKind::Oedometer;
+    match (cylinder, membrane) {
+        (false, true) => Err(check.invalid(
+            "boundary.lateral",
+            "the 3D membrane wraps a cylinder: set specimen.shape: Cylinder, or use RigidWalls(friction: ..) on the cuboid".into(),
+        )),
+        (true, false) if !oedometer => Err(check.invalid(
+            "boundary.lateral",
+            "a cylinder's lateral boundary in a triaxial test is the membrane (Membrane(..)); rigid servo walls need specimen.shape: Cuboid".into(),
+        )),
+        _ => Ok(()),
+    }
+}
+
+/// The 2D specimen has one shape, checked with the specimen.
+#[cfg(feature = "dim2")]
+fn lateral_fits_shape(_check: &Checker, _params: &Params) -> Result<()> {
+    Ok(())
 }
 
 /// The scene's dimension must be this build's: the other build runs it.
@@ -254,6 +281,26 @@ fn specimen(
             "a 2D specimen has no depth: remove it, or run the scene with the 3D build (loess-dem3d, docs/dimensions.md)".into(),
         ));
     }
+    let cylinder = s.shape == super::SpecimenShape::Cylinder;
+    #[cfg(feature = "dim2")]
+    if cylinder {
+        return Err(check.invalid(
+            "specimen.shape",
+            "a 2D specimen is a rectangle: remove shape, or run the scene with the 3D build (loess-dem3d, docs/dimensions.md)".into(),
+        ));
+    }
+    if cylinder && s.depth_mm.is_some() {
+        return Err(check.invalid(
+            "specimen.depth_mm",
+            "a cylinder's depth is its diameter, width_mm: remove depth_mm".into(),
+        ));
+    }
+    if cylinder && matches!(s.particles, Particles::FromCsv(_)) {
+        return Err(check.invalid(
+            "specimen.particles",
+            "a cylinder's particles are generated in its tube: use Generate, or shape: Cuboid for an imported packing".into(),
+        ));
+    }
     #[cfg(feature = "dim2")]
     let size = Vector::new(width, height);
     #[cfg(feature = "dim3")]
@@ -283,9 +330,25 @@ fn specimen(
             )
         }
     };
-    let count = match &particles {
+    if let Some(f) = s.relax_friction {
+        check.non_negative("specimen.relax_friction", f)?;
+    }
+    let specimen = SpecimenParams {
+        width,
+        height,
+        #[cfg(feature = "dim3")]
+        depth,
+        #[cfg(feature = "dim3")]
+        shape: s.shape,
+        particles,
+        relax_friction: s.relax_friction.unwrap_or(law.fric),
+    };
+    let count = match &specimen.particles {
         Some(list) => list.len() as f64,
-        None => psd::particle_estimate(size.product(), material.porosity, material.mean_diameter()),
+        None => {
+            let volume = specimen.volume();
+            psd::particle_estimate(volume, material.porosity, material.mean_diameter())
+        }
     };
     let max = limits.max_particles as f64;
     if !(count.round() >= 1.0 && count <= max) {
@@ -296,17 +359,7 @@ fn specimen(
             ),
         ));
     }
-    if let Some(f) = s.relax_friction {
-        check.non_negative("specimen.relax_friction", f)?;
-    }
-    Ok(SpecimenParams {
-        width,
-        height,
-        #[cfg(feature = "dim3")]
-        depth,
-        particles,
-        relax_friction: s.relax_friction.unwrap_or(law.fric),
-    })
+    Ok(specimen)
 }
 
 /// The `generation` section (SPEC §1).
@@ -492,8 +545,8 @@ fn boundary(
     })
 }
 
-/// The lateral membrane of `boundary.lateral` (SPEC §3).
-#[cfg(feature = "dim2")]
+/// The lateral membrane of `boundary.lateral` (SPEC §3; in 3D the shell of
+/// docs/dimensions.md, which carries no axial load and bonds no grain).
 fn membrane(
     check: &Checker,
     mem: &super::MembraneSpec,
@@ -515,6 +568,18 @@ fn membrane(
         0.0,
         1.0,
     )?;
+    #[cfg(feature = "dim3")]
+    for (field, set) in [
+        ("carries_axial_load", mem.carries_axial_load),
+        ("bond_grains", mem.bond_grains),
+    ] {
+        if set {
+            return Err(check.invalid(
+                &format!("boundary.lateral.{field}"),
+                "the 3D shell has no axial links and bonds no grain yet (docs/dimensions.md): remove it".into(),
+            ));
+        }
+    }
     Ok(LateralParams::Membrane {
         radius: 0.5 * diameter,
         link_stiffness: mem.link_stiffness_n_per_m,
@@ -525,19 +590,27 @@ fn membrane(
     })
 }
 
-/// The 3D build has no membrane yet: its shell of bonded spheres is to come
-/// (docs/dimensions.md).
+/// The 3D shell has no axial links: [`membrane`] refused them, and their fields are refused
+/// here.
 #[cfg(feature = "dim3")]
-fn membrane(
+fn axial_links(
     check: &Checker,
-    _mem: &super::MembraneSpec,
-    _material: &MaterialParams,
+    mem: &super::MembraneSpec,
+    _diameter: f64,
     _law: &ContactLaw,
-) -> Result<LateralParams> {
-    Err(check.invalid(
-        "boundary.lateral",
-        "the 3D build has no membrane yet (docs/dimensions.md): use RigidWalls(friction: ..), whose four lateral walls follow σ3".into(),
-    ))
+) -> Result<Option<AxialLinks>> {
+    let fields = [
+        ("axial_link_emod_kpa", mem.axial_link_emod_kpa),
+        ("axial_link_n_per_m", mem.axial_link_n_per_m),
+        ("axial_link_strength_kpa", mem.axial_link_strength_kpa),
+    ];
+    match fields.iter().find(|(_, v)| v.is_some()) {
+        Some((field, _)) => Err(check.invalid(
+            &format!("boundary.lateral.{field}"),
+            "the 3D shell has no axial links (docs/dimensions.md): remove it".into(),
+        )),
+        None => Ok(None),
+    }
 }
 
 /// The links of a membrane that carries axial load (SPEC §3): `k_l` from its own Emod, given

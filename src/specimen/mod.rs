@@ -46,11 +46,13 @@ pub fn build(params: &Params) -> Result<Specimen> {
             let count = psd::particle_count(volume, m.porosity, m.mean_diameter());
             let diameters = psd::sample_diameters(m, count, &mut rng);
             let solid: f64 = diameters.iter().map(|&d| math::volume_of_diameter(d)).sum();
-            let room = size.iter().fold(1.0 - m.porosity, |room, side| room * side);
+            let room = size.iter().fold(1.0 - m.porosity, |room, side| room * side)
+                * params.specimen.section_fraction();
             let scale = math::root_dim(room / solid);
             let radii: Vec<f64> = diameters.iter().map(|d| 0.5 * d * scale).collect();
             let start: Vec<f64> = radii.iter().map(|r| r * GROWTH_START).collect();
-            let centres = placement::place(&start, size, &mut rng)?;
+            let holds = |p, r| params.specimen.holds(p, r);
+            let centres = placement::place(&start, size, holds, &mut rng)?;
             centres
                 .iter()
                 .zip(&radii)
@@ -69,15 +71,21 @@ pub fn build(params: &Params) -> Result<Specimen> {
     sort_in_rows(&mut grains, 4.0 * r_mean);
     let (discs, target_radii): (Vec<Disc>, Vec<f64>) = grains.into_iter().unzip();
     // Walls as thick as two of the largest discs.
-    let world = World::new(
-        DiscSet::from_grains(discs),
-        WallSet::rigid_box(size, 4.0 * r_max),
-        rng,
-    );
+    let world = World::new(DiscSet::from_grains(discs), walls(params, 4.0 * r_max), rng);
     Ok(Specimen {
         world,
         target_radii,
     })
+}
+
+/// The specimen's rigid walls, `thickness` thick: a box's, or a cylinder's platens and tube.
+fn walls(params: &Params, thickness: f64) -> WallSet {
+    let s = &params.specimen;
+    #[cfg(feature = "dim3")]
+    if s.shape == crate::scene::SpecimenShape::Cylinder {
+        return WallSet::rigid_cylinder(s.width, s.height, thickness);
+    }
+    WallSet::rigid_box(s.size(), thickness)
 }
 
 /// Orders the grains in rows of `row_height` [m] (alternating direction; in 3D rows within

@@ -1,4 +1,4 @@
-//! Seeded random placement of non-overlapping discs in a box.
+//! Seeded random placement of non-overlapping discs in a box, or in a shape inside it.
 
 use crate::error::{Error, Result};
 use crate::math::{self, DIM, Vector};
@@ -8,8 +8,14 @@ use rand::Rng;
 const ATTEMPTS: usize = 10_000;
 
 /// Places discs of the given radii (largest first) at random, non-overlapping, inside the box
-/// from the origin to `size`. Returns centres in the order of `radii`.
-pub fn place(radii: &[f64], size: Vector, rng: &mut impl Rng) -> Result<Vec<Vector>> {
+/// from the origin to `size` and where `holds(centre, radius)` (a cylinder inside its box).
+/// Returns centres in the order of `radii`.
+pub fn place(
+    radii: &[f64],
+    size: Vector,
+    holds: impl Fn(Vector, f64) -> bool,
+    rng: &mut impl Rng,
+) -> Result<Vec<Vector>> {
     let r_max = radii.iter().copied().fold(0.0, f64::max);
     let volume: f64 = size.product();
     // At least a disc's diameter, so that a disc's neighbours lie in the 3 × 3 (× 3) cells
@@ -51,6 +57,9 @@ pub fn place(radii: &[f64], size: Vector, rng: &mut impl Rng) -> Result<Vec<Vect
         let mut placed = false;
         for _ in 0..ATTEMPTS {
             let p = size.map(|side| r + (side - 2.0 * r) * rng.random::<f64>());
+            if !holds(p, r) {
+                continue;
+            }
             let c = cell_of(p);
             let free = neighbour_cells(c, n).all(|nc| {
                 grid[index(nc)]

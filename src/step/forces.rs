@@ -12,6 +12,8 @@ use crate::math::{AngVector, Tangent, Vector, from_tangential, moment_of};
 use crate::world::Wrench;
 use crate::world::contacts::{BondCounts, Contact, ContactTable, Pair, WallId};
 use crate::world::discs::Disc;
+#[cfg(feature = "dim3")]
+use crate::world::walls::WallShape;
 use crate::world::walls::WallSet;
 use rayon::prelude::*;
 
@@ -545,6 +547,7 @@ pub fn wall_pass(
         w.force = Vector::zeros();
         w.stiffness = 0.0;
         w.damping = 0.0;
+        w.radial_load = 0.0;
     }
     for (pair, c) in contacts.iter_mut() {
         let wall = &mut walls.walls[pair.i.index()];
@@ -561,6 +564,10 @@ pub fn wall_pass(
         };
         p.onto_b(&mut forces[j]);
         wall.force -= p.force;
+        #[cfg(feature = "dim3")]
+        if let WallShape::Tube { .. } = wall.shape {
+            wall.radial_load += p.force.dot(&g.normal);
+        }
         wall.stiffness += law::stiffness(c).normal;
         wall.damping += c.cn;
     }

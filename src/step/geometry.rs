@@ -2,7 +2,7 @@
 
 use crate::math::{AngVector, Tangent, Vector, from_glam, spin_velocity, tangential, to_glam};
 use crate::world::discs::Disc;
-use crate::world::walls::Wall;
+use crate::world::walls::{Wall, WallShape};
 use parry::math::Pose;
 use parry::shape::{Ball, Cuboid};
 
@@ -102,11 +102,11 @@ pub fn disc_disc(a: &Disc, b: &Disc) -> ContactGeometry {
     separation(a, b).geometry(a, b)
 }
 
-/// Wall–disc geometry from parry's contact query, or `None` when they do not touch.
+/// Wall–disc geometry from [`wall_query`], or `None` when they do not touch.
 #[inline]
 pub fn wall_disc(wall: &Wall, disc: &Disc) -> Option<ContactGeometry> {
     let c = wall_query(wall, disc, 0.0)?;
-    let normal = from_glam(c.normal1);
+    let normal = c.normal;
     let arm = disc.radius + 0.5 * c.dist; // mid-overlap, as for two discs
     let rel = disc.vel - spin_velocity(disc.omega * arm, normal) - wall.velocity;
     Some(ContactGeometry {
@@ -122,16 +122,44 @@ pub fn wall_disc(wall: &Wall, disc: &Disc) -> Option<ContactGeometry> {
     })
 }
 
-/// parry's cuboid–ball contact query within `prediction` \[m\] of touching, in the world frame
-/// (walls are not rotated). The typed query, not the `dyn Shape` dispatcher: the dispatcher's
-/// downcasts cost more than the whole disc–disc law.
+/// Where a disc meets a wall.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WallTouch {
+    /// The wall's unit normal at the contact, pointing into the specimen (toward the disc).
+    pub normal: Vector,
+    /// Surface distance \[m\], negative in overlap.
+    pub dist: f64,
+}
+
+/// Whether a disc lies within `prediction` \[m\] of touching a wall, and where. A slab by
+/// parry's cuboid–ball contact query in the world frame (walls are not rotated): the typed
+/// query, not the `dyn Shape` dispatcher, whose downcasts cost more than the whole disc–disc
+/// law. A tube, which parry has not (its inside bounds the specimen), in closed form.
 #[inline]
-pub fn wall_query(wall: &Wall, disc: &Disc, prediction: f64) -> Option<parry::query::Contact> {
-    let relative = Pose::from_translation(to_glam(disc.pos - wall.centre));
-    parry::query::details::contact_convex_polyhedron_ball(
-        &relative,
-        &Cuboid::new(to_glam(wall.half_extents)),
-        &Ball::new(disc.radius),
-        prediction,
-    )
+pub fn wall_query(wall: &Wall, disc: &Disc, prediction: f64) -> Option<WallTouch> {
+    match wall.shape {
+        WallShape::Slab => {
+            let relative = Pose::from_translation(to_glam(disc.pos - wall.centre));
+            let c = parry::query::details::contact_convex_polyhedron_ball(
+                &relative,
+                &Cuboid::new(to_glam(wall.half_extents)),
+                &Ball::new(disc.radius),
+                prediction,
+            )?;
+            Some(WallTouch {
+                normal: from_glam(c.normal1),
+                dist: c.dist,
+            })
+        }
+        #[cfg(feature = "dim3")]
+        WallShape::Tube { radius } => {
+            let out = crate::math::radial(disc.pos - wall.centre);
+            let rho = out.norm();
+            let dist = radius - rho - disc.radius;
+            (dist <= prediction && rho > 0.0).then(|| WallTouch {
+                normal: -out / rho,
+                dist,
+            })
+        }
+    }
 }

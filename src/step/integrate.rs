@@ -3,11 +3,8 @@
 use super::{CHUNK, worth_splitting};
 use crate::math::{Tangential, Vector};
 use crate::world::discs::Disc;
-#[cfg(feature = "dim2")]
 use crate::world::membrane::Membrane;
-#[cfg(feature = "dim2")]
-use crate::world::walls::WallRole;
-use crate::world::walls::WallSet;
+use crate::world::walls::{WallRole, WallSet};
 use crate::world::{VerletState, Wrench};
 use rayon::prelude::*;
 
@@ -186,6 +183,39 @@ pub fn membrane(
                 d.angle += d.omega * dt;
             }
             max_move2 = max_move2.max((d.pos - verlet.disc_ref[k]).norm_squared());
+        }
+    }
+    verlet.max_disc_move = verlet.max_disc_move.max(max_move2.sqrt());
+}
+
+/// Advances the shell's spheres (3D): each at its ring's fixed height fraction between the
+/// platen faces and at its column's fixed angle, free along its radius, with local damping
+/// `alpha` of the radial force.
+#[cfg(feature = "dim3")]
+pub fn membrane(
+    discs: &mut [Disc],
+    forces: &[Wrench],
+    shell: &Membrane,
+    walls: &WallSet,
+    alpha: f64,
+    dt: f64,
+    verlet: &mut VerletState,
+) {
+    let (bottom, top) = (walls.get(WallRole::Bottom), walls.get(WallRole::Top));
+    let (y0, y1) = (bottom.face(), top.face());
+    let (v0, v1) = (bottom.velocity.y, top.velocity.y);
+    let mut max_move2: f64 = 0.0;
+    for (j, &s) in shell.fractions.iter().enumerate() {
+        for (k, &u) in shell.directions.iter().enumerate() {
+            let i = shell.at(j, k);
+            let d = &mut discs[i];
+            let (r, v) = (shell.radius_of(d, k), d.vel.dot(&u));
+            let v = v + damped(forces[i].force.dot(&u), v, alpha) * (dt / d.mass);
+            let (y, vy) = (y0 + s * (y1 - y0), v0 + s * (v1 - v0));
+            d.vel = u * v + Vector::y() * vy;
+            d.pos = shell.axis + u * (r + v * dt);
+            d.pos.y = y;
+            max_move2 = max_move2.max((d.pos - verlet.disc_ref[i]).norm_squared());
         }
     }
     verlet.max_disc_move = verlet.max_disc_move.max(max_move2.sqrt());

@@ -9,6 +9,11 @@ pub mod geometry;
 pub mod integrate;
 pub mod law;
 #[cfg(feature = "dim2")]
+#[cfg(feature = "dim2")]
+pub mod membrane_pressure;
+/// The 3D membrane's forces: the shell's, in place of the 2D chains'.
+#[cfg(feature = "dim3")]
+#[path = "shell_pressure.rs"]
 pub mod membrane_pressure;
 pub mod neighbours;
 pub mod servo;
@@ -16,8 +21,9 @@ pub mod servo;
 use crate::error::{Error, Result};
 use crate::params::{ContactLaw, ServoParams};
 use crate::world::contacts::{Contact, Pair, WallId};
-#[cfg(feature = "dim2")]
 use crate::world::discs::Disc;
+#[cfg(feature = "dim3")]
+use crate::world::membrane::Membrane;
 use crate::world::{World, Wrench};
 use law::pairing::PairKinds;
 use neighbours::BroadPhase;
@@ -213,6 +219,10 @@ impl StepPipeline {
                 step,
             );
         }
+        #[cfg(feature = "dim3")]
+        if let Some(m) = &mut world.membrane {
+            membrane_pressure::apply(&world.discs.discs, m, &mut world.forces);
+        }
         servo::drive(world, &params.servo, dt);
         watch.lap(|t| &mut t.boundaries);
         let alpha = params.local_damping;
@@ -226,7 +236,6 @@ impl StepPipeline {
             &mut world.verlet,
         );
         integrate::walls(&mut world.walls, dt);
-        #[cfg(feature = "dim2")]
         if let Some(m) = &world.membrane {
             // Undamped: local damping of these light discs would bias the force they pass on,
             // time-averaged, away from σ3; the damped grains take the energy out.
@@ -280,19 +289,32 @@ pub fn time_step(fixed: Option<f64>, safety: f64, critical: impl FnOnce() -> f64
 /// gets one at its next step.
 pub const DT_EVERY: u64 = 100;
 
-/// How much a carrying chain's link dashpots shorten the stable step of its discs, as a
-/// factor on `sqrt(m / Σk)`: the chain's fastest mode, neighbours moving in opposition, has
-/// `ω = 2 sqrt(k_l / m)` and damping ratio `ξ = c_l / sqrt(k_l m)`, and central differences
-/// with a dashpot are stable below `(2 / ω)(sqrt(1 + ξ²) − ξ)`; the undamped bound
-/// `sqrt(m / 2 k_l)` is `√2` below `2 / ω`, which covers `ξ` up to about 0.35. 1 for a
-/// prescribed chain, whose links are soft.
+/// How much link dashpots shorten the stable step of a membrane disc with `L` links, as a
+/// factor on `sqrt(m / Σk)`, given the damping ratio `ξ` of the fastest mode: that mode,
+/// neighbours moving in opposition, has `ω = sqrt(2 L k_l / m)`, and central differences with
+/// a dashpot are stable below `(2 / ω)(sqrt(1 + ξ²) − ξ)`; the undamped bound
+/// `sqrt(m / L k_l)` is `√2` below `2 / ω`, which covers `ξ` up to about 0.35.
+fn damped_link_factor(xi: f64) -> f64 {
+    (std::f64::consts::SQRT_2 * ((1.0 + xi * xi).sqrt() - xi)).min(1.0)
+}
+
+/// [`damped_link_factor`] of a carrying chain's discs: two links, so `ξ = c_l / sqrt(k_l m)`;
+/// 1 for a prescribed chain, whose links are soft.
 #[cfg(feature = "dim2")]
 fn damped_chain_factor(chain: &crate::world::membrane::Chain, disc: &Disc) -> f64 {
     let Some(link) = chain.links.first() else {
         return 1.0;
     };
-    let xi = link.cn / (link.kn * disc.mass).sqrt();
-    (std::f64::consts::SQRT_2 * ((1.0 + xi * xi).sqrt() - xi)).min(1.0)
+    damped_link_factor(link.cn / (link.kn * disc.mass).sqrt())
+}
+
+/// [`damped_link_factor`] of the 3D shell's spheres: four links, so
+/// `ξ = c_l sqrt(2 / (k_l m))`. Its links are not soft beside a sphere's small mass: at
+/// the default damping ξ is about 1, and the step must be 0.41 of the undamped bound.
+#[cfg(feature = "dim3")]
+fn damped_shell_factor(shell: &Membrane, disc: &Disc) -> f64 {
+    let (k, c) = (shell.link_stiffness, shell.link_damping);
+    damped_link_factor(c * (crate::world::membrane::LINKS / (2.0 * k * disc.mass)).sqrt())
 }
 
 /// Critical time step (SPEC §5): the smallest `sqrt(m / Σk)` and `sqrt(I / Σ (ks R² + k_r))`
@@ -330,6 +352,13 @@ pub fn critical_dt(world: &World, law: &ContactLaw) -> f64 {
     // A membrane disc has two links; those of a carrying chain also resist its turning.
     #[allow(unused_mut)]
     let mut rotating = vec![false; discs.len()];
+    #[cfg(feature = "dim3")]
+    if let Some(m) = &world.membrane {
+        for i in m.spheres() {
+            let links = crate::world::membrane::LINKS * m.link_stiffness;
+            k[i] += links / damped_shell_factor(m, &discs[i]).powi(2);
+        }
+    }
     #[cfg(feature = "dim2")]
     if let Some(m) = &world.membrane {
         for chain in &m.chains {

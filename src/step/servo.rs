@@ -32,13 +32,13 @@ pub fn drive(world: &mut World, servo: &ServoParams, dt: f64) {
         }
         LateralDrive::Fixed | LateralDrive::Membrane => 0.0,
     };
-    for role in WallRole::ALL {
-        let speed = match role {
+    for wall in &mut world.walls.walls {
+        let speed = match wall.role {
             WallRole::Bottom => platen_speed[0],
             WallRole::Top => platen_speed[1],
             _ => lateral_speed,
         };
-        let wall = world.walls.get_mut(role);
+        // A tube's inward normal is zero: it stays.
         wall.velocity = if wall.active {
             wall.inward_normal() * speed
         } else {

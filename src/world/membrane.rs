@@ -13,6 +13,15 @@
 use crate::world::contacts::Contact;
 use serde::{Deserialize, Serialize};
 
+/// Links of a membrane disc: to its neighbours below and above.
+pub const LINKS: f64 = 2.0;
+
+/// About how many discs the two chains of a specimen `height` high have, discs of `radius`
+/// (for the run's estimate; the width does not enter in 2D).
+pub fn count(_width: f64, height: f64, radius: f64) -> f64 {
+    2.0 * (height / (2.0 * radius) + 2.0)
+}
+
 /// One chain of membrane discs, bottom to top.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Chain {

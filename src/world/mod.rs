@@ -7,6 +7,10 @@ pub mod contacts;
 pub mod discs;
 #[cfg(feature = "dim2")]
 pub mod membrane;
+/// The 3D membrane: a shell of spheres, in place of the 2D chains.
+#[cfg(feature = "dim3")]
+#[path = "shell.rs"]
+pub mod membrane;
 pub mod walls;
 
 use crate::math::{AngVector, Tangential, Vector};
@@ -14,7 +18,6 @@ use crate::math::{AngVector, Tangential, Vector};
 use crate::params::THICKNESS;
 use contacts::{BondCounts, Contact, ContactTable, DiscId, WallId};
 use discs::DiscSet;
-#[cfg(feature = "dim2")]
 use membrane::Membrane;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
@@ -109,8 +112,7 @@ pub struct World {
     pub discs: DiscSet,
     /// Rigid walls.
     pub walls: WallSet,
-    /// The membrane, when on (2D: the 3D shell is to come, docs/dimensions.md).
-    #[cfg(feature = "dim2")]
+    /// The membrane, when on: two chains of discs in 2D, a shell of spheres in 3D.
     pub membrane: Option<Membrane>,
     /// Disc–disc neighbour pairs, sorted by `(i, j)`.
     pub contacts: ContactTable<DiscId>,
@@ -136,7 +138,6 @@ impl World {
         World {
             discs,
             walls,
-            #[cfg(feature = "dim2")]
             membrane: None,
             contacts: ContactTable::default(),
             wall_contacts: ContactTable::default(),
@@ -187,10 +188,13 @@ impl World {
     }
 
     /// Width of the specimen along x \[m\]: between the membrane's inner surfaces (mean over
-    /// each chain) or between the lateral wall faces.
+    /// each chain) or between the lateral wall faces; a cylinder's mean diameter.
     pub fn width(&self) -> f64 {
         #[cfg(feature = "dim3")]
-        return self.between(WallRole::Left, WallRole::Right);
+        return match self.cylinder_radius() {
+            Some(r) => 2.0 * r,
+            None => self.between(WallRole::Left, WallRole::Right),
+        };
         #[cfg(feature = "dim2")]
         match &self.membrane {
             Some(m) => {
@@ -204,24 +208,47 @@ impl World {
         }
     }
 
-    /// Depth of the specimen along z \[m\], between the front and back wall faces (3D).
+    /// Depth of the specimen along z \[m\], between the front and back wall faces (3D); a
+    /// cylinder's mean diameter.
     #[cfg(feature = "dim3")]
     pub fn depth(&self) -> f64 {
-        self.between(WallRole::Front, WallRole::Back)
+        match self.cylinder_radius() {
+            Some(r) => 2.0 * r,
+            None => self.between(WallRole::Front, WallRole::Back),
+        }
+    }
+
+    /// A cylinder's mean radius \[m\]: of the shell's inner surface, or the tube's (3D);
+    /// `None` for a box.
+    #[cfg(feature = "dim3")]
+    pub fn cylinder_radius(&self) -> Option<f64> {
+        match &self.membrane {
+            Some(m) => Some(m.mean_inner_radius(&self.discs.discs)),
+            None => self.walls.tube().map(|t| t.face()),
+        }
     }
 
     /// The area \[m²\] a wall's stress acts on: the specimen's section across the wall's
-    /// axis (in 2D a length times the discs' thickness).
+    /// axis (in 2D a length times the discs' thickness); for a cylinder the mean section
+    /// under a platen and the side's area.
     pub fn face_area(&self, role: WallRole) -> f64 {
+        #[cfg(feature = "dim3")]
+        if let Some(r) = self.cylinder_radius() {
+            let height = self.height();
+            return match role {
+                WallRole::Bottom | WallRole::Top => self.enclosed_volume() / height,
+                _ => std::f64::consts::TAU * r * height,
+            };
+        }
         #[cfg(feature = "dim2")]
-        let across = match role.axis().0 {
-            1 => self.width(),
+        let across = match role.axis() {
+            Some((1, _)) => self.width(),
             _ => self.height(),
         } * THICKNESS;
         #[cfg(feature = "dim3")]
-        let across = match role.axis().0 {
-            0 => self.height() * self.depth(),
-            1 => self.width() * self.depth(),
+        let across = match role.axis() {
+            Some((0, _)) => self.height() * self.depth(),
+            Some((1, _)) => self.width() * self.depth(),
             _ => self.width() * self.height(),
         };
         across
@@ -269,13 +296,22 @@ impl World {
     }
 
     /// Lateral stress σ3 measured on the boundary \[Pa\]: the grains' push on the membrane
-    /// chains, mean of both sides, over the current height; or the mean of the lateral wall
-    /// pairs' stresses ([`Self::pair_stress`]: one pair in 2D, two in 3D).
+    /// (in 2D the mean of both chains over the current height, in 3D the shell's over its
+    /// side's area); a tube's load over its area; or the mean of the lateral wall pairs'
+    /// stresses ([`Self::pair_stress`]: one pair in 2D, two in 3D).
     pub fn lateral_stress(&self) -> f64 {
         #[cfg(feature = "dim2")]
         if let Some(m) = &self.membrane {
             let f = 0.5 * (m.chains[0].grain_force + m.chains[1].grain_force);
             return f / (self.height() * THICKNESS);
+        }
+        #[cfg(feature = "dim3")]
+        if let Some(m) = &self.membrane {
+            return m.grain_force / self.face_area(WallRole::Side);
+        }
+        #[cfg(feature = "dim3")]
+        if let Some(t) = self.walls.tube() {
+            return t.normal_force() / self.face_area(WallRole::Side);
         }
         let pairs = WallRole::LATERAL_PAIRS;
         pairs.iter().map(|&p| self.pair_stress(p)).sum::<f64>() / pairs.len() as f64
@@ -324,12 +360,23 @@ impl World {
     }
 
     /// Volume enclosed by the boundary \[m³\]: in 2D [`Self::enclosed_area`] times the unit
-    /// thickness, in 3D the wall box's.
+    /// thickness; in 3D the shell's ([`Membrane::enclosed_volume`]), the tube's or the wall
+    /// box's.
     pub fn enclosed_volume(&self) -> f64 {
         #[cfg(feature = "dim2")]
         return self.enclosed_area() * THICKNESS;
         #[cfg(feature = "dim3")]
-        return self.width() * self.height() * self.depth();
+        {
+            let (bottom, top) = (self.walls.get(WallRole::Bottom), self.walls.get(WallRole::Top));
+            if let Some(m) = &self.membrane {
+                return m.enclosed_volume(&self.discs.discs, bottom.face(), top.face());
+            }
+            if let Some(t) = self.walls.tube() {
+                let r = t.face();
+                return std::f64::consts::PI * r * r * self.height();
+            }
+            self.width() * self.height() * self.depth()
+        }
     }
 
     /// Grain porosity inside the boundary.

@@ -1,7 +1,8 @@
 //! The 3D build end to end on a small cuboid of bonded spheres (`scenes/3d/quickstart_3d.ron`
-//! at twice its grain size, about 350 spheres): Eq. 7's 3D analogue, genesis to Table 1's
-//! n3d, the bond rate, σ3 held by the four lateral walls, and a Mohr–Coulomb series; and the
-//! scenes the 3D build refuses.
+//! at twice its grain size, about 350 spheres) and on a small cylinder in its membrane
+//! (`scenes/3d/cylinder_3d.ron`, as coarse, about 270): Eq. 7's 3D analogue, genesis to
+//! Table 1's n3d, the bond rate, σ3 held by the four lateral walls or the shell, and a
+//! Mohr–Coulomb series; and the scenes the 3D build refuses.
 
 use loess_dem3d::job;
 use loess_dem3d::scene::{Lateral, MembraneSpec, Scene, overrides};
@@ -9,27 +10,51 @@ use std::f64::consts::PI;
 use std::path::PathBuf;
 
 fn scene_path() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenes/3d/quickstart_3d.ron")
+    bundled("quickstart_3d.ron")
+}
+
+fn bundled(name: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenes/3d").join(name)
 }
 
 /// The bundled 3D quickstart at size factor 200, at three pressures to 2 % axial strain.
 fn small() -> Scene {
-    let path = scene_path();
-    let mut scene = Scene::load(&path).unwrap();
+    coarse(&scene_path())
+}
+
+/// The bundled scene at `path` at size factor 200, at three pressures to 2 % axial strain.
+fn coarse(path: &std::path::Path) -> Scene {
+    let mut scene = Scene::load(path).unwrap();
     for set in [
         "material.size_factor=200",
         "protocol.confining_kpa=[100, 250, 400]",
         "protocol.final_strain=0.02",
     ] {
-        overrides::apply(&mut scene, set, &path).unwrap();
+        overrides::apply(&mut scene, set, path).unwrap();
     }
     scene
 }
 
 #[test]
 fn a_small_cuboid_runs_a_triaxial_series() {
-    let scene = small();
-    let sim = job::simulate(&scene, &scene_path(), &(), None).unwrap();
+    // The four lateral walls hold σ3 on the mean within the 2D servo's tolerance.
+    series(&small(), &scene_path(), 1.0, 0.01);
+}
+
+/// The cylinder: generated in its tube, sheared in the shell. The shell applies σ3 exactly
+/// (tests/membrane.rs); what it measures is the grains' push on it, which differs by the
+/// shell's inertia and its links, and must hold σ3 on the mean as the walls do, within 1 %.
+#[test]
+fn a_small_cylinder_runs_a_triaxial_series_in_its_membrane() {
+    let path = bundled("cylinder_3d.ron");
+    series(&coarse(&path), &path, PI / 4.0, 0.01);
+}
+
+/// Runs `scene` (of `path`) and checks the series: Eq. 7 on the specimen's volume, `section`
+/// of its bounding box; n3d; the bond rate; σ3 held on the mean within `sigma3_tolerance`;
+/// strength rising with σ3.
+fn series(scene: &Scene, path: &std::path::Path, section: f64, sigma3_tolerance: f64) {
+    let sim = job::simulate(scene, path, &(), None).unwrap();
     let s = &sim.summary;
     // n3d from the dry density (Eq. 8–9): e = Gs ρw / ρd − 1, n = e / (1 + e).
     let m = &scene.material;
@@ -44,7 +69,7 @@ fn a_small_cuboid_runs_a_triaxial_series() {
         / m.psd.iter().map(|b| b.fraction).sum::<f64>()
         * m.size_factor;
     let (w, h) = (scene.specimen.width_mm, scene.specimen.height_mm);
-    let count = 6.0 * w * h * w * (1.0 - n3d) / (PI * d.powi(3));
+    let count = 6.0 * w * h * w * section * (1.0 - n3d) / (PI * d.powi(3));
     assert_eq!(
         s.particles,
         count.round() as usize,
@@ -65,10 +90,9 @@ fn a_small_cuboid_runs_a_triaxial_series() {
             (rate - wanted).abs() <= 1.0 / t.contacts_at_bonding as f64,
             "{rate}"
         );
-        // The four lateral walls hold σ3 on the mean (the 2D servo's tolerance).
         let err = (t.sigma3_mean_kpa - t.confining_kpa).abs() / t.confining_kpa;
         assert!(
-            err < 0.01,
+            err < sigma3_tolerance,
             "σ3 {} at {}",
             t.sigma3_mean_kpa,
             t.confining_kpa
@@ -82,8 +106,9 @@ fn a_small_cuboid_runs_a_triaxial_series() {
         mc.cohesion_kpa > 0.0 && mc.friction_angle_deg > 0.0,
         "{mc:?}"
     );
+    let held: Vec<f64> = s.tests.iter().map(|t| t.sigma3_mean_kpa).collect();
     eprintln!(
-        "{} spheres, n {porosity:.4}; peaks {peaks:?} kPa; c {:.1} kPa, φ {:.1}°",
+        "{} spheres, n {porosity:.4}; σ3 held {held:.1?} kPa; peaks {peaks:.1?} kPa; c {:.1} kPa, φ {:.1}°",
         s.particles, mc.cohesion_kpa, mc.friction_angle_deg
     );
 }
@@ -102,13 +127,30 @@ fn the_3d_build_refuses_what_it_has_not_yet() {
     two.dimension = 2;
     let e = refusal(&two);
     assert!(e.contains("dimension") && e.contains("loess-dem"), "{e}");
+    // The membrane wraps a cylinder, the rigid servo walls bound a cuboid.
     let mut membrane = small();
     membrane.boundary.lateral = Lateral::Membrane(MembraneSpec::default());
     let e = refusal(&membrane);
     assert!(
-        e.contains("boundary.lateral") && e.contains("RigidWalls"),
+        e.contains("boundary.lateral") && e.contains("Cylinder"),
         "{e}"
     );
+    let cylinder = || coarse(&bundled("cylinder_3d.ron"));
+    let mut walls = cylinder();
+    walls.boundary.lateral = Lateral::RigidWalls { friction: 0.0 };
+    let e = refusal(&walls);
+    assert!(e.contains("boundary.lateral") && e.contains("Cuboid"), "{e}");
+    let mut deep = cylinder();
+    deep.specimen.depth_mm = Some(30.0);
+    let e = refusal(&deep);
+    assert!(e.contains("specimen.depth_mm"), "{e}");
+    let mut carrying = cylinder();
+    carrying.boundary.lateral = Lateral::Membrane(MembraneSpec {
+        carries_axial_load: true,
+        ..MembraneSpec::default()
+    });
+    let e = refusal(&carrying);
+    assert!(e.contains("boundary.lateral.carries_axial_load"), "{e}");
     let mut rolling = small();
     let path = scene_path();
     overrides::apply(&mut rolling, "rolling=Linear(mu_r: 0.1)", &path).unwrap();
