@@ -13,6 +13,9 @@ use loess_dem::scene::{Scene, overrides};
 use loess_dem::sweep;
 use std::path::{Path, PathBuf};
 
+#[allow(dead_code)] // only the wet–dry examples run it
+pub mod wet_dry;
+
 /// Options of a paper example.
 #[derive(Debug, Parser)]
 pub struct Args {
