@@ -5,8 +5,8 @@
 use super::settings::pair_kinds;
 #[cfg(feature = "dim2")]
 use super::settings::test_step_params;
-use crate::params::{LateralParams, Params, TestKind};
 use crate::math::Vector;
+use crate::params::{LateralParams, Params, TestKind};
 use crate::step::law::{pairing, viscous};
 use crate::world::discs::Disc;
 use crate::world::membrane::Membrane;
@@ -164,7 +164,15 @@ fn attach_shell(
     let mass = Disc::new(axis, radius, density).mass;
     let dashpot = viscous::coefficient(damping, 0.5 * mass, link_stiffness);
     let first = world.discs.len();
-    let shell = Membrane::new(first, around, fractions, axis, radius, link_stiffness, dashpot);
+    let shell = Membrane::new(
+        first,
+        around,
+        fractions,
+        axis,
+        radius,
+        link_stiffness,
+        dashpot,
+    );
     for &s in &shell.fractions {
         for &u in &shell.directions {
             let pos = axis + u * centre_radius;

@@ -12,9 +12,9 @@ use crate::math::{AngVector, Tangent, Vector, from_tangential, moment_of};
 use crate::world::Wrench;
 use crate::world::contacts::{BondCounts, Contact, ContactTable, Pair, WallId};
 use crate::world::discs::Disc;
+use crate::world::walls::WallSet;
 #[cfg(feature = "dim3")]
 use crate::world::walls::WallShape;
-use crate::world::walls::WallSet;
 use rayon::prelude::*;
 
 /// What one contact puts on its discs: `force` on B (its opposite on A) and each torque.

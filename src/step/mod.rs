@@ -349,32 +349,7 @@ pub fn critical_dt(world: &World, law: &ContactLaw) -> f64 {
         k[j] += s.max();
         k_rot[j] += s.shear * discs[j].radius.powi(2);
     }
-    // A membrane disc has two links; those of a carrying chain also resist its turning.
-    #[allow(unused_mut)]
-    let mut rotating = vec![false; discs.len()];
-    #[cfg(feature = "dim3")]
-    if let Some(m) = &world.membrane {
-        for i in m.spheres() {
-            let links = crate::world::membrane::LINKS * m.link_stiffness;
-            k[i] += links / damped_shell_factor(m, &discs[i]).powi(2);
-        }
-    }
-    #[cfg(feature = "dim2")]
-    if let Some(m) = &world.membrane {
-        for chain in &m.chains {
-            for i in chain.discs() {
-                k[i] += 2.0 * m.link_stiffness / damped_chain_factor(chain, &discs[i]).powi(2);
-            }
-            let links = if m.turns() { &chain.links[..] } else { &[] };
-            for (i, link) in (chain.first..).zip(links) {
-                let shear = law::stiffness(link).shear;
-                k_rot[i] += shear * discs[i].radius.powi(2);
-                k_rot[i + 1] += shear * discs[i + 1].radius.powi(2);
-                rotating[i] = true;
-                rotating[i + 1] = true;
-            }
-        }
-    }
+    let rotating = membrane_links(world, &mut k, &mut k_rot);
     let mut dt = f64::INFINITY;
     for (i, d) in discs.iter().enumerate() {
         let twin = law::pair_stiffness(law, d.radius, Some(d.radius));
@@ -390,4 +365,42 @@ pub fn critical_dt(world: &World, law: &ContactLaw) -> f64 {
         }
     }
     dt
+}
+
+/// Adds the membrane's links to the discs' stiffnesses for the critical step, `k` in
+/// translation and `k_rot` in rotation, and tells which membrane discs turn. 2D: a membrane
+/// disc has two links; those of a carrying chain also resist its turning.
+#[cfg(feature = "dim2")]
+fn membrane_links(world: &World, k: &mut [f64], k_rot: &mut [f64]) -> Vec<bool> {
+    let discs = &world.discs.discs;
+    let mut rotating = vec![false; discs.len()];
+    if let Some(m) = &world.membrane {
+        for chain in &m.chains {
+            for i in chain.discs() {
+                k[i] += 2.0 * m.link_stiffness / damped_chain_factor(chain, &discs[i]).powi(2);
+            }
+            let links = if m.turns() { &chain.links[..] } else { &[] };
+            for (i, link) in (chain.first..).zip(links) {
+                let shear = law::stiffness(link).shear;
+                k_rot[i] += shear * discs[i].radius.powi(2);
+                k_rot[i + 1] += shear * discs[i + 1].radius.powi(2);
+                rotating[i] = true;
+                rotating[i + 1] = true;
+            }
+        }
+    }
+    rotating
+}
+
+/// [`membrane_links`] in 3D: a shell sphere has four links, and no shell sphere turns.
+#[cfg(feature = "dim3")]
+fn membrane_links(world: &World, k: &mut [f64], _k_rot: &mut [f64]) -> Vec<bool> {
+    let discs = &world.discs.discs;
+    if let Some(m) = &world.membrane {
+        for i in m.spheres() {
+            let links = crate::world::membrane::LINKS * m.link_stiffness;
+            k[i] += links / damped_shell_factor(m, &discs[i]).powi(2);
+        }
+    }
+    vec![false; discs.len()]
 }

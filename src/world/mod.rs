@@ -367,7 +367,10 @@ impl World {
         return self.enclosed_area() * THICKNESS;
         #[cfg(feature = "dim3")]
         {
-            let (bottom, top) = (self.walls.get(WallRole::Bottom), self.walls.get(WallRole::Top));
+            let (bottom, top) = (
+                self.walls.get(WallRole::Bottom),
+                self.walls.get(WallRole::Top),
+            );
             if let Some(m) = &self.membrane {
                 return m.enclosed_volume(&self.discs.discs, bottom.face(), top.face());
             }

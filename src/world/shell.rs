@@ -108,7 +108,8 @@ impl Membrane {
     /// The triangles of the shell, two per quad between neighbouring rings and columns,
     /// each `[a, b, c]` ordered so that `(b − a) × (c − a)` points into the specimen.
     pub fn triangles(&self) -> impl Iterator<Item = [usize; 3]> + '_ {
-        let quads = (0..self.fractions.len() - 1).flat_map(|j| (0..self.around).map(move |k| (j, k)));
+        let quads =
+            (0..self.fractions.len() - 1).flat_map(|j| (0..self.around).map(move |k| (j, k)));
         quads.flat_map(|(j, k)| {
             let (a, b) = (self.at(j, k), self.at(j, k + 1));
             let (c, d) = (self.at(j + 1, k + 1), self.at(j + 1, k));

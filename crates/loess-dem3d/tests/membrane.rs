@@ -51,12 +51,20 @@ fn pressure_sums_to_sigma3_over_the_prism() {
     m.pressure = SIGMA;
     let f = forces(&mut m, &discs);
     let n = AROUND as f64;
-    let radial: f64 = (0..discs.len()).map(|i| f[i].force.dot(&m.direction(i))).sum();
+    let radial: f64 = (0..discs.len())
+        .map(|i| f[i].force.dot(&m.direction(i)))
+        .sum();
     let expected = -SIGMA * n * H * (R_C - R_M) * (2.0 * PI / n).sin();
-    assert!((radial - expected).abs() < 1e-12 * expected.abs(), "{radial} vs {expected}");
+    assert!(
+        (radial - expected).abs() < 1e-12 * expected.abs(),
+        "{radial} vs {expected}"
+    );
     // The net force of a closed ring is zero, and an inner ring's spheres take equal shares.
     let net: Vector = f.iter().map(|w| w.force).sum();
-    assert!(net.x.abs() + net.z.abs() < 1e-9 * expected.abs(), "net {net:?}");
+    assert!(
+        net.x.abs() + net.z.abs() < 1e-9 * expected.abs(),
+        "net {net:?}"
+    );
     let share = |i: usize| f[i].force.dot(&m.direction(i));
     let inner = m.at(RINGS / 2, 0);
     for k in 1..AROUND {
@@ -93,8 +101,17 @@ fn links_pull_a_bulge_back_and_sum_to_nothing() {
     let f = forces(&mut m, &discs);
     let radial = |i: usize| f[i].force.dot(&m.direction(i));
     let tol = 1e-9 * K_LINK * delta;
-    assert!((radial(i) + 4.0 * K_LINK * delta).abs() < tol, "{}", radial(i));
-    for n in [m.at(j - 1, k), m.at(j + 1, k), m.at(j, k - 1), m.at(j, k + 1)] {
+    assert!(
+        (radial(i) + 4.0 * K_LINK * delta).abs() < tol,
+        "{}",
+        radial(i)
+    );
+    for n in [
+        m.at(j - 1, k),
+        m.at(j + 1, k),
+        m.at(j, k - 1),
+        m.at(j, k + 1),
+    ] {
         assert!((radial(n) - K_LINK * delta).abs() < tol, "{}", radial(n));
     }
     let sum: f64 = (0..discs.len()).map(radial).sum();

@@ -14,7 +14,9 @@ fn scene_path() -> PathBuf {
 }
 
 fn bundled(name: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenes/3d").join(name)
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../scenes/3d")
+        .join(name)
 }
 
 /// The bundled 3D quickstart at size factor 200, at three pressures to 2 % axial strain.
@@ -139,7 +141,10 @@ fn the_3d_build_refuses_what_it_has_not_yet() {
     let mut walls = cylinder();
     walls.boundary.lateral = Lateral::RigidWalls { friction: 0.0 };
     let e = refusal(&walls);
-    assert!(e.contains("boundary.lateral") && e.contains("Cuboid"), "{e}");
+    assert!(
+        e.contains("boundary.lateral") && e.contains("Cuboid"),
+        "{e}"
+    );
     let mut deep = cylinder();
     deep.specimen.depth_mm = Some(30.0);
     let e = refusal(&deep);
