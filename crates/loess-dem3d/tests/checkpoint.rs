@@ -1,6 +1,7 @@
 //! Checkpoint and resume in 3D: a test saved between two steps (in consolidation and in
 //! shearing) and continued from the checkpoint's bytes gives the uninterrupted test's bits, as
-//! `tests/operations/checkpoint.rs` shows in 2D.
+//! `tests/operations/checkpoint.rs` shows in 2D; on the cuboid between walls and on the
+//! cylinder in its shell.
 
 // The 3D library, under the name the shared test code uses.
 extern crate loess_dem3d as loess_dem;
@@ -14,7 +15,19 @@ use std::path::PathBuf;
 
 #[test]
 fn a_3d_test_resumed_from_its_checkpoint_gives_the_uninterrupted_bits() {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenes/3d/quickstart_3d.ron");
+    resumes("quickstart_3d.ron");
+}
+
+#[test]
+fn a_cylinder_in_its_membrane_resumed_from_its_checkpoint_gives_the_uninterrupted_bits() {
+    resumes("cylinder_3d.ron");
+}
+
+/// The bundled 3D scene `name`, coarse and short, interrupted and resumed.
+fn resumes(name: &str) {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../scenes/3d")
+        .join(name);
     let mut scene = Scene::load(&path).unwrap();
     for set in [
         "material.size_factor=200",
