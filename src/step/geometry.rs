@@ -135,7 +135,7 @@ pub struct WallTouch {
 /// parry's cuboid–ball contact query in the world frame (walls are not rotated): the typed
 /// query, not the `dyn Shape` dispatcher, whose downcasts cost more than the whole disc–disc
 /// law. A tube, which parry has not (its inside bounds the specimen), in closed form.
-#[inline(always)]
+#[inline]
 pub fn wall_query(wall: &Wall, disc: &Disc, prediction: f64) -> Option<WallTouch> {
     match wall.shape {
         WallShape::Slab => {
