@@ -61,6 +61,13 @@ const CORPUS: &[Case] = &[
         BAD,
         &["specimen.depth_mm", "no depth"],
     ),
+    case(
+        "a 2D cylinder",
+        "Scene(specimen: (shape: Cylinder))",
+        &[],
+        BAD,
+        &["specimen.shape", "loess-dem3d"],
+    ),
     // 1. Panics in `run` after `check` passed.
     case(
         "thin specimen",
