@@ -360,7 +360,7 @@ impl World {
     }
 
     /// Volume enclosed by the boundary \[m³\]: in 2D [`Self::enclosed_area`] times the unit
-    /// thickness; in 3D the shell's ([`Membrane::enclosed_volume`]), the tube's or the wall
+    /// thickness; in 3D the shell's (its `enclosed_volume`), the tube's or the wall
     /// box's.
     pub fn enclosed_volume(&self) -> f64 {
         #[cfg(feature = "dim2")]
