@@ -144,6 +144,36 @@ pub fn walls(walls: &mut WallSet, dt: f64) {
     }
 }
 
+/// The platen faces' heights and vertical speeds, between which a membrane disc keeps its
+/// height fraction.
+struct PlatenSpan {
+    y0: f64,
+    y1: f64,
+    v0: f64,
+    v1: f64,
+}
+
+impl PlatenSpan {
+    /// The span of the walls' platens.
+    fn of(walls: &WallSet) -> Self {
+        let (bottom, top) = (walls.get(WallRole::Bottom), walls.get(WallRole::Top));
+        PlatenSpan {
+            y0: bottom.face(),
+            y1: top.face(),
+            v0: bottom.velocity.y,
+            v1: top.velocity.y,
+        }
+    }
+
+    /// Height \[m\] and vertical speed [m/s] at the fraction `s` of the span.
+    fn at(&self, s: f64) -> (f64, f64) {
+        (
+            self.y0 + s * (self.y1 - self.y0),
+            self.v0 + s * (self.v1 - self.v0),
+        )
+    }
+}
+
 /// Advances the membrane discs: vertically at their fixed height fraction between the platen
 /// faces where the chain prescribes it (every disc of a prescribed chain, the end discs of a
 /// carrying one), else free; laterally free, but for a carrying chain's end discs, fixed to
@@ -158,9 +188,7 @@ pub fn membrane(
     dt: f64,
     verlet: &mut VerletState,
 ) {
-    let (bottom, top) = (walls.get(WallRole::Bottom), walls.get(WallRole::Top));
-    let (y0, y1) = (bottom.face(), top.face());
-    let (v0, v1) = (bottom.velocity.y, top.velocity.y);
+    let span = PlatenSpan::of(walls);
     let mut max_move2: f64 = 0.0;
     for chain in &membrane.chains {
         for (k, &s) in chain.discs().zip(&chain.fractions) {
@@ -172,8 +200,7 @@ pub fn membrane(
             }
             d.pos.x += d.vel.x * dt;
             if chain.prescribed(k) {
-                d.vel.y = v0 + s * (v1 - v0);
-                d.pos.y = y0 + s * (y1 - y0);
+                (d.pos.y, d.vel.y) = span.at(s);
             } else {
                 d.vel.y += damped(w.force.y, d.vel.y, alpha) * (dt / d.mass);
                 d.pos.y += d.vel.y * dt;
@@ -201,9 +228,7 @@ pub fn membrane(
     dt: f64,
     verlet: &mut VerletState,
 ) {
-    let (bottom, top) = (walls.get(WallRole::Bottom), walls.get(WallRole::Top));
-    let (y0, y1) = (bottom.face(), top.face());
-    let (v0, v1) = (bottom.velocity.y, top.velocity.y);
+    let span = PlatenSpan::of(walls);
     let mut max_move2: f64 = 0.0;
     for (j, &s) in shell.fractions.iter().enumerate() {
         for (k, &u) in shell.directions.iter().enumerate() {
@@ -211,7 +236,7 @@ pub fn membrane(
             let d = &mut discs[i];
             let (r, v) = (shell.radius_of(d, k), d.vel.dot(&u));
             let v = v + damped(forces[i].force.dot(&u), v, alpha) * (dt / d.mass);
-            let (y, vy) = (y0 + s * (y1 - y0), v0 + s * (v1 - v0));
+            let (y, vy) = span.at(s);
             d.vel = u * v + Vector::y() * vy;
             d.pos = shell.axis + u * (r + v * dt);
             d.pos.y = y;
