@@ -89,7 +89,7 @@ pub enum WallShape {
     },
 }
 
-/// A rigid wall: a cuboid whose inner face bounds the specimen.
+/// A rigid wall: a cuboid whose inner face bounds the specimen, or a cylinder's tube.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Wall {
     /// Its side.
