@@ -17,8 +17,20 @@ pub const TABLE10: &str = "table10_bond_rate_calibration.csv";
 /// Cycles of the table's last column: a prediction beyond them extrapolates the law.
 pub const TABLE10_CYCLES: f64 = 12.0;
 
-/// The scene `predict` runs unless given one: the §4 study's specimen and biaxial series.
-pub const PREDICT_SCENE: &str = include_str!("../../scenes/paper/sec4_wet_dry.ron");
+/// The scene `predict` runs unless given one: the §4 study's specimen and biaxial series (in
+/// 3D its twin on the cylinder), and its path in the source tree.
+#[cfg(feature = "dim2")]
+pub const PREDICT_SCENE: (&str, &str) = (
+    include_str!("../../scenes/paper/sec4_wet_dry.ron"),
+    "scenes/paper/sec4_wet_dry.ron",
+);
+/// The scene `predict` runs unless given one: the §4 study's specimen and biaxial series (in
+/// 3D its twin on the cylinder), and its path in the source tree.
+#[cfg(feature = "dim3")]
+pub const PREDICT_SCENE: (&str, &str) = (
+    include_str!("../../scenes/3d/sec6_3d_wet_dry.ron"),
+    "scenes/3d/sec6_3d_wet_dry.ron",
+);
 
 /// A scene set to the state a compacted loess reaches after some wet–dry cycles.
 #[derive(Debug, Clone)]

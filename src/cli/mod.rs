@@ -198,7 +198,7 @@ pub struct PredictArgs {
     #[arg(long)]
     pub cycles: f64,
     /// Scene of the specimen and test [default: the §4 scene, Table 8's parameters,
-    /// scenes/paper/sec4_wet_dry.ron].
+    /// scenes/paper/sec4_wet_dry.ron; in 3D scenes/3d/sec6_3d_wet_dry.ron].
     pub scene: Option<PathBuf>,
     /// Print the bond rate only; do not run the series.
     #[arg(long)]
@@ -490,8 +490,9 @@ impl PredictArgs {
         let (base, path) = match &scene {
             Some(p) => (Scene::load(p)?, p.clone()),
             None => {
-                let path = PathBuf::from("<built-in scenes/paper/sec4_wet_dry.ron>");
-                (Scene::parse(wet_dry::PREDICT_SCENE, &path)?, path)
+                let (text, name) = wet_dry::PREDICT_SCENE;
+                let path = PathBuf::from(format!("<built-in {name}>"));
+                (Scene::parse(text, &path)?, path)
             }
         };
         let prediction = laws.predict(base, &path, density, cycles)?;

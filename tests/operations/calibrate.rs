@@ -562,7 +562,7 @@ fn predict_sets_the_states_density_bond_rate_and_porosity() {
     let table1 = common::reference("table1_specimens.csv");
     let n2d = |rho: f64| table1.iter().find(|r| r[0] == rho).expect("a Table 1 row")[3];
     let base = Scene::parse(
-        loess_dem::calibrate::wet_dry::PREDICT_SCENE,
+        loess_dem::calibrate::wet_dry::PREDICT_SCENE.0,
         Path::new("<predict>"),
     )
     .unwrap();
