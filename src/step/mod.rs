@@ -9,7 +9,6 @@ pub mod geometry;
 pub mod integrate;
 pub mod law;
 #[cfg(feature = "dim2")]
-#[cfg(feature = "dim2")]
 pub mod membrane_pressure;
 /// The 3D membrane's forces: the shell's, in place of the 2D chains'.
 #[cfg(feature = "dim3")]

@@ -112,11 +112,9 @@ fn error_and_response(
     let one = |&pair: &[WallRole; 2]| {
         let [a, b] = pair.map(|r| world.walls.get(r));
         let response = 0.5 * (a.stiffness + b.stiffness) * dt + 0.5 * (a.damping + b.damping);
-        (
-            target - world.pair_stress(pair),
-            world.face_area(pair[0]),
-            response,
-        )
+        // The section once: a cylinder's is the volume inside its shell over the height.
+        let area = world.face_area(pair[0]);
+        (target - world.pair_force(pair) / area, area, response)
     };
     let n = pairs.len() as f64;
     let (error, area, response) = (pairs.iter().map(one))

@@ -1,6 +1,7 @@
 //! Forces on the shell's spheres (3D): the confining pressure over the shell's triangulation
 //! (Eq. 14 in 3D) and the links between neighbours (docs/dimensions.md, "The membrane").
 
+use crate::math::Vector;
 use crate::world::Wrench;
 use crate::world::discs::Disc;
 use crate::world::membrane::Membrane;
@@ -20,9 +21,11 @@ pub fn apply(discs: &[Disc], shell: &mut Membrane, forces: &mut [Wrench]) {
         .spheres()
         .map(|i| forces[i].force.dot(&shell.direction(i - shell.first)))
         .sum();
+    // Each sphere is a corner of six triangles: its inner point is taken once.
+    let inner: Vec<Vector> = shell.spheres().map(|i| shell.inner(discs, i)).collect();
     let third = shell.pressure / 6.0;
     for [a, b, c] in shell.triangles() {
-        let [pa, pb, pc] = [a, b, c].map(|i| shell.inner(discs, i));
+        let [pa, pb, pc] = [a, b, c].map(|i| inner[i - shell.first]);
         let f = (pb - pa).cross(&(pc - pa)) * third;
         for i in [a, b, c] {
             forces[i].force += f;
@@ -36,20 +39,27 @@ pub fn apply(discs: &[Disc], shell: &mut Membrane, forces: &mut [Wrench]) {
 fn links(discs: &[Disc], shell: &Membrane, forces: &mut [Wrench]) {
     let (around, rings) = (shell.around, shell.fractions.len());
     let (k_link, c_link) = (shell.link_stiffness, shell.link_damping);
-    let radial = |i: usize, k: usize| {
-        let u = shell.direction(k);
-        (shell.radius_of(&discs[i], k), discs[i].vel.dot(&u))
-    };
+    // Each sphere's radius and radial speed, taken once for itself and its four neighbours.
+    let state: Vec<(f64, f64)> = (shell.spheres())
+        .map(|i| {
+            let k = i - shell.first;
+            (
+                shell.radius_of(&discs[i], k),
+                discs[i].vel.dot(&shell.direction(k)),
+            )
+        })
+        .collect();
+    let radial = |i: usize| state[i - shell.first];
     for j in 0..rings {
         for k in 0..around {
             let i = shell.at(j, k);
-            let (r, v) = radial(i, k);
+            let (r, v) = radial(i);
             let mut link = 0.0;
             let below = j.checked_sub(1).map(|jb| (jb, k));
             let above = (j + 1 < rings).then_some((j + 1, k));
             let sides = [Some((j, k + 1)), Some((j, k + around - 1))];
             for (jn, kn) in [below, above].into_iter().chain(sides).flatten() {
-                let (rn, vn) = radial(shell.at(jn, kn), kn);
+                let (rn, vn) = radial(shell.at(jn, kn));
                 link += k_link * (rn - r) + c_link * (vn - v);
             }
             forces[i].force += shell.direction(k) * link;

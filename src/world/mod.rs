@@ -279,9 +279,13 @@ impl World {
 
     /// The stress of two walls facing each other \[Pa\]: their mean normal force over the
     /// specimen's section across them.
-    pub fn pair_stress(&self, [a, b]: [WallRole; 2]) -> f64 {
-        let f = 0.5 * (self.walls.get(a).normal_force() + self.walls.get(b).normal_force());
-        f / self.face_area(a)
+    pub fn pair_stress(&self, pair: [WallRole; 2]) -> f64 {
+        self.pair_force(pair) / self.face_area(pair[0])
+    }
+
+    /// The mean normal force of two walls facing each other \[N\].
+    pub fn pair_force(&self, [a, b]: [WallRole; 2]) -> f64 {
+        0.5 * (self.walls.get(a).normal_force() + self.walls.get(b).normal_force())
     }
 
     /// Axial stress σ1 \[Pa\]: mean platen reaction over the current width (SPEC §4).
