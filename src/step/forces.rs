@@ -3,7 +3,8 @@
 //! contacts and adds their forces straight onto the discs only it touches, in table order;
 //! the few discs that two parts touch take their forces through a buffer, summed afterwards
 //! in table order. Each disc's sum is the serial pass's, so the forces are bitwise the same
-//! for any thread count. The few wall contacts run serially.
+//! for any thread count. The wall contacts are evaluated in parallel too, and summed in
+//! table order afterwards ([`WallPass`]).
 
 use super::geometry::{self, ContactGeometry};
 use super::law::{self, ContactForce};
@@ -12,9 +13,9 @@ use crate::math::{AngVector, Tangent, Vector, from_tangential, moment_of};
 use crate::world::Wrench;
 use crate::world::contacts::{BondCounts, Contact, ContactTable, Pair, WallId};
 use crate::world::discs::Disc;
-use crate::world::walls::WallSet;
 #[cfg(feature = "dim3")]
 use crate::world::walls::WallShape;
+use crate::world::walls::{Wall, WallSet};
 use rayon::prelude::*;
 
 /// What one contact puts on its discs: `force` on B (its opposite on A) and each torque.
@@ -534,41 +535,92 @@ pub fn pair_force<const ROLLING: bool>(g: &ContactGeometry, f: &ContactForce) ->
     })
 }
 
-/// Wall–disc contacts through parry's query; reactions accumulate on the walls.
-pub fn wall_pass(
-    discs: &[Disc],
-    walls: &mut WallSet,
-    contacts: &mut ContactTable<WallId>,
-    forces: &mut [Wrench],
-    dt: f64,
-    step: u64,
-) {
-    for w in &mut walls.walls {
-        w.force = Vector::zeros();
-        w.stiffness = 0.0;
-        w.damping = 0.0;
-        w.radial_load = 0.0;
-    }
-    for (pair, c) in contacts.iter_mut() {
-        let wall = &mut walls.walls[pair.i.index()];
-        let j = pair.j.index();
-        let disc = &discs[j];
-        let Some(g) = geometry::wall_disc(wall, disc) else {
-            law::release(c);
-            continue;
+/// What one wall contact puts on its disc and its wall: the pair force, the contact's normal
+/// stiffness and dashpot (for the wall's servo), and in 3D the force along the normal (a
+/// tube's load).
+#[derive(Debug, Clone, Copy)]
+struct WallForce {
+    pair: PairForce,
+    stiffness: f64,
+    damping: f64,
+    #[cfg(feature = "dim3")]
+    normal: f64,
+}
+
+/// Wall–disc contacts through parry's query; reactions accumulate on the walls. A contact's
+/// geometry and law read its wall and disc and change its record only, so a long table (a 3D
+/// specimen's walls touch a fifth of its spheres) is evaluated in parallel into a buffer; its
+/// forces are then added onto the discs and walls in table order, as the serial pass does, so
+/// the sums are bitwise the same for any thread count.
+#[derive(Debug, Default)]
+pub struct WallPass {
+    buffer: Vec<Option<WallForce>>,
+}
+
+impl WallPass {
+    /// Evaluates the wall contacts and adds their forces onto `forces` and the walls, whose
+    /// loads, stiffnesses and dashpots it sets anew.
+    pub fn run(
+        &mut self,
+        discs: &[Disc],
+        walls: &mut WallSet,
+        contacts: &mut ContactTable<WallId>,
+        forces: &mut [Wrench],
+        dt: f64,
+        step: u64,
+    ) {
+        let (pairs, records) = contacts.records_mut();
+        let set = &walls.walls;
+        let evaluate = |(pair, c): (&Pair<WallId>, &mut Contact)| {
+            wall_force(&set[pair.i.index()], &discs[pair.j.index()], c, dt, step)
         };
-        // Walls neither bond nor resist rolling.
-        let f = law::evaluate_with::<false>(c, &g, dt, step);
-        let Some(p) = pair_force::<false>(&g, &f) else {
-            continue;
-        };
-        p.onto_b(&mut forces[j]);
-        wall.force -= p.force;
-        #[cfg(feature = "dim3")]
-        if let WallShape::Tube { .. } = wall.shape {
-            wall.radial_load += p.force.dot(&g.normal);
+        if worth_splitting(pairs.len()) {
+            // One piece per thread: every contact costs about the same.
+            let piece = pairs.len().div_ceil(rayon::current_num_threads());
+            (pairs.par_iter().zip(records.par_iter_mut()))
+                .with_min_len(piece)
+                .map(evaluate)
+                .collect_into_vec(&mut self.buffer);
+        } else {
+            self.buffer.clear();
+            self.buffer.extend(pairs.iter().zip(records).map(evaluate));
         }
-        wall.stiffness += law::stiffness(c).normal;
-        wall.damping += c.cn;
+        for w in &mut walls.walls {
+            w.force = Vector::zeros();
+            w.stiffness = 0.0;
+            w.damping = 0.0;
+            w.radial_load = 0.0;
+        }
+        for (pair, f) in pairs.iter().zip(&self.buffer) {
+            let Some(f) = f else { continue };
+            let wall = &mut walls.walls[pair.i.index()];
+            f.pair.onto_b(&mut forces[pair.j.index()]);
+            wall.force -= f.pair.force;
+            #[cfg(feature = "dim3")]
+            if let WallShape::Tube { .. } = wall.shape {
+                wall.radial_load += f.normal;
+            }
+            wall.stiffness += f.stiffness;
+            wall.damping += f.damping;
+        }
     }
+}
+
+/// One wall contact: its geometry and law, or `None` (its record released) when apart.
+#[inline]
+fn wall_force(wall: &Wall, disc: &Disc, c: &mut Contact, dt: f64, step: u64) -> Option<WallForce> {
+    let Some(g) = geometry::wall_disc(wall, disc) else {
+        law::release(c);
+        return None;
+    };
+    // Walls neither bond nor resist rolling.
+    let f = law::evaluate_with::<false>(c, &g, dt, step);
+    let pair = pair_force::<false>(&g, &f)?;
+    Some(WallForce {
+        pair,
+        stiffness: law::stiffness(c).normal,
+        damping: c.cn,
+        #[cfg(feature = "dim3")]
+        normal: pair.force.dot(&g.normal),
+    })
 }

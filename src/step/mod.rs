@@ -102,6 +102,7 @@ impl StepParams {
 pub struct StepPipeline {
     broad_phase: Option<BroadPhase>,
     disc_pass: forces::DiscPass,
+    wall_pass: forces::WallPass,
     timings: Option<StageTimes>,
     _counted: Counted,
 }
@@ -198,7 +199,7 @@ impl StepPipeline {
             law::sub_models(&params.law),
         );
         watch.lap(|t| &mut t.disc_contacts);
-        forces::wall_pass(
+        self.wall_pass.run(
             &world.discs.discs,
             &mut world.walls,
             &mut world.wall_contacts,

@@ -180,8 +180,8 @@ fn damped_lattice_only_loses_energy() {
 
 #[test]
 fn the_step_is_the_same_for_any_thread_count() {
-    // 1,000 spheres and about 2,700 bonded pairs: above a chunk, so two threads split the
-    // disc pass and the integration.
+    // 1,000 spheres and about 2,700 bonded pairs, 488 of the spheres on the walls: above a
+    // chunk, so two threads split the disc pass, the wall pass and the integration.
     let sp = step_params(0.7);
     let run = |threads: usize| {
         let pool = rayon::ThreadPoolBuilder::new()
@@ -201,7 +201,10 @@ fn the_step_is_the_same_for_any_thread_count() {
         })
     };
     let (one, two) = (run(1), run(2));
-    assert!(one.contacts.len() > 2 * 512);
+    assert!(one.contacts.len() > 2 * 512 && one.wall_contacts.len() > 512);
     assert_eq!(one.discs, two.discs);
     assert_eq!(one.contacts.contacts(), two.contacts.contacts());
+    assert_eq!(one.wall_contacts.contacts(), two.wall_contacts.contacts());
+    let loads = |w: &World| w.walls.walls.iter().map(|w| w.force).collect::<Vec<_>>();
+    assert_eq!(loads(&one), loads(&two));
 }
