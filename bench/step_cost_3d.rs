@@ -1,8 +1,8 @@
 //! Cost of one 3D time step: a simple cubic lattice of bonded spheres (`n³`, every
 //! sphere–sphere pair bonded), each sphere jiggled, squeezed between its platens at the
 //! loading rate, timed at one or more thread counts from the same start: µs per step, ns per
-//! sphere-step and per contact-step, and whether every thread count ends in the same state,
-//! bit for bit. The 2D figure to set beside it is `step_cost`'s (docs/performance.md).
+//! sphere-step and per contact-step, the stages' shares of the step, and whether every thread
+//! count ends in the same state, bit for bit. The 2D figure to set beside it is `step_cost`'s (docs/performance.md).
 //!
 //! `cargo run --release -p loess-dem3d --example step_cost_3d -- [--sizes 12,30] [--steps N]
 //! [--threads 1,2]`
@@ -97,9 +97,11 @@ fn main() -> loess_dem3d::Result<()> {
     let args = Args::parse();
     let sp = step_params();
     println!(
-        "| spheres | pairs listed | threads | µs/step | ns/sphere-step | ns/contact-step | speed-up | same state as first |"
+        "| spheres | pairs listed | threads | µs/step | ns/sphere-step | ns/contact-step | \
+         neighbours | sphere contacts | wall contacts | boundaries | integration | speed-up | \
+         same state as first |"
     );
-    println!("|{}", " --- |".repeat(8));
+    println!("|{}", " --- |".repeat(13));
     for &n in &args.sizes {
         let mut first: Option<(World, f64)> = None;
         for &threads in &args.threads {
@@ -107,13 +109,15 @@ fn main() -> loess_dem3d::Result<()> {
                 .num_threads(threads)
                 .build()
                 .expect("a thread pool");
-            let (world, seconds) = pool.install(|| -> loess_dem3d::Result<_> {
+            let (world, seconds, times) = pool.install(|| -> loess_dem3d::Result<_> {
                 let (mut world, mut pipeline) = lattice(n, &sp);
+                pipeline.time_stages();
                 let start = Instant::now();
                 for _ in 0..args.steps {
                     pipeline.step(&mut world, &sp)?;
                 }
-                Ok((world, start.elapsed().as_secs_f64()))
+                let times = pipeline.stage_times().expect("timing was switched on");
+                Ok((world, start.elapsed().as_secs_f64(), times))
             })?;
             let per_step = seconds / args.steps as f64;
             let (spheres, pairs) = (world.discs.len(), world.contacts.len());
@@ -121,11 +125,17 @@ fn main() -> loess_dem3d::Result<()> {
                 Some((w, s)) => (s / seconds, w.discs == world.discs),
                 None => (1.0, true),
             };
+            let share = |s: f64| format!("{:.0} %", 100.0 * s / seconds);
             println!(
-                "| {spheres} | {pairs} | {threads} | {:.1} | {:.1} | {:.1} | {speedup:.2} | {} |",
+                "| {spheres} | {pairs} | {threads} | {:.1} | {:.1} | {:.1} | {} | {} | {} | {} | {} | {speedup:.2} | {} |",
                 per_step * 1e6,
                 per_step * 1e9 / spheres as f64,
                 per_step * 1e9 / pairs as f64,
+                share(times.neighbours),
+                share(times.disc_contacts),
+                share(times.wall_contacts),
+                share(times.boundaries),
+                share(times.integration),
                 if same { "yes" } else { "NO" },
             );
             if first.is_none() {
