@@ -137,6 +137,7 @@ fn run(args: &Args) -> Result<()> {
                 out: out.join(name),
                 ..calibrate::Options::default()
             };
+            loess_dem::protocol::observer::install_interrupt_handler();
             let bars = Bars::new(args.quiet);
             let report = calibrate::run(&problem, &options, &bars);
             bars.clear();

@@ -216,6 +216,7 @@ fn calibrate_target(
         packings: Some(packings.clone()),
         ..calibrate::Options::default()
     };
+    loess_dem::protocol::observer::install_interrupt_handler();
     let bars = Bars::new(args.quiet);
     let report = calibrate::run(&problem, &options, &bars);
     bars.clear();

@@ -123,6 +123,8 @@ impl Args {
             bars.clear();
             return result;
         }
+        // Ctrl-C or SIGTERM: the running cases write their checkpoints, for --resume.
+        loess_dem::protocol::observer::install_interrupt_handler();
         let run = if self.resume {
             sweep::resume
         } else {
@@ -137,6 +139,13 @@ impl Args {
         };
         let result = run(scene, path, out, &options, &bars);
         bars.clear();
+        if loess_dem::protocol::observer::interrupt_requested() {
+            eprintln!(
+                "interrupted; the same command with --resume continues from {}",
+                out.display()
+            );
+            std::process::exit(loess_dem::error::EXIT_INTERRUPTED.into());
+        }
         result
     }
 }

@@ -8,7 +8,7 @@ use loess_dem::job::{self, JobOptions};
 use loess_dem::math::DIM;
 use loess_dem::output::folders::{CalibrationFolder, RunFolder, SweepFolder};
 use loess_dem::output::progress::Bars;
-use loess_dem::protocol::Packings;
+use loess_dem::protocol::{Packings, observer};
 use loess_dem::report::Summary;
 use loess_dem::scene::{Scene, overrides, validate};
 use std::path::{Path, PathBuf};
@@ -364,7 +364,7 @@ impl SweepArgs {
             checkpoint: job::checkpoint::Every::from_args(&checkpoint_every, &scene)?,
             packings: Packings::store_at(store.packings.as_deref())?,
         };
-        install_interrupt_handler();
+        observer::install_interrupt_handler();
         let bars = Bars::new(quiet);
         let sweep = if resume {
             loess_dem::sweep::resume
@@ -379,7 +379,7 @@ impl SweepArgs {
             Some(_) => print_cases(report),
             None => print_sweep(report, &out_dir),
         };
-        if loess_dem::protocol::observer::interrupt_requested() {
+        if observer::interrupt_requested() {
             print(&report).ok();
             eprintln!(
                 "interrupted; continue with:\n  loess-dem sweep {} --out {} --resume",
@@ -455,7 +455,7 @@ impl CalibrateArgs {
             packings: Packings::store_at(store.packings.as_deref())?,
             cluster: cluster.cluster(&[], store.packings.as_deref())?,
         };
-        install_interrupt_handler();
+        observer::install_interrupt_handler();
         let pool = job::thread_pool(threads, &calibration)?;
         let bars = Bars::new(quiet);
         let result = pool.install(|| loess_dem::calibrate::run(&problem, &options, &bars));
@@ -570,7 +570,7 @@ fn report(
     quiet: bool,
     job: impl FnOnce(&Bars) -> Result<Summary>,
 ) -> Result<()> {
-    install_interrupt_handler();
+    observer::install_interrupt_handler();
     let bars = Bars::new(quiet);
     let result = job(&bars);
     bars.clear();
@@ -687,21 +687,6 @@ fn print_calibration(r: &loess_dem::calibrate::Report, out: &Path) {
         ),
     }
     println!("outputs in {}", out.display());
-}
-
-/// Installs the SIGINT/SIGTERM handler: the first signal asks the running tests to write a
-/// checkpoint and stop, a second exits at once with status 130. Without the handler a Ctrl-C
-/// still stops the run, only without its checkpoint.
-fn install_interrupt_handler() {
-    let installed = ctrlc::set_handler(|| {
-        if loess_dem::protocol::observer::request_interrupt() {
-            std::process::exit(loess_dem::error::EXIT_INTERRUPTED.into());
-        }
-        eprintln!("\ninterrupted: writing checkpoints (press Ctrl-C again to quit at once)");
-    });
-    if let Err(e) = installed {
-        eprintln!("warning: no interrupt handler ({e}): Ctrl-C will not write a checkpoint");
-    }
 }
 
 /// Reads a scene and applies the `--set` overrides.

@@ -103,3 +103,23 @@ pub fn request_interrupt() -> bool {
 pub fn interrupt_requested() -> bool {
     INTERRUPT.load(Ordering::Relaxed)
 }
+
+/// Installs the SIGINT/SIGTERM handler of the program and the examples: the first signal asks
+/// the running tests to write a checkpoint and stop ([`request_interrupt`]), a second exits
+/// at once with status 130. Without it a signal still stops the run, only without its
+/// checkpoint, and a background job (whose shell ignores SIGINT) does not stop at all. Calls
+/// after the first do nothing.
+pub fn install_interrupt_handler() {
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    ONCE.call_once(|| {
+        let installed = ctrlc::set_handler(|| {
+            if request_interrupt() {
+                std::process::exit(crate::error::EXIT_INTERRUPTED.into());
+            }
+            eprintln!("\ninterrupted: writing checkpoints (press Ctrl-C again to quit at once)");
+        });
+        if let Err(e) = installed {
+            eprintln!("warning: no interrupt handler ({e}): Ctrl-C will not write a checkpoint");
+        }
+    });
+}
