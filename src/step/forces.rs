@@ -569,45 +569,57 @@ impl WallPass {
         dt: f64,
         step: u64,
     ) {
-        let (pairs, records) = contacts.records_mut();
-        let set = &walls.walls;
-        let evaluate = |(pair, c): (&Pair<WallId>, &mut Contact)| {
-            wall_force(&set[pair.i.index()], &discs[pair.j.index()], c, dt, step)
-        };
-        if worth_splitting(pairs.len()) {
-            // One piece per thread: every contact costs about the same.
-            let piece = pairs.len().div_ceil(rayon::current_num_threads());
-            (pairs.par_iter().zip(records.par_iter_mut()))
-                .with_min_len(piece)
-                .map(evaluate)
-                .collect_into_vec(&mut self.buffer);
-        } else {
-            self.buffer.clear();
-            self.buffer.extend(pairs.iter().zip(records).map(evaluate));
-        }
         for w in &mut walls.walls {
             w.force = Vector::zeros();
             w.stiffness = 0.0;
             w.damping = 0.0;
             w.radial_load = 0.0;
         }
-        for (pair, f) in pairs.iter().zip(&self.buffer) {
-            let Some(f) = f else { continue };
-            let wall = &mut walls.walls[pair.i.index()];
-            f.pair.onto_b(&mut forces[pair.j.index()]);
-            wall.force -= f.pair.force;
-            #[cfg(feature = "dim3")]
-            if let WallShape::Tube { .. } = wall.shape {
-                wall.radial_load += f.normal;
+        let (pairs, records) = contacts.records_mut();
+        if worth_splitting(pairs.len()) {
+            // One piece per thread: every contact costs about the same.
+            let piece = pairs.len().div_ceil(rayon::current_num_threads());
+            let set = &walls.walls;
+            (pairs.par_iter().zip(records.par_iter_mut()))
+                .with_min_len(piece)
+                .map(|(p, c)| wall_force(&set[p.i.index()], &discs[p.j.index()], c, dt, step))
+                .collect_into_vec(&mut self.buffer);
+            for (&pair, f) in pairs.iter().zip(&self.buffer) {
+                if let Some(f) = f {
+                    add_wall_force(pair, f, walls, forces);
+                }
             }
-            wall.stiffness += f.stiffness;
-            wall.damping += f.damping;
+        } else {
+            // As each contact is done, as the buffer's sums are.
+            for (&pair, c) in pairs.iter().zip(records) {
+                let wall = &walls.walls[pair.i.index()];
+                if let Some(f) = wall_force(wall, &discs[pair.j.index()], c, dt, step) {
+                    add_wall_force(pair, &f, walls, forces);
+                }
+            }
         }
     }
 }
 
+/// Adds one wall contact's force onto its disc, and the reaction, stiffness and dashpot onto
+/// its wall.
+#[inline(always)]
+fn add_wall_force(pair: Pair<WallId>, f: &WallForce, walls: &mut WallSet, forces: &mut [Wrench]) {
+    let wall = &mut walls.walls[pair.i.index()];
+    f.pair.onto_b(&mut forces[pair.j.index()]);
+    wall.force -= f.pair.force;
+    #[cfg(feature = "dim3")]
+    if let WallShape::Tube { .. } = wall.shape {
+        wall.radial_load += f.normal;
+    }
+    wall.stiffness += f.stiffness;
+    wall.damping += f.damping;
+}
+
 /// One wall contact: its geometry and law, or `None` (its record released) when apart.
-#[inline]
+/// Inlined, as the serial pass had it: returned through memory it cost 37 instructions a
+/// contact more (callgrind).
+#[inline(always)]
 fn wall_force(wall: &Wall, disc: &Disc, c: &mut Contact, dt: f64, step: u64) -> Option<WallForce> {
     let Some(g) = geometry::wall_disc(wall, disc) else {
         law::release(c);
