@@ -17,19 +17,25 @@ pub const TABLE10: &str = "table10_bond_rate_calibration.csv";
 /// Cycles of the table's last column: a prediction beyond them extrapolates the law.
 pub const TABLE10_CYCLES: f64 = 12.0;
 
-/// The scene `predict` runs unless given one: the §4 study's specimen and biaxial series (in
-/// 3D its twin on the cylinder), and its path in the source tree.
+/// The path of [`PREDICT_SCENE`] in the source tree, per dimension.
 #[cfg(feature = "dim2")]
-pub const PREDICT_SCENE: (&str, &str) = (
-    include_str!("../../scenes/paper/sec4_wet_dry.ron"),
-    "scenes/paper/sec4_wet_dry.ron",
-);
+macro_rules! predict_scene_path {
+    () => {
+        "scenes/paper/sec4_wet_dry.ron"
+    };
+}
+#[cfg(feature = "dim3")]
+macro_rules! predict_scene_path {
+    () => {
+        "scenes/3d/sec6_3d_wet_dry.ron"
+    };
+}
+
 /// The scene `predict` runs unless given one: the §4 study's specimen and biaxial series (in
 /// 3D its twin on the cylinder), and its path in the source tree.
-#[cfg(feature = "dim3")]
 pub const PREDICT_SCENE: (&str, &str) = (
-    include_str!("../../scenes/3d/sec6_3d_wet_dry.ron"),
-    "scenes/3d/sec6_3d_wet_dry.ron",
+    include_str!(concat!("../../", predict_scene_path!())),
+    predict_scene_path!(),
 );
 
 /// A scene set to the state a compacted loess reaches after some wet–dry cycles.
