@@ -2,7 +2,8 @@
 //! sphere–sphere pair bonded), each sphere jiggled, squeezed between its platens at the
 //! loading rate, timed at one or more thread counts from the same start: µs per step, ns per
 //! sphere-step and per contact-step, the stages' shares of the step, and whether every thread
-//! count ends in the same state, bit for bit. The 2D figure to set beside it is `step_cost`'s (docs/performance.md).
+//! count ends in the same state, bit for bit. The 2D figure to set beside it is
+//! `step_cost`'s (docs/performance.md).
 //!
 //! `cargo run --release -p loess-dem3d --example step_cost_3d -- [--sizes 12,30] [--steps N]
 //! [--threads 1,2]`

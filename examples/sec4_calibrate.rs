@@ -63,6 +63,9 @@ fn run(args: &Args) -> Result<()> {
         PathBuf::from(format!("out/paper/sec4_calibrate{suffix}"))
     });
     std::fs::create_dir_all(&out).map_err(|e| loess_dem::Error::io(&out, e))?;
+    // Ctrl-C or SIGTERM: the running simulations stop at their next check, and the
+    // calibrations keep what they evaluated.
+    loess_dem::protocol::observer::install_interrupt_handler();
     let bond_rate = Parameter {
         key: "bond_rate".into(),
         min: 0.2,
@@ -137,7 +140,6 @@ fn run(args: &Args) -> Result<()> {
                 out: out.join(name),
                 ..calibrate::Options::default()
             };
-            loess_dem::protocol::observer::install_interrupt_handler();
             let bars = Bars::new(args.quiet);
             let report = calibrate::run(&problem, &options, &bars);
             bars.clear();
