@@ -8,8 +8,9 @@ use crate::protocol::Monitor;
 use crate::scene::{Particles, Scene};
 use crate::sweep::{self, Collected};
 use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 /// A sweep to run on the cluster: what its tasks need to run their cases.
 #[derive(Debug, Clone)]
@@ -189,6 +190,12 @@ pub fn read_submission(out: &Path) -> Option<Submission> {
     serde_json::from_str(&text).ok()
 }
 
+/// How long a requeued task is left waiting before it is let start. Its node revokes the
+/// credential of the run that the requeue killed, and fails for good a start whose
+/// credential is as old, to the second ("Job credential revoked"): let start at once, a
+/// task could be started within that second.
+const REQUEUE_SETTLE: Duration = Duration::from_secs(3);
+
 /// Follows `submission` until its jobs have left the queue (progress through `monitor`),
 /// then writes the table of the folder's results and reports each task that left a case
 /// unfinished or failed.
@@ -200,14 +207,26 @@ pub fn follow(
 ) -> Result<Outcome> {
     let tasks = submission.tasks.len();
     let array = format!("{}_", submission.array);
+    // The requeued tasks waiting out their BeginTime, with when each was first seen so.
+    let mut settling: BTreeMap<String, Instant> = BTreeMap::new();
     loop {
         let queued = slurm::queued(&[&submission.array, &submission.merge])?;
         let mine: Vec<&slurm::Queued> = (queued.iter())
             .filter(|q| q.id.starts_with(&array))
             .collect();
-        // A task that requeued itself at its time limit may start again at once.
-        for q in mine.iter().filter(|q| q.reason == "BeginTime") {
-            slurm::release(&q.id)?;
+        // A task that requeued itself at its time limit waits minutes before it may start
+        // again; it is let start once the node has let go of its last run.
+        let requeued: Vec<&str> = (mine.iter())
+            .filter(|q| q.reason == "BeginTime")
+            .map(|q| q.id.as_str())
+            .collect();
+        settling.retain(|id, _| requeued.contains(&id.as_str()));
+        for id in requeued {
+            let since = *settling.entry(id.to_string()).or_insert_with(Instant::now);
+            if since.elapsed() >= REQUEUE_SETTLE {
+                slurm::release(id)?;
+                settling.remove(id);
+            }
         }
         let running = mine.iter().filter(|q| q.state == "RUNNING").count();
         let waiting = mine.len();
@@ -217,7 +236,11 @@ pub fn follow(
         if queued.is_empty() {
             break;
         }
-        std::thread::sleep(Duration::from_secs_f64(slurm.poll_s));
+        let mut pause = Duration::from_secs_f64(slurm.poll_s);
+        if !settling.is_empty() {
+            pause = pause.min(REQUEUE_SETTLE);
+        }
+        std::thread::sleep(pause);
     }
     let collected = table(job)?;
     let states = slurm::final_states(&submission.array);
