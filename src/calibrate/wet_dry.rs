@@ -6,6 +6,7 @@
 use crate::analysis::curves;
 use crate::analysis::degradation::{self, Degradation};
 use crate::error::{Error, Result};
+use crate::math::DIM;
 use crate::scene::{Porosity2d, Scene, Sweep, SweepMode, SweepParameter, overrides};
 use crate::specimen::porosity::{self, table1_porosity_2d};
 use crate::tables::Table;
@@ -44,7 +45,7 @@ pub struct Prediction {
     /// The laws' bond rate for that state.
     pub bond_rate: f64,
     /// The 2D porosity, when the scene asked for Table 1's and the density lies between
-    /// Table 1's (linear between them).
+    /// Table 1's (linear between them); always `None` in 3D.
     pub interpolated_porosity: Option<f64>,
     /// The scene at that density, porosity and bond rate, named after the state.
     pub scene: Scene,
@@ -164,8 +165,8 @@ impl WetDry {
     }
 
     /// `scene` (read from `path`) set to `density` after `cycles`: the laws' bond rate, and
-    /// Table 1's porosity between its densities when the scene takes Table 1's. Errors name
-    /// the command's `--density`/`--cycles`.
+    /// in 2D Table 1's porosity between its densities when the scene takes Table 1's. Errors
+    /// name the command's `--density`/`--cycles`.
     pub fn predict(
         &self,
         mut scene: Scene,
@@ -182,7 +183,10 @@ impl WetDry {
         overrides::set_number(&mut scene, "dry_density_g_cm3", density, path)?;
         overrides::set_number(&mut scene, "bond_rate", bond_rate, path)?;
         let mut interpolated_porosity = None;
-        if scene.material.porosity_2d == Porosity2d::Table1 && table1_porosity_2d(density).is_none()
+        // Spheres pack n3d from the density itself (Eq. 8); discs take Table 1's n2d.
+        if DIM == 2
+            && scene.material.porosity_2d == Porosity2d::Table1
+            && table1_porosity_2d(density).is_none()
         {
             let n = porosity_2d(density)
                 .ok_or_else(|| invalid(format!("no Table 1 porosity at {density} g/cm³")))?;
