@@ -83,6 +83,13 @@ pub fn moment_of(s: Tangent, _n: Vector) -> AngVector {
     s
 }
 
+/// The part of a relative spin `ω` that rolls a contact of unit normal `n`, its twist about
+/// `n` left out: all of it in 2D, where every spin is about the out-of-plane axis.
+#[inline(always)]
+pub fn bending(omega: AngVector, _n: Vector) -> AngVector {
+    omega
+}
+
 /// The vector turned a quarter turn counter-clockwise: the contact tangent of a normal.
 #[inline]
 pub fn perp(v: Vector) -> Vector {

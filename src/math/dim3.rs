@@ -79,6 +79,14 @@ pub fn moment_of(s: Tangent, n: Vector) -> AngVector {
     n.cross(&s)
 }
 
+/// The part of a relative spin `ω` that rolls a contact of unit normal `n`, its twist about
+/// `n` left out: `ω − (ω·n) n`, in the tangent plane (PFC3D's `rrlinear` and LIGGGHTS'
+/// rolling models resist bending only).
+#[inline(always)]
+pub fn bending(omega: AngVector, n: Vector) -> AngVector {
+    omega - n * omega.dot(&n)
+}
+
 /// Converts to the glam vector type used by Rapier and parry.
 #[inline]
 pub fn to_glam(v: Vector) -> parry::math::Vector {

@@ -468,13 +468,6 @@ fn rolling(
     r: &super::Rolling,
     stiffness: &StiffnessModel,
 ) -> Result<Option<Rolling>> {
-    #[cfg(feature = "dim3")]
-    if *r != super::Rolling::None {
-        return Err(check.invalid(
-            "contact.rolling",
-            "the 3D build has no rolling resistance yet: its moment must be carried with the contact frame and its twist kept apart (docs/dimensions.md); use None".into(),
-        ));
-    }
     let super::Rolling::Linear { mu_r, kr_ratio } = *r else {
         return Ok(None);
     };

@@ -1,12 +1,13 @@
 //! Two spheres driven through prescribed motions (YADE's LawTester style), against the
 //! closed forms of the 3D linear contact bond (docs/dimensions.md): `kn = Emod π min(R)² / L`,
 //! a shear spring that is a vector in the tangent plane, turned with the contact frame, and
-//! the two break modes on `A_c = π min(R)²`.
+//! the two break modes on `A_c = π min(R)²`; and the rolling resistance, a moment on the
+//! bending part of the relative rotation, carried with the contact frame.
 
 use loess_dem3d::math::Vector;
-use loess_dem3d::params::{ContactLaw, StiffnessModel};
+use loess_dem3d::params::{ContactLaw, Rolling, StiffnessModel};
 use loess_dem3d::step::geometry;
-use loess_dem3d::step::law::{self, ContactForce, contact_bond, linear};
+use loess_dem3d::step::law::{self, ContactForce, contact_bond, linear, rolling};
 use loess_dem3d::world::contacts::{BreakMode, Contact, DiscId, Pair};
 use loess_dem3d::world::discs::Disc;
 use std::f64::consts::PI;
@@ -183,13 +184,15 @@ fn bonded_pair_breaks_in_shear_on_the_size_of_the_shear_vector() {
 }
 
 /// Turns the pair rigidly at spin `omega` about their contact point for `steps` steps, B's
-/// shear force preloaded along y; returns the force and the rotation that carried them.
+/// shear force preloaded along y and its rolling moment about z; returns the forces and the
+/// rotation that carried them.
 fn turn_rigidly(omega: Vector, steps: usize) -> (ContactForce, nalgebra::Rotation3<f64>) {
     let overlap = 1e-6;
-    let (mut a, mut b, mut c) = pair(-overlap);
+    let (mut a, mut b, mut c) = rolling_pair(-overlap);
     bonded(&mut c);
     let f0 = slide(&mut c, &a, &mut b, Vector::y() * 1e-3, 50);
     b.vel = Vector::zeros();
+    roll(&mut c, &a, &mut b, Vector::z() * 100.0, 50);
     let centre = a.pos + (b.pos - a.pos).normalize() * (RA - 0.5 * overlap);
     let mut f = f0;
     let turn = nalgebra::Rotation3::new(omega * DT);
@@ -208,9 +211,10 @@ fn turn_rigidly(omega: Vector, steps: usize) -> (ContactForce, nalgebra::Rotatio
 }
 
 #[test]
-fn a_rigid_turn_carries_the_shear_force_with_the_pair() {
+fn a_rigid_turn_carries_the_shear_force_and_the_rolling_moment_with_the_pair() {
     // 0.1 rad in 1,000 steps, about an axis across the contact (a tilt of the normal), along
-    // it (a twist) and a mix: the shear force on B turns as the bodies do, its size kept.
+    // it (a twist) and a mix: the shear force and the rolling moment on B turn as the bodies
+    // do, their sizes kept (the two spheres spin alike: no relative rotation adds to M_r).
     for axis in [
         Vector::z(),
         Vector::x(),
@@ -225,5 +229,87 @@ fn a_rigid_turn_carries_the_shear_force_with_the_pair() {
             f.shear
         );
         assert!(close(f.normal, f0.normal, 1e-6));
+        let expected = rotation * f0.moment;
+        assert!(f0.moment.norm() > 0.0);
+        assert!(
+            (f.moment - expected).norm() < 1e-3 * f0.moment.norm(),
+            "{axis}: {} vs {expected}",
+            f.moment
+        );
     }
+}
+
+const ROLLING: Rolling = Rolling {
+    mu_r: 0.1,
+    kr_ratio: 1.0,
+};
+
+/// [`pair`] with PFC's `rrlinear` between them: `k_r = ks R̄²`, `μ_r = 0.1`.
+fn rolling_pair(gap: f64) -> (Disc, Disc, Contact) {
+    let (a, b, mut c) = pair(gap);
+    c.kr = rolling::stiffness(&ROLLING, c.ks, RA, RB);
+    c.roll_arm = rolling::arm(&ROLLING, RA, RB);
+    (a, b, c)
+}
+
+/// Spins B at `omega` in its place for `steps` steps, A at rest; the last forces.
+fn roll(c: &mut Contact, a: &Disc, b: &mut Disc, omega: Vector, steps: usize) -> ContactForce {
+    b.omega = omega;
+    let mut f = ContactForce::default();
+    for _ in 0..steps {
+        f = step(c, a, b);
+    }
+    b.omega = Vector::zeros();
+    f
+}
+
+/// `k_r` and `μ_r R̄` of PFC's `rrlinear` written out.
+fn kr_expected() -> f64 {
+    let r_bar = RA * RB / (RA + RB);
+    kn_expected() / KRATIO * r_bar * r_bar
+}
+
+#[test]
+fn rolling_about_either_tangent_axis_is_resisted_by_kr_up_to_mu_r_rbar_fn() {
+    let overlap = 1e-6;
+    let r_bar = RA * RB / (RA + RB);
+    let limit = ROLLING.mu_r * r_bar * kn_expected() * overlap;
+    // 100 steps at 50 rad/s turn B by 5e-4 rad, k_r · 5e-4 = 40 % of the limit; 1,000 steps
+    // four times past it.
+    for axis in [Vector::y(), Vector::z(), Vector::new(0.0, 0.6, -0.8)] {
+        let (a, mut b, mut c) = rolling_pair(-overlap);
+        let f = roll(&mut c, &a, &mut b, axis * 50.0, 100);
+        let expected = -axis * (kr_expected() * 50.0 * 100.0 * DT);
+        assert!(
+            (f.moment - expected).norm() < 1e-9 * expected.norm(),
+            "{axis}: {} vs {expected}",
+            f.moment
+        );
+        assert!(expected.norm() < 0.5 * limit);
+        let f = roll(&mut c, &a, &mut b, axis * 50.0, 900);
+        assert!(
+            close(f.moment.norm(), limit, 1e-9),
+            "{axis}: {} vs {limit}",
+            f.moment.norm()
+        );
+        assert!(f.moment.normalize().dot(&-axis) > 1.0 - 1e-12);
+    }
+}
+
+#[test]
+fn a_twist_about_the_normal_is_not_rolling() {
+    // B spins about the line of centres: the contact twists and no moment builds, as in
+    // PFC3D's rrlinear; with a bending part, only that part is resisted.
+    let (a, mut b, mut c) = rolling_pair(-1e-6);
+    let f = roll(&mut c, &a, &mut b, Vector::x() * 50.0, 100);
+    assert_eq!(f.moment, Vector::zeros());
+    let (a, mut b, mut c) = rolling_pair(-1e-6);
+    let f = roll(&mut c, &a, &mut b, Vector::new(50.0, 50.0, 0.0), 10);
+    // The twist turns the moment about the normal as it builds: by 2.5e-5 rad a step.
+    let expected = -Vector::y() * (kr_expected() * 50.0 * 10.0 * DT);
+    assert!(
+        (f.moment - expected).norm() < 1e-3 * expected.norm(),
+        "{} vs {expected}",
+        f.moment
+    );
 }

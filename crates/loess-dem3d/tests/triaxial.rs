@@ -156,9 +156,4 @@ fn the_3d_build_refuses_what_it_has_not_yet() {
     });
     let e = refusal(&carrying);
     assert!(e.contains("boundary.lateral.carries_axial_load"), "{e}");
-    let mut rolling = small();
-    let path = scene_path();
-    overrides::apply(&mut rolling, "rolling=Linear(mu_r: 0.1)", &path).unwrap();
-    let e = refusal(&rolling);
-    assert!(e.contains("contact.rolling"), "{e}");
 }

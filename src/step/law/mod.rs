@@ -158,7 +158,7 @@ pub fn evaluate_with<const SUB_MODELS: bool>(
     let mut f = springs::<SUB_MODELS>(c, g, dt, step);
     f.formed = formed;
     if SUB_MODELS && c.kr != 0.0 {
-        f.moment = rolling::moment(c, g.spin, dt);
+        f.moment = rolling::moment(c, g, dt);
     }
     f
 }
