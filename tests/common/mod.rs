@@ -3,13 +3,15 @@
 
 pub mod energy;
 pub mod interrupt;
+pub mod store;
+
+pub use store::packings;
 
 use loess_dem::params::Params;
-use loess_dem::protocol::{self, Packings, SpecimenReport};
+use loess_dem::protocol::{self, SpecimenReport};
 use loess_dem::scene::{Lateral, MembraneSpec, Scene, validate};
 use loess_dem::world::World;
 use std::path::Path;
-use std::sync::{Arc, LazyLock};
 
 /// A small bonded specimen: 10 × 20 mm at the paper's size factor (about 400 discs),
 /// one confining pressure, a short shear.
@@ -130,19 +132,6 @@ pub fn column(c: &loess_dem::paper::Comparison, k: usize) -> (Vec<f64>, Vec<Opti
 /// The bonded specimen of `params`, its packing from [`packings`].
 pub fn prepare(params: &Params) -> (World, SpecimenReport) {
     protocol::prepare_shared(params, &(), Some(packings())).expect("test specimens prepare")
-}
-
-/// The packings that [`prepare`] and [`run_study`] share: in memory within a test binary, and
-/// through a store under the target folder with the other binaries of the same build, so
-/// that a specimen that several test files shear is generated once per build. A stored
-/// packing has the bits its genesis gives (`protocol::Packings::stored`), and any change to
-/// the source generates it again: genesis is most of a reduced test's time.
-pub fn packings() -> &'static Arc<Packings> {
-    static PACKINGS: LazyLock<Arc<Packings>> = LazyLock::new(|| {
-        let store = Path::new(env!("CARGO_TARGET_TMPDIR")).join("packings");
-        Arc::new(Packings::stored(store).expect("the target folder is writable"))
-    });
-    &PACKINGS
 }
 
 /// A fresh grain–grain record for discs `a` (disc 0) and `b` (disc 1) under `law`, with the

@@ -8,6 +8,8 @@ extern crate loess_dem3d as loess_dem;
 
 #[path = "../../../tests/common/interrupt.rs"]
 mod interrupt;
+#[path = "../../../tests/common/store.rs"]
+mod store;
 
 use loess_dem3d::protocol;
 use loess_dem3d::scene::{Scene, overrides, validate};
@@ -40,6 +42,6 @@ fn resumes(name: &str) {
         overrides::apply(&mut scene, set, &path).unwrap();
     }
     let params = validate::validate(&scene, &path).unwrap();
-    let (world, _) = protocol::prepare_shared(&params, &(), None).unwrap();
+    let (world, _) = protocol::prepare_shared(&params, &(), Some(store::packings())).unwrap();
     interrupt::assert_resumes_to_the_uninterrupted_bits(&world, &params);
 }

@@ -1,6 +1,12 @@
 //! The commands around a 3D run: `predict` at a density between Table 1's, and the ParaView
 //! frames of a specimen of spheres read back with `vtkio`.
 
+// The 3D library, under the name the shared test code uses.
+extern crate loess_dem3d as loess_dem;
+
+#[path = "../../../tests/common/store.rs"]
+mod store;
+
 use loess_dem3d::calibrate::wet_dry::{PREDICT_SCENE, WetDry};
 use loess_dem3d::job::{self, JobOptions};
 use loess_dem3d::scene::{Scene, VtkOutput, overrides, validate};
@@ -68,7 +74,11 @@ fn frames_hold_a_point_per_sphere_in_3d_with_its_radius_and_the_bonds() {
     });
     let tmp = tempfile::tempdir().unwrap();
     let out = tmp.path().join("out");
-    let summary = job::run(&scene, &path, &JobOptions::new(&out), &()).unwrap();
+    let options = JobOptions {
+        packings: Some(store::packings().clone()),
+        ..JobOptions::new(&out)
+    };
+    let summary = job::run(&scene, &path, &options, &()).unwrap();
     let dir = out.join("vtk/test_100kpa");
     let first = piece(&dir.join("grains_0000.vtp"));
     let spheres = summary.particles;
