@@ -4,7 +4,13 @@
 //! Table 1's n3d, the bond rate, σ3 held by the four lateral walls or the shell, and a
 //! Mohr–Coulomb series; and the scenes the 3D build refuses.
 
-use loess_dem3d::job;
+// The 3D library, under the name the shared test code uses.
+extern crate loess_dem3d as loess_dem;
+
+#[path = "../../../tests/common/store.rs"]
+mod store;
+
+use loess_dem3d::job::{self, Simulation};
 use loess_dem3d::scene::{Lateral, MembraneSpec, Scene, overrides};
 use std::f64::consts::PI;
 use std::path::PathBuf;
@@ -56,7 +62,7 @@ fn a_small_cylinder_runs_a_triaxial_series_in_its_membrane() {
 /// of its bounding box; n3d; the bond rate; σ3 held on the mean within `sigma3_tolerance`;
 /// strength rising with σ3.
 fn series(scene: &Scene, path: &std::path::Path, section: f64, sigma3_tolerance: f64) {
-    let sim = job::simulate(scene, path, &(), None).unwrap();
+    let sim = simulate(scene, path);
     let s = &sim.summary;
     // n3d from the dry density (Eq. 8–9): e = Gs ρw / ρd − 1, n = e / (1 + e).
     let m = &scene.material;
@@ -112,6 +118,38 @@ fn series(scene: &Scene, path: &std::path::Path, section: f64, sigma3_tolerance:
     eprintln!(
         "{} spheres, n {porosity:.4}; σ3 held {held:.1?} kPa; peaks {peaks:.1?} kPa; c {:.1} kPa, φ {:.1}°",
         s.particles, mc.cohesion_kpa, mc.friction_angle_deg
+    );
+}
+
+/// The series of `scene` (of `path`), its packing from the tests' store.
+fn simulate(scene: &Scene, path: &std::path::Path) -> Simulation {
+    job::simulate(scene, path, &(), Some(store::packings())).unwrap()
+}
+
+/// Rolling resistance lifts the unbonded spheres' φ as it lifts the discs'
+/// (`tests/paper/paper_submodels.rs`): here 24.1° free and 38.4° at μ_r 0.3 (31.7° at 0.1;
+/// the discs' 23.3°, 31.8° and 40.1° on a box of as many grains). Asked: at least 3° more, a
+/// fifth of the rise, as the 2D test asks a fifth of its study's.
+#[test]
+fn rolling_resistance_lifts_the_unbonded_friction_angle_of_spheres() {
+    let phi = |set: &[&str]| {
+        let mut scene = small();
+        for s in ["bond_rate=0", "protocol.final_strain=0.08"]
+            .iter()
+            .chain(set)
+        {
+            overrides::apply(&mut scene, s, &scene_path()).unwrap();
+        }
+        let sim = simulate(&scene, &scene_path());
+        sim.summary
+            .mohr_coulomb
+            .expect("three pressures")
+            .friction_angle_deg
+    };
+    let (free, rolling) = (phi(&[]), phi(&["rolling=Linear(mu_r: 0.3)"]));
+    assert!(
+        rolling >= free + 3.0,
+        "unbonded φ at μ_r 0 and 0.3: {free:.1}°, {rolling:.1}°"
     );
 }
 
