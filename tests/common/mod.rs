@@ -2,6 +2,7 @@
 #![allow(dead_code)]
 
 pub mod energy;
+pub mod frames;
 pub mod interrupt;
 pub mod store;
 

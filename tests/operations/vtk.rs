@@ -2,31 +2,10 @@
 //! radii, and at the start of the test exactly the installed bonds intact.
 
 use crate::common;
+use crate::common::frames::{array, piece};
 use loess_dem::job::{self, JobOptions};
 use loess_dem::scene::VtkOutput;
 use std::path::Path;
-use vtkio::model::{Attribute, DataSet, Piece, PolyDataPiece, Vtk};
-
-fn piece(path: &Path) -> PolyDataPiece {
-    let vtk = Vtk::import(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-    let DataSet::PolyData { pieces, .. } = vtk.data else {
-        panic!("{} is not PolyData", path.display());
-    };
-    match pieces.into_iter().next() {
-        Some(Piece::Inline(p)) => *p,
-        _ => panic!("{} has no inline piece", path.display()),
-    }
-}
-
-fn array(attributes: &[Attribute], name: &str) -> Vec<f64> {
-    attributes
-        .iter()
-        .find_map(|a| match a {
-            Attribute::DataArray(d) if d.name == name => d.data.clone().cast_into::<f64>(),
-            _ => None,
-        })
-        .unwrap_or_else(|| panic!("no array {name}"))
-}
 
 #[test]
 fn frames_parse_back_with_the_discs_radii_and_bonds() {

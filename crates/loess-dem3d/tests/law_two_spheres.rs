@@ -125,13 +125,13 @@ fn unbonded_pair_slides_at_fric_times_normal_force_against_the_sliding() {
     for _ in 0..10_000 {
         f = step(&mut c, &a, &b);
     }
-    let limit = FRIC * kn_expected() * overlap;
-    assert!(
-        close(f.shear.norm(), limit, 1e-9),
-        "{} vs {limit}",
-        f.shear.norm()
-    );
-    assert!(f.shear.normalize().dot(&-dir) > 1.0 - 1e-12);
+    assert_capped(f.shear, FRIC * kn_expected() * overlap, dir);
+}
+
+/// `v` is at its cap `limit`, against the motion `along`.
+fn assert_capped(v: Vector, limit: f64, along: Vector) {
+    assert!(close(v.norm(), limit, 1e-9), "{} vs {limit}", v.norm());
+    assert!(v.normalize().dot(&-along.normalize()) > 1.0 - 1e-12, "{v}");
 }
 
 #[test]
@@ -287,12 +287,7 @@ fn rolling_about_either_tangent_axis_is_resisted_by_kr_up_to_mu_r_rbar_fn() {
         );
         assert!(expected.norm() < 0.5 * limit);
         let f = roll(&mut c, &a, &mut b, axis * 50.0, 900);
-        assert!(
-            close(f.moment.norm(), limit, 1e-9),
-            "{axis}: {} vs {limit}",
-            f.moment.norm()
-        );
-        assert!(f.moment.normalize().dot(&-axis) > 1.0 - 1e-12);
+        assert_capped(f.moment, limit, axis);
     }
 }
 

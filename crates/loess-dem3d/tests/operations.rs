@@ -4,14 +4,16 @@
 // The 3D library, under the name the shared test code uses.
 extern crate loess_dem3d as loess_dem;
 
+#[path = "../../../tests/common/frames.rs"]
+mod frames;
 #[path = "../../../tests/common/store.rs"]
 mod store;
 
+use frames::{array, piece};
 use loess_dem3d::calibrate::wet_dry::{PREDICT_SCENE, WetDry};
 use loess_dem3d::job::{self, JobOptions};
 use loess_dem3d::scene::{Scene, VtkOutput, overrides, validate};
 use std::path::{Path, PathBuf};
-use vtkio::model::{Attribute, DataSet, Piece, PolyDataPiece, Vtk};
 
 /// Between Table 1's densities the 2D build interpolates n2d; spheres pack n3d from the
 /// density itself, Eq. 8–10, so the predicted scene takes no porosity and runs as it is.
@@ -32,27 +34,6 @@ fn predict_between_table_1s_densities_packs_the_densitys_own_n3d() {
         "{} against {n3d}",
         params.material.porosity
     );
-}
-
-fn piece(path: &Path) -> PolyDataPiece {
-    let vtk = Vtk::import(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-    let DataSet::PolyData { pieces, .. } = vtk.data else {
-        panic!("{} is not PolyData", path.display());
-    };
-    match pieces.into_iter().next() {
-        Some(Piece::Inline(p)) => *p,
-        _ => panic!("{} has no inline piece", path.display()),
-    }
-}
-
-fn array(attributes: &[Attribute], name: &str) -> Vec<f64> {
-    attributes
-        .iter()
-        .find_map(|a| match a {
-            Attribute::DataArray(d) if d.name == name => d.data.clone().cast_into::<f64>(),
-            _ => None,
-        })
-        .unwrap_or_else(|| panic!("no array {name}"))
 }
 
 /// The cuboid of spheres (`scenes/3d/quickstart_3d.ron` at size factor 200, about 350
