@@ -295,12 +295,6 @@ fn specimen(
             "a cylinder's depth is its diameter, width_mm: remove depth_mm".into(),
         ));
     }
-    if cylinder && matches!(s.particles, Particles::FromCsv(_)) {
-        return Err(check.invalid(
-            "specimen.particles",
-            "a cylinder's particles are generated in its tube: use Generate, or shape: Cuboid for an imported packing".into(),
-        ));
-    }
     #[cfg(feature = "dim2")]
     let size = Vector::new(width, height);
     #[cfg(feature = "dim3")]
@@ -320,7 +314,9 @@ fn specimen(
                 ));
             }
             let file = check.path.parent().unwrap_or(Path::new(".")).join(file);
-            let discs = read_particles(&file, size)?;
+            // A cylinder's packing lies in its tube, of diameter the width.
+            let tube = cylinder.then_some(0.5 * width);
+            let discs = read_particles(&file, size, tube)?;
             refuse_overlaps(&file, &discs, numerics.max_overlap_ratio)?;
             Some(
                 discs
@@ -910,8 +906,14 @@ fn resources(check: &Checker, p: &Params, limits: &Limits) -> Result<()> {
 }
 
 /// Reads [`PARTICLE_HEADER`] rows, each with its line; every disc must lie inside the box from
-/// the origin to `size`, give or take less than half its radius of overlap with a wall.
-fn read_particles(file: &Path, size: Vector) -> Result<Vec<(Vector, f64, usize)>> {
+/// the origin to `size`, and in 3D inside the cylinder of radius `tube` about the box's
+/// vertical axis when there is one, give or take less than half its radius of overlap with a
+/// wall.
+fn read_particles(
+    file: &Path,
+    size: Vector,
+    tube: Option<f64>,
+) -> Result<Vec<(Vector, f64, usize)>> {
     let text = super::read_text(file, MAX_PARTICLE_FILE_BYTES)?;
     let bad = |line: usize, reason: String| Error::CsvFile {
         path: file.to_path_buf(),
@@ -968,12 +970,40 @@ fn read_particles(file: &Path, size: Vector) -> Result<Vec<(Vector, f64, usize)>
                 ),
             ));
         }
+        if let Some(half) = tube
+            && !in_tube(centre, r, half)
+        {
+            return Err(bad(
+                k + 1,
+                format!(
+                    "sphere ({}, {}, {}; r = {r}) is not inside the cylinder of diameter {} m about the box's vertical axis (overlapping its wall by half its radius or more)",
+                    centre[0],
+                    centre[1],
+                    centre[DIM - 1],
+                    2.0 * half
+                ),
+            ));
+        }
         discs.push((centre, r, k + 1));
     }
     if discs.is_empty() {
         return Err(bad(1, "no particles".into()));
     }
     Ok(discs)
+}
+
+/// Whether a sphere at `centre` of radius `r` lies in the tube of radius `half` about the
+/// box's vertical axis, overlapping it by less than half its radius (only a 3D scene has a
+/// tube).
+fn in_tube(centre: Vector, r: f64, half: f64) -> bool {
+    #[cfg(feature = "dim3")]
+    let off = crate::math::radial(centre - Vector::new(half, 0.0, half)).norm();
+    #[cfg(feature = "dim2")]
+    let off = {
+        let _ = centre;
+        0.0
+    };
+    off + 0.5 * r <= half
 }
 
 /// Refuses what the first step would: two discs of `file` overlapping by more than

@@ -1,5 +1,6 @@
-//! The commands around a 3D run: `predict` at a density between Table 1's, and the ParaView
-//! frames of a specimen of spheres read back with `vtkio`.
+//! The commands around a 3D run: `predict` at a density between Table 1's, the ParaView
+//! frames of a specimen of spheres read back with `vtkio`, and a cylinder's packing written
+//! out and imported again.
 
 // The 3D library, under the name the shared test code uses.
 extern crate loess_dem3d as loess_dem;
@@ -12,7 +13,8 @@ mod store;
 use frames::{array, piece};
 use loess_dem3d::calibrate::wet_dry::{PREDICT_SCENE, WetDry};
 use loess_dem3d::job::{self, JobOptions};
-use loess_dem3d::scene::{Scene, VtkOutput, overrides, validate};
+use loess_dem3d::protocol;
+use loess_dem3d::scene::{Particles, Scene, VtkOutput, overrides, validate};
 use std::path::{Path, PathBuf};
 
 /// Between Table 1's densities the 2D build interpolates n2d; spheres pack n3d from the
@@ -91,5 +93,55 @@ fn frames_hold_a_point_per_sphere_in_3d_with_its_radius_and_the_bonds() {
     assert_eq!(
         intact, summary.specimen.bonds.installed,
         "every bond, intact"
+    );
+}
+
+/// The bundled cylinder at size factor 200 (about 270 spheres), its scene file's path.
+fn cylinder() -> (Scene, PathBuf) {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenes/3d/cylinder_3d.ron");
+    let mut scene = Scene::load(&path).unwrap();
+    overrides::apply(&mut scene, "material.size_factor=200", &path).unwrap();
+    (scene, path)
+}
+
+/// A cylinder's packing written out loads back into a cylinder (the 2D twin:
+/// `tests/physics/boundaries.rs`): the same spheres, and relaxed in the tube with the
+/// contact friction, the jammed packing keeps its stress within 2 %, as in 2D.
+#[test]
+fn a_cylinders_packing_written_out_loads_back_into_its_tube() {
+    let (scene, path) = cylinder();
+    let params = validate::validate(&scene, &path).unwrap();
+    let (world, original) =
+        protocol::prepare_shared(&params, &(), Some(store::packings())).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("specimen.csv");
+    loess_dem3d::output::write_particles(&file, world.discs.grains()).unwrap();
+    let mut imported = scene.clone();
+    imported.specimen.particles = Particles::FromCsv(file.clone());
+    let params = validate::validate(&imported, &path).unwrap();
+    let (loaded, report) = protocol::prepare_shared(&params, &(), None).unwrap();
+    assert_eq!(loaded.discs.grains, world.discs.grains);
+    let (a, b) = (world.discs.grain_volume(), loaded.discs.grain_volume());
+    assert!((a - b).abs() < 1e-12 * a, "same solid volume");
+    assert!(report.bonds.contacts_at_bonding > 0);
+    let kept = report.stress_kpa / original.stress_kpa;
+    assert!(
+        (kept - 1.0).abs() < 0.02,
+        "{} kPa became {} kPa",
+        original.stress_kpa,
+        report.stress_kpa
+    );
+    // A sphere outside the tube, though inside its box, is refused with its line.
+    let text = std::fs::read_to_string(&file).unwrap();
+    let mut lines: Vec<String> = text.lines().map(String::from).collect();
+    let r = params.material.bands[0].d_min / 2.0;
+    lines.push(format!("{r},{},{r},{r}", scene.specimen.height_mm * 5e-4));
+    std::fs::write(&file, lines.join("\n")).unwrap();
+    let e = validate::validate(&imported, &path)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains(&format!("specimen.csv:{}:", lines.len())) && e.contains("cylinder"),
+        "{e}"
     );
 }
