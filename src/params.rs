@@ -124,15 +124,26 @@ impl SpecimenParams {
     /// Whether a disc of radius `r` centred at `p` lies inside the specimen's shape (the
     /// bounding box is the placement's own bound).
     pub fn holds(&self, p: Vector, r: f64) -> bool {
+        #[cfg(feature = "dim2")]
+        let shape = crate::scene::SpecimenShape::Cuboid;
         #[cfg(feature = "dim3")]
-        if self.shape == crate::scene::SpecimenShape::Cylinder {
-            let half = 0.5 * self.width;
-            let off = crate::math::radial(p - Vector::new(half, 0.0, half));
-            return off.norm() <= half - r;
-        }
-        let _ = (p, r);
-        true
+        let shape = self.shape;
+        shape_holds(shape, self.width, p, r)
     }
+}
+
+/// Whether a disc of radius `r` centred at `p` lies inside a specimen of `shape`, `width`
+/// across: in a cylinder, within its tube about the box's vertical axis; a cuboid is its
+/// bounding box, which the caller bounds.
+pub fn shape_holds(shape: crate::scene::SpecimenShape, width: f64, p: Vector, r: f64) -> bool {
+    #[cfg(feature = "dim3")]
+    if shape == crate::scene::SpecimenShape::Cylinder {
+        let half = 0.5 * width;
+        let off = crate::math::radial(p - Vector::new(half, 0.0, half));
+        return off.norm() <= half - r;
+    }
+    let _ = (shape, width, p, r);
+    true
 }
 
 /// Material genesis in SI (SPEC §1).

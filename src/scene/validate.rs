@@ -314,9 +314,7 @@ fn specimen(
                 ));
             }
             let file = check.path.parent().unwrap_or(Path::new(".")).join(file);
-            // A cylinder's packing lies in its tube, of diameter the width.
-            let tube = cylinder.then_some(0.5 * width);
-            let discs = read_particles(&file, size, tube)?;
+            let discs = read_particles(&file, size, s.shape, width)?;
             refuse_overlaps(&file, &discs, numerics.max_overlap_ratio)?;
             Some(
                 discs
@@ -906,13 +904,13 @@ fn resources(check: &Checker, p: &Params, limits: &Limits) -> Result<()> {
 }
 
 /// Reads [`PARTICLE_HEADER`] rows, each with its line; every disc must lie inside the box from
-/// the origin to `size`, and in 3D inside the cylinder of radius `tube` about the box's
-/// vertical axis when there is one, give or take less than half its radius of overlap with a
-/// wall.
+/// the origin to `size`, and inside the specimen's `shape` of `width` across (a cylinder's
+/// tube), give or take less than half its radius of overlap with a wall.
 fn read_particles(
     file: &Path,
     size: Vector,
-    tube: Option<f64>,
+    shape: super::SpecimenShape,
+    width: f64,
 ) -> Result<Vec<(Vector, f64, usize)>> {
     let text = super::read_text(file, MAX_PARTICLE_FILE_BYTES)?;
     let bad = |line: usize, reason: String| Error::CsvFile {
@@ -970,17 +968,15 @@ fn read_particles(
                 ),
             ));
         }
-        if let Some(half) = tube
-            && !in_tube(centre, r, half)
-        {
+        // Only a cylinder's tube holds less than its box.
+        if !shape_holds(shape, width, centre, 0.5 * r) {
             return Err(bad(
                 k + 1,
                 format!(
-                    "sphere ({}, {}, {}; r = {r}) is not inside the cylinder of diameter {} m about the box's vertical axis (overlapping its wall by half its radius or more)",
+                    "sphere ({}, {}, {}; r = {r}) is not inside the cylinder of diameter {width} m about the box's vertical axis (overlapping its wall by half its radius or more)",
                     centre[0],
                     centre[1],
                     centre[DIM - 1],
-                    2.0 * half
                 ),
             ));
         }
@@ -990,20 +986,6 @@ fn read_particles(
         return Err(bad(1, "no particles".into()));
     }
     Ok(discs)
-}
-
-/// Whether a sphere at `centre` of radius `r` lies in the tube of radius `half` about the
-/// box's vertical axis, overlapping it by less than half its radius (only a 3D scene has a
-/// tube).
-fn in_tube(centre: Vector, r: f64, half: f64) -> bool {
-    #[cfg(feature = "dim3")]
-    let off = crate::math::radial(centre - Vector::new(half, 0.0, half)).norm();
-    #[cfg(feature = "dim2")]
-    let off = {
-        let _ = centre;
-        0.0
-    };
-    off + 0.5 * r <= half
 }
 
 /// Refuses what the first step would: two discs of `file` overlapping by more than

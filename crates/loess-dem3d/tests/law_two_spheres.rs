@@ -263,17 +263,20 @@ fn roll(c: &mut Contact, a: &Disc, b: &mut Disc, omega: Vector, steps: usize) ->
     f
 }
 
-/// `k_r` and `μ_r R̄` of PFC's `rrlinear` written out.
+/// The effective radius `R̄ = R_A R_B / (R_A + R_B)` written out.
+fn r_bar() -> f64 {
+    RA * RB / (RA + RB)
+}
+
+/// `k_r = ks R̄²` of PFC's `rrlinear` written out.
 fn kr_expected() -> f64 {
-    let r_bar = RA * RB / (RA + RB);
-    kn_expected() / KRATIO * r_bar * r_bar
+    kn_expected() / KRATIO * r_bar().powi(2)
 }
 
 #[test]
 fn rolling_about_either_tangent_axis_is_resisted_by_kr_up_to_mu_r_rbar_fn() {
     let overlap = 1e-6;
-    let r_bar = RA * RB / (RA + RB);
-    let limit = ROLLING.mu_r * r_bar * kn_expected() * overlap;
+    let limit = ROLLING.mu_r * r_bar() * kn_expected() * overlap;
     // 100 steps at 50 rad/s turn B by 5e-4 rad, k_r · 5e-4 = 40 % of the limit; 1,000 steps
     // four times past it.
     for axis in [Vector::y(), Vector::z(), Vector::new(0.0, 0.6, -0.8)] {

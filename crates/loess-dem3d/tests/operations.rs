@@ -43,7 +43,7 @@ fn predict_between_table_1s_densities_packs_the_densitys_own_n3d() {
 /// the box in all three directions, the spheres' radii, and the installed bonds intact.
 #[test]
 fn frames_hold_a_point_per_sphere_in_3d_with_its_radius_and_the_bonds() {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenes/3d/quickstart_3d.ron");
+    let path = bundled("quickstart_3d.ron");
     let mut scene = Scene::load(&path).unwrap();
     for set in [
         "material.size_factor=200",
@@ -96,9 +96,16 @@ fn frames_hold_a_point_per_sphere_in_3d_with_its_radius_and_the_bonds() {
     );
 }
 
+/// The bundled 3D scene `name`'s path.
+fn bundled(name: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../scenes/3d")
+        .join(name)
+}
+
 /// The bundled cylinder at size factor 200 (about 270 spheres), its scene file's path.
 fn cylinder() -> (Scene, PathBuf) {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenes/3d/cylinder_3d.ron");
+    let path = bundled("cylinder_3d.ron");
     let mut scene = Scene::load(&path).unwrap();
     overrides::apply(&mut scene, "material.size_factor=200", &path).unwrap();
     (scene, path)
